@@ -1,0 +1,2 @@
+//! Geometry benches (being written).
+fn main() {}

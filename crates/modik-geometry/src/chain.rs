@@ -1,0 +1,412 @@
+//! The serial kinematic chain: fixed transforms and single-DOF joints, with
+//! forward kinematics and the geometric Jacobian. Every robot in modik (a
+//! configuration of modules, the 6-DOF arm, anything the search verifies) is
+//! one of these.
+
+use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::se3::Pose;
+use crate::so3::exp_so3;
+
+/// How a joint moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// Rotation about the joint axis; the joint value is an angle (rad).
+    Revolute,
+    /// Translation along the joint axis; the joint value is a length (m).
+    Prismatic,
+}
+
+/// Inclusive joint range `[lower, upper]` in the joint's unit (rad or m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointLimits {
+    /// Smallest allowed joint value.
+    pub lower: f64,
+    /// Largest allowed joint value.
+    pub upper: f64,
+}
+
+impl JointLimits {
+    /// Whether `value` lies in the range.
+    pub fn contains(&self, value: f64) -> bool {
+        (self.lower..=self.upper).contains(&value)
+    }
+
+    /// `upper − lower`.
+    pub fn span(&self) -> f64 {
+        self.upper - self.lower
+    }
+
+    /// How far `value` lies outside the range (0 inside).
+    pub fn violation(&self, value: f64) -> f64 {
+        (self.lower - value).max(value - self.upper).max(0.0)
+    }
+}
+
+/// A single-DOF joint placed by a fixed transform from the previous frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Name used in files and diagnostics.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// Fixed transform from the previous frame to this joint's frame.
+    pub parent_from_joint: Pose,
+    /// Optional range of the joint value.
+    pub limits: Option<JointLimits>,
+}
+
+impl Joint {
+    /// The joint's own motion `J(q)`: rotation by `q` about the axis, or
+    /// translation by `q` along it.
+    pub fn motion(&self, value: f64) -> Pose {
+        match self.kind {
+            JointKind::Revolute => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&self.axis, value),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(self.axis.into_inner() * value),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+}
+
+/// A serial chain `T(q) = Π_i (parent_from_joint_i · J_i(q_i)) · last_from_tool`.
+///
+/// Forward kinematics and Jacobians are evaluated without allocating.
+/// Serialised as a list of [`ChainElement`]s (see [`ChainDescription`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ChainDescription", into = "ChainDescription")]
+pub struct Chain {
+    joints: Vec<Joint>,
+    last_from_tool: Pose,
+}
+
+impl Chain {
+    /// A chain from its joints and the fixed tool transform after the last
+    /// joint.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite transform or axis,
+    /// [`Error::InvalidLimits`] for empty or non-finite limits.
+    pub fn new(joints: Vec<Joint>, last_from_tool: Pose) -> Result<Self> {
+        for (index, joint) in joints.iter().enumerate() {
+            check_pose(index, &joint.parent_from_joint)?;
+            check_vector(index, "axis", &joint.axis)?;
+            if let Some(l) = joint.limits
+                && !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper)
+            {
+                return Err(Error::InvalidLimits {
+                    index,
+                    name: joint.name.clone(),
+                    lower: l.lower,
+                    upper: l.upper,
+                });
+            }
+        }
+        check_pose(joints.len(), &last_from_tool)?;
+        Ok(Self {
+            joints,
+            last_from_tool,
+        })
+    }
+
+    /// Number of joints (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints in order from the base.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Fixed transform from the last joint frame to the tool frame.
+    pub fn last_from_tool(&self) -> &Pose {
+        &self.last_from_tool
+    }
+
+    /// Walks the chain, calling `visit(i, base_from_joint_i)` with each joint
+    /// frame after its motion, and returns `base_from_tool`.
+    #[track_caller]
+    fn walk(&self, q: &[f64], mut visit: impl FnMut(usize, &Pose)) -> Pose {
+        assert_eq!(
+            q.len(),
+            self.joints.len(),
+            "joint vector length must equal the chain's dof"
+        );
+        let mut base_from_frame = Pose::identity();
+        for (i, (joint, &value)) in self.joints.iter().zip(q).enumerate() {
+            base_from_frame = base_from_frame * joint.parent_from_joint * joint.motion(value);
+            visit(i, &base_from_frame);
+        }
+        base_from_frame * self.last_from_tool
+    }
+
+    /// Forward kinematics `base_from_tool = T(q)`.
+    ///
+    /// Paper: Eq. (50) is one instance (SPEC §3).
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    #[track_caller]
+    pub fn forward_kinematics(&self, q: &[f64]) -> Pose {
+        self.walk(q, |_, _| {})
+    }
+
+    /// Forward kinematics and every joint frame: `frames[i]` receives
+    /// `base_from_joint_i` after joint i's motion.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()` or `frames.len() != self.dof()`.
+    #[track_caller]
+    pub fn joint_frames_into(&self, q: &[f64], frames: &mut [Pose]) -> Pose {
+        assert_eq!(
+            frames.len(),
+            self.joints.len(),
+            "frames length must equal the chain's dof"
+        );
+        self.walk(q, |i, frame| frames[i] = *frame)
+    }
+
+    /// The geometric Jacobian of the tool frame's origin at `q`, written into
+    /// `jacobian` (6 × dof), and the tool pose.
+    ///
+    /// Column i maps `q̇_i` to the tool's angular velocity ω (rows 0–2) and the
+    /// velocity ṗ of the tool origin (rows 3–5), both in the base frame:
+    /// `(w_i, w_i × (p − o_i))` for a revolute joint, `(0, w_i)` for a
+    /// prismatic one. Rows 3–5 alone are the position Jacobian `J_c` of
+    /// SPEC §6.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()` or `jacobian.ncols() != self.dof()`.
+    #[track_caller]
+    pub fn jacobian_into(&self, q: &[f64], jacobian: &mut Matrix6xX<f64>) -> Pose {
+        assert_eq!(
+            jacobian.ncols(),
+            self.joints.len(),
+            "jacobian must have dof columns"
+        );
+        // First pass: rows 0–2 get the world axis w_i, rows 3–5 the joint origin o_i.
+        let tool = self.walk(q, |i, frame| {
+            let w = frame.rotation * self.joints[i].axis.into_inner();
+            let mut column = jacobian.column_mut(i);
+            column.fixed_rows_mut::<3>(0).copy_from(&w);
+            column
+                .fixed_rows_mut::<3>(3)
+                .copy_from(&frame.translation.vector);
+        });
+        let p = tool.translation.vector;
+        for (i, joint) in self.joints.iter().enumerate() {
+            let mut column = jacobian.column_mut(i);
+            let w: Vector3<f64> = column.fixed_rows::<3>(0).into_owned();
+            let o: Vector3<f64> = column.fixed_rows::<3>(3).into_owned();
+            let (angular, linear) = match joint.kind {
+                JointKind::Revolute => (w, w.cross(&(p - o))),
+                JointKind::Prismatic => (Vector3::zeros(), w),
+            };
+            column.fixed_rows_mut::<3>(0).copy_from(&angular);
+            column.fixed_rows_mut::<3>(3).copy_from(&linear);
+        }
+        tool
+    }
+
+    /// Allocating convenience for [`Chain::jacobian_into`].
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    #[track_caller]
+    pub fn jacobian(&self, q: &[f64]) -> Matrix6xX<f64> {
+        let mut jacobian = Matrix6xX::zeros(self.joints.len());
+        self.jacobian_into(q, &mut jacobian);
+        jacobian
+    }
+
+    /// Whether every joint value lies within its limits (joints without
+    /// limits always do).
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    #[track_caller]
+    pub fn within_limits(&self, q: &[f64]) -> bool {
+        assert_eq!(
+            q.len(),
+            self.joints.len(),
+            "joint vector length must equal the chain's dof"
+        );
+        self.joints
+            .iter()
+            .zip(q)
+            .all(|(j, &v)| j.limits.is_none_or(|l| l.contains(v)))
+    }
+}
+
+fn check_vector(index: usize, what: &'static str, v: &Vector3<f64>) -> Result<()> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(Error::NonFinite { index, what, value }),
+        None => Ok(()),
+    }
+}
+
+fn check_pose(index: usize, pose: &Pose) -> Result<()> {
+    check_vector(index, "translation", &pose.translation.vector)?;
+    match pose.rotation.coords.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(Error::NonFinite {
+            index,
+            what: "rotation",
+            value,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// One element of a chain file: a fixed transform or a joint.
+///
+/// In TOML:
+///
+/// ```toml
+/// [[elements]]
+/// type = "revolute"
+/// name = "q1"
+/// axis = [0.0, 1.0, 0.0]
+///
+/// [[elements]]
+/// type = "fixed"
+/// translation_m = [0.0, 0.0, 0.3]
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ChainElement {
+    /// A fixed transform: rotation by the rotation vector (axis × angle, rad)
+    /// then translation (m), i.e. `T(t) R(ω)`.
+    Fixed {
+        /// Translation (m).
+        #[serde(default)]
+        translation_m: [f64; 3],
+        /// Rotation vector (axis × angle, rad).
+        #[serde(default)]
+        rotation_vector_rad: [f64; 3],
+    },
+    /// A revolute joint about `axis` (normalised on load).
+    Revolute {
+        /// Joint name.
+        name: String,
+        /// Axis in the current frame.
+        axis: [f64; 3],
+        /// Optional `[lower, upper]` in rad.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limits_rad: Option<[f64; 2]>,
+    },
+    /// A prismatic joint along `axis` (normalised on load).
+    Prismatic {
+        /// Joint name.
+        name: String,
+        /// Axis in the current frame.
+        axis: [f64; 3],
+        /// Optional `[lower, upper]` in m.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limits_m: Option<[f64; 2]>,
+    },
+}
+
+/// The file form of a [`Chain`]: elements in order from the base.
+/// Consecutive fixed elements are composed; a trailing fixed element is the
+/// tool transform.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainDescription {
+    /// Elements from the base to the tool.
+    pub elements: Vec<ChainElement>,
+}
+
+impl TryFrom<ChainDescription> for Chain {
+    type Error = Error;
+
+    fn try_from(description: ChainDescription) -> Result<Self> {
+        let mut joints = Vec::new();
+        let mut pending = Pose::identity();
+        for (index, element) in description.elements.into_iter().enumerate() {
+            let (name, kind, axis, limits) = match element {
+                ChainElement::Fixed {
+                    translation_m,
+                    rotation_vector_rad,
+                } => {
+                    let t = Vector3::from(translation_m);
+                    let r = Vector3::from(rotation_vector_rad);
+                    check_vector(index, "translation_m", &t)?;
+                    check_vector(index, "rotation_vector_rad", &r)?;
+                    pending *= Isometry3::from_parts(Translation3::from(t), exp_so3(&r));
+                    continue;
+                }
+                ChainElement::Revolute {
+                    name,
+                    axis,
+                    limits_rad,
+                } => (name, JointKind::Revolute, axis, limits_rad),
+                ChainElement::Prismatic {
+                    name,
+                    axis,
+                    limits_m,
+                } => (name, JointKind::Prismatic, axis, limits_m),
+            };
+            let axis_vector = Vector3::from(axis);
+            check_vector(index, "axis", &axis_vector)?;
+            let axis = Unit::try_new(axis_vector, f64::EPSILON).ok_or(Error::InvalidAxis {
+                what: "joint axis",
+                value: axis,
+            })?;
+            joints.push(Joint {
+                name,
+                kind,
+                axis,
+                parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
+                limits: limits.map(|[lower, upper]| JointLimits { lower, upper }),
+            });
+        }
+        Chain::new(joints, pending)
+    }
+}
+
+impl From<Chain> for ChainDescription {
+    fn from(chain: Chain) -> Self {
+        let fixed = |pose: &Pose| {
+            let t = pose.translation.vector;
+            let r = pose.rotation.scaled_axis();
+            ChainElement::Fixed {
+                translation_m: [t.x, t.y, t.z],
+                rotation_vector_rad: [r.x, r.y, r.z],
+            }
+        };
+        let mut elements = Vec::new();
+        for joint in chain.joints {
+            if joint.parent_from_joint != Pose::identity() {
+                elements.push(fixed(&joint.parent_from_joint));
+            }
+            let axis = [joint.axis.x, joint.axis.y, joint.axis.z];
+            let limits = joint.limits.map(|l| [l.lower, l.upper]);
+            elements.push(match joint.kind {
+                JointKind::Revolute => ChainElement::Revolute {
+                    name: joint.name,
+                    axis,
+                    limits_rad: limits,
+                },
+                JointKind::Prismatic => ChainElement::Prismatic {
+                    name: joint.name,
+                    axis,
+                    limits_m: limits,
+                },
+            });
+        }
+        if chain.last_from_tool != Pose::identity() {
+            elements.push(fixed(&chain.last_from_tool));
+        }
+        ChainDescription { elements }
+    }
+}

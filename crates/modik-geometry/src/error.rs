@@ -1,0 +1,67 @@
+//! The geometry crate's error type.
+
+/// What can go wrong in geometry: degenerate subproblem inputs and invalid
+/// chain descriptions.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A vector projected onto the plane normal to a rotation axis vanished,
+    /// so the rotation angle is undetermined (Paden–Kahan subproblem 1).
+    #[error(
+        "vector {vector:?} has projected length {projected_norm:e} onto the plane normal to axis {axis:?}: the rotation angle is undetermined"
+    )]
+    ZeroProjection {
+        /// The rotation axis.
+        axis: [f64; 3],
+        /// The vector whose projection vanished.
+        vector: [f64; 3],
+        /// Length of the projection.
+        projected_norm: f64,
+    },
+    /// The two axes of subproblem 2 are parallel (|a₁ × a₂| vanishes).
+    #[error(
+        "axes {first:?} and {second:?} are parallel (|a1 x a2| = {cross_norm:e}): subproblem 2 needs two distinct axes"
+    )]
+    ParallelAxes {
+        /// First axis.
+        first: [f64; 3],
+        /// Second axis.
+        second: [f64; 3],
+        /// Norm of their cross product.
+        cross_norm: f64,
+    },
+    /// An input vector has a non-finite or zero-length component where a
+    /// direction is required.
+    #[error("{what} {value:?} is not a finite non-zero vector")]
+    InvalidAxis {
+        /// Which input was bad.
+        what: &'static str,
+        /// The value given.
+        value: [f64; 3],
+    },
+    /// A chain element carries a non-finite number.
+    #[error("chain element {index}: {what} is not finite ({value})")]
+    NonFinite {
+        /// Index of the element in the chain description.
+        index: usize,
+        /// The offending field.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// Joint limits with `lower > upper` (or non-finite).
+    #[error("joint {index} ('{name}'): limits [{lower}, {upper}] are empty or not finite")]
+    InvalidLimits {
+        /// Index of the joint in the chain.
+        index: usize,
+        /// Joint name.
+        name: String,
+        /// Lower limit (rad or m).
+        lower: f64,
+        /// Upper limit (rad or m).
+        upper: f64,
+    },
+}
+
+/// Short for `Result<T, modik_geometry::Error>`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
