@@ -1,2 +1,52 @@
-//! Geometry benches (being written).
-fn main() {}
+//! Geometry benches: compose, exp, log, subproblem 2 (seeded inputs).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use modik_geometry::nalgebra::{UnitQuaternion, Vector3};
+use modik_geometry::{Twist, compose, exp, log, subproblem2};
+use modik_testkit::SeededRng;
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let mut rng = SeededRng::new(0x5eed);
+    let mut group = c.benchmark_group("geometry");
+    group.bench_function("compose", |b| {
+        b.iter_batched(
+            || (rng.pose(), rng.pose()),
+            |(x, y)| compose(black_box(&x), black_box(&y)),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("exp", |b| {
+        b.iter_batched(
+            || Twist::new(rng.vector(1.0), rng.vector(1.0)),
+            |xi| exp(black_box(&xi)),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("log", |b| {
+        b.iter_batched(|| rng.pose(), |t| log(black_box(&t)), BatchSize::SmallInput)
+    });
+    group.bench_function("subproblem2", |b| {
+        b.iter_batched(
+            || {
+                let p = rng.vector(1.0);
+                let q = UnitQuaternion::from_scaled_axis(rng.vector(1.0)) * p;
+                (p, q)
+            },
+            |(p, q)| {
+                subproblem2(
+                    &Vector3::z_axis(),
+                    &Vector3::x_axis(),
+                    black_box(&p),
+                    black_box(&q),
+                )
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,127 @@
+//! Every error variant of the geometry crate, with the numbers its message
+//! must name.
+#![allow(clippy::unwrap_used)]
+
+use modik_geometry::nalgebra::{Isometry3, Vector3};
+use modik_geometry::{
+    Chain, ChainDescription, ChainElement, Error, Joint, JointKind, JointLimits, Subproblem2Kind,
+    subproblem1, subproblem2,
+};
+
+#[test]
+fn subproblem1_on_axis_is_zero_projection() {
+    let err = subproblem1(
+        &Vector3::z_axis(),
+        &Vector3::new(0.0, 0.0, 2.0),
+        &Vector3::x(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::ZeroProjection { .. }), "{err:?}");
+    assert!(err.to_string().contains("[0.0, 0.0, 2.0]"), "{err}");
+}
+
+#[test]
+fn subproblem2_parallel_axes_is_an_error() {
+    let err = subproblem2(
+        &Vector3::z_axis(),
+        &Vector3::z_axis(),
+        &Vector3::x(),
+        &Vector3::y(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::ParallelAxes { .. }), "{err:?}");
+    assert!(err.to_string().contains("parallel"), "{err}");
+}
+
+#[test]
+fn subproblem2_without_exact_rotation_is_least_squares() {
+    // A rotation of p cannot keep both its x component (0.6, fixed by R_x) and
+    // reach q's z component (0.9, fixed by R_z): 0.6² + 0.9² > |p|² = 1.
+    let s = subproblem2(
+        &Vector3::z_axis(),
+        &Vector3::x_axis(),
+        &Vector3::new(0.6, 0.8, 0.0),
+        &Vector3::new(0.3, 0.3, 0.9),
+    )
+    .unwrap();
+    assert!(
+        matches!(s.kind, Subproblem2Kind::LeastSquares { gamma_squared } if gamma_squared < 0.0),
+        "{s:?}"
+    );
+    assert_eq!(s.plus, s.minus);
+}
+
+#[test]
+fn invalid_limits_name_the_joint_and_values() {
+    let joint = Joint {
+        name: "elbow".into(),
+        kind: JointKind::Revolute,
+        axis: Vector3::z_axis(),
+        parent_from_joint: Isometry3::identity(),
+        limits: Some(JointLimits {
+            lower: 1.0,
+            upper: -1.0,
+        }),
+    };
+    let err = Chain::new(vec![joint], Isometry3::identity()).unwrap_err();
+    assert!(
+        matches!(err, Error::InvalidLimits { index: 0, .. }),
+        "{err:?}"
+    );
+    let message = err.to_string();
+    assert!(
+        message.contains("elbow") && message.contains("[1, -1]"),
+        "{message}"
+    );
+}
+
+#[test]
+fn non_finite_element_names_index_and_field() {
+    let description = ChainDescription {
+        elements: vec![
+            ChainElement::Revolute {
+                name: "a".into(),
+                axis: [0.0, 0.0, 1.0],
+                limits_rad: None,
+            },
+            ChainElement::Fixed {
+                translation_m: [0.0, f64::NAN, 0.0],
+                rotation_vector_rad: [0.0; 3],
+            },
+        ],
+    };
+    let err = Chain::try_from(description).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::NonFinite {
+                index: 1,
+                what: "translation_m",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("element 1"), "{err}");
+}
+
+#[test]
+fn zero_axis_is_invalid() {
+    let description = ChainDescription {
+        elements: vec![ChainElement::Prismatic {
+            name: "x".into(),
+            axis: [0.0; 3],
+            limits_m: None,
+        }],
+    };
+    let err = Chain::try_from(description).unwrap_err();
+    assert!(matches!(err, Error::InvalidAxis { .. }), "{err:?}");
+    assert!(err.to_string().contains("[0.0, 0.0, 0.0]"), "{err}");
+}
+
+#[test]
+fn unknown_chain_field_is_rejected() {
+    let text = r#"{"elements":[{"type":"revolute","name":"a","axis":[0,0,1],"colour":"red"}]}"#;
+    let err = serde_json::from_str::<Chain>(text).unwrap_err();
+    assert!(err.to_string().contains("colour"), "{err}");
+}

@@ -1,0 +1,202 @@
+//! Laws of the geometry crate, one per proptest, at every angle regime.
+#![allow(clippy::unwrap_used)]
+
+use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
+use modik_geometry::{
+    Chain, ChainDescription, ChainElement, Twist, act, adjoint, compose, exp, exp_so3, hat_se3,
+    inverse, log, log_so3, subproblem1, subproblem2, vee_se3,
+};
+use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
+use proptest::prelude::*;
+
+fn regime() -> impl Strategy<Value = AngleRegime> {
+    proptest::sample::select(ALL_REGIMES.to_vec())
+}
+
+fn any_pose() -> impl Strategy<Value = Isometry3<f64>> {
+    regime().prop_flat_map(pose)
+}
+
+fn twist_below_pi() -> impl Strategy<Value = Twist> {
+    regime()
+        .prop_filter("log is the inverse of exp only below π", |r| {
+            *r != AngleRegime::NearPi
+        })
+        .prop_flat_map(twist)
+        .prop_map(|(w, v)| Twist::new(w, v))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn composition_is_associative(a in any_pose(), b in any_pose(), c in any_pose()) {
+        assert_pose_eq(&compose(&compose(&a, &b), &c), &compose(&a, &compose(&b, &c)), tol::COMPOSE);
+    }
+
+    #[test]
+    fn identity_is_neutral(a in any_pose()) {
+        let e = Isometry3::identity();
+        assert_pose_eq(&compose(&e, &a), &a, tol::COMPOSE);
+        assert_pose_eq(&compose(&a, &e), &a, tol::COMPOSE);
+    }
+
+    #[test]
+    fn inverse_composes_to_identity(a in any_pose()) {
+        assert_pose_eq(&compose(&a, &inverse(&a)), &Isometry3::identity(), tol::COMPOSE);
+        assert_pose_eq(&compose(&inverse(&a), &a), &Isometry3::identity(), tol::COMPOSE);
+    }
+
+    #[test]
+    fn action_is_compatible_with_composition(a in any_pose(), b in any_pose(), p in vector(2.0)) {
+        let p = Point3::from(p);
+        let lhs = act(&compose(&a, &b), &p);
+        let rhs = act(&a, &act(&b, &p));
+        prop_assert!((lhs - rhs).norm() <= tol::COMPOSE);
+    }
+
+    #[test]
+    fn exp_log_roundtrip(a in any_pose()) {
+        let back = exp(&log(&a));
+        let tolerance = if a.rotation.angle() > 3.0 { tol::LOG_NEAR_PI } else { tol::EXP_LOG };
+        assert_pose_eq(&back, &a, tolerance);
+    }
+
+    #[test]
+    fn log_exp_roundtrip_below_pi(xi in twist_below_pi()) {
+        let back = log(&exp(&xi));
+        prop_assert!((back.angular - xi.angular).norm() <= tol::EXP_LOG, "{back:?} vs {xi:?}");
+        prop_assert!((back.linear - xi.linear).norm() <= tol::EXP_LOG, "{back:?} vs {xi:?}");
+    }
+
+    #[test]
+    fn so3_log_is_inverse_of_exp(r in regime().prop_flat_map(rotation)) {
+        let back = exp_so3(&log_so3(&r));
+        prop_assert!(back.angle_to(&r) <= tol::EXP_LOG);
+        prop_assert!(log_so3(&r).norm() <= std::f64::consts::PI + tol::COMPOSE);
+    }
+
+    #[test]
+    fn hat_vee_roundtrip(xi in twist_below_pi()) {
+        let back = vee_se3(&hat_se3(&xi));
+        prop_assert_eq!(back, xi);
+    }
+
+    #[test]
+    fn adjoint_conjugates_exp(t in any_pose(), xi in twist_below_pi()) {
+        let lhs = compose(&compose(&t, &exp(&xi)), &inverse(&t));
+        let rhs = exp(&Twist::from_vector(&(adjoint(&t) * xi.to_vector())));
+        assert_pose_eq(&lhs, &rhs, tol::EXP_LOG);
+    }
+
+    #[test]
+    fn subproblem1_rotates_u_onto_v(
+        axis in modik_testkit::unit_vector(),
+        u in vector(5.0),
+        theta in -3.1..3.1f64,
+    ) {
+        let v = exp_so3(&(axis.into_inner() * theta)) * u;
+        prop_assume!((u - axis.into_inner() * axis.dot(&u)).norm() > 1e-3);
+        let found = subproblem1(&axis, &u, &v).unwrap();
+        let rotated = exp_so3(&(axis.into_inner() * found)) * u;
+        prop_assert!((rotated - v).norm() <= tol::SUBPROBLEM, "{rotated} vs {v}");
+    }
+
+    #[test]
+    fn subproblem2_both_branches_solve(
+        a1 in modik_testkit::unit_vector(),
+        a2 in modik_testkit::unit_vector(),
+        p in vector(5.0),
+        t1 in -3.1..3.1f64,
+        t2 in -3.1..3.1f64,
+    ) {
+        prop_assume!(a1.cross(&a2).norm() > 0.1);
+        let rot = |a: &Unit<Vector3<f64>>, t: f64| exp_so3(&(a.into_inner() * t));
+        let q = rot(&a1, t1) * rot(&a2, t2) * p;
+        // Away from the axes, so both subproblem-1 steps are determined.
+        prop_assume!(p.cross(&a2).norm() > 1e-2 && q.cross(&a1).norm() > 1e-2);
+        let s = subproblem2(&a1, &a2, &p, &q).unwrap();
+        prop_assert!(s.is_exact());
+        for b in s.branches() {
+            let got = rot(&a1, b.theta_1) * rot(&a2, b.theta_2) * p;
+            prop_assert!((got - q).norm() <= tol::SUBPROBLEM * q.norm().max(1.0), "{got} vs {q}");
+        }
+    }
+
+    #[test]
+    fn chain_jacobian_equals_finite_differences(
+        q in proptest::collection::vec(-3.0..3.0f64, 5),
+        offsets in proptest::collection::vec(vector(0.5), 5),
+        axes in proptest::collection::vec(modik_testkit::unit_vector(), 5),
+    ) {
+        let chain = random_chain(&offsets, &axes);
+        let jacobian = chain.jacobian(&q);
+        for i in 0..q.len() {
+            let mut plus = q.clone();
+            let mut minus = q.clone();
+            plus[i] += tol::FD_STEP;
+            minus[i] -= tol::FD_STEP;
+            let tp = chain.forward_kinematics(&plus);
+            let tm = chain.forward_kinematics(&minus);
+            let linear = (tp.translation.vector - tm.translation.vector) / (2.0 * tol::FD_STEP);
+            let angular = log_so3(&(tp.rotation * tm.rotation.inverse())) / (2.0 * tol::FD_STEP);
+            let column = jacobian.column(i);
+            prop_assert!((column.fixed_rows::<3>(3) - linear).norm() <= tol::FINITE_DIFFERENCE);
+            prop_assert!((column.fixed_rows::<3>(0) - angular).norm() <= tol::FINITE_DIFFERENCE);
+        }
+    }
+
+    #[test]
+    fn chain_description_roundtrips(
+        offsets in proptest::collection::vec(vector(0.5), 5),
+        axes in proptest::collection::vec(modik_testkit::unit_vector(), 5),
+        q in proptest::collection::vec(-3.0..3.0f64, 5),
+    ) {
+        let chain = random_chain(&offsets, &axes);
+        let json = serde_json::to_string(&chain).unwrap();
+        let back: Chain = serde_json::from_str(&json).unwrap();
+        assert_pose_eq(&back.forward_kinematics(&q), &chain.forward_kinematics(&q), tol::COMPOSE);
+    }
+}
+
+/// Alternating revolute and prismatic joints behind random fixed offsets and a
+/// tilted tool.
+fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain {
+    let mut elements = Vec::new();
+    for (i, (offset, axis)) in offsets.iter().zip(axes).enumerate() {
+        elements.push(ChainElement::Fixed {
+            translation_m: [offset.x, offset.y, offset.z],
+            rotation_vector_rad: [0.3 * i as f64, -0.2, 0.1],
+        });
+        let axis = [axis.x, axis.y, axis.z];
+        let name = format!("j{i}");
+        elements.push(if i % 2 == 0 {
+            ChainElement::Revolute {
+                name,
+                axis,
+                limits_rad: None,
+            }
+        } else {
+            ChainElement::Prismatic {
+                name,
+                axis,
+                limits_m: None,
+            }
+        });
+    }
+    elements.push(ChainElement::Fixed {
+        translation_m: [0.1, 0.2, 0.3],
+        rotation_vector_rad: [0.4, 0.0, 0.0],
+    });
+    Chain::try_from(ChainDescription { elements }).unwrap()
+}
+
+#[test]
+fn exp_of_pure_translation_translates() {
+    let xi = Twist::new(Vector3::zeros(), Vector3::new(1.0, 2.0, 3.0));
+    assert_pose_eq(
+        &exp(&xi),
+        &Isometry3::from_parts(Translation3::new(1.0, 2.0, 3.0), Default::default()),
+        0.0,
+    );
+}

@@ -1,0 +1,2 @@
+//! Mapping benches (being written).
+fn main() {}

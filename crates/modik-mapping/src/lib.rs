@@ -1,0 +1,1 @@
+//! modik-mapping (being written).

@@ -1,0 +1,2 @@
+//! Path map benches (being written).
+fn main() {}

@@ -1,0 +1,22 @@
+#![doc = include_str!("../README.md")]
+
+mod curve;
+mod error;
+mod map;
+mod path;
+mod plane;
+mod polyline;
+mod sampling;
+mod stats;
+
+pub use curve::{Circle, Curve, CurvedSinusoid, Parametric, PlanarSinusoid};
+pub use error::{Axis, Error, Result};
+pub use map::{
+    DEGENERATE_SEGMENT_SINE, MapRow, MapSettings, PathMap, PlaneNormal, Reconstruction, Replay,
+    map_path,
+};
+pub use modik_geometry::nalgebra;
+pub use path::{Deduplicated, Path, Samples};
+pub use plane::{PlaneFit, fit_plane};
+pub use sampling::{Interval, MAX_SAMPLES, Sampling};
+pub use stats::{ErrorStats, LogLogFit};

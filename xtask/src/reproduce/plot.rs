@@ -1,0 +1,314 @@
+//! A small shared plotting helper: line series, markers and arrows on linear
+//! or logarithmic axes, with a legend, written as SVG by plotters' SVG backend
+//! (no system fonts needed).
+//!
+//! Logarithmic axes plot `log10` of the data on a linear axis and label the
+//! ticks `1e<k>`; non-positive values are left out of a log axis.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+/// Axis scale.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// Linear.
+    Linear,
+    /// Base-10 logarithmic.
+    Log,
+}
+
+/// One axis: its label (with the unit, e.g. "t (s)") and scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Axis description.
+    pub label: String,
+    /// Scale.
+    pub scale: Scale,
+}
+
+impl Axis {
+    /// A linear axis.
+    pub fn linear(label: &str) -> Self {
+        Self { label: label.to_owned(), scale: Scale::Linear }
+    }
+
+    /// A logarithmic axis.
+    pub fn log(label: &str) -> Self {
+        Self { label: label.to_owned(), scale: Scale::Log }
+    }
+}
+
+/// The geometry of one series.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A polyline through the points.
+    Line(Vec<(f64, f64)>),
+    /// A filled circle at each point.
+    Circles(Vec<(f64, f64)>),
+    /// A hollow square at each point.
+    Squares(Vec<(f64, f64)>),
+    /// An arrow from the first point of each pair to the second.
+    Arrows(Vec<((f64, f64), (f64, f64))>),
+}
+
+/// One legend entry and its geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text; empty for no legend entry.
+    pub label: String,
+    /// What to draw.
+    pub shape: Shape,
+}
+
+impl Series {
+    /// A labelled series.
+    pub fn new(label: &str, shape: Shape) -> Self {
+        Self { label: label.to_owned(), shape }
+    }
+}
+
+/// A figure: written to `<artifact>/<name>.svg`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plot {
+    /// File stem.
+    pub name: String,
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// Series, drawn in order with colours from a fixed palette.
+    pub series: Vec<Series>,
+    /// Same scale on both axes (for paths in a plane).
+    pub equal_aspect: bool,
+}
+
+impl Plot {
+    /// The SVG file name.
+    pub fn file_name(&self) -> String {
+        format!("{}.svg", self.name)
+    }
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 0, 0),
+    RGBColor(0, 90, 181),
+    RGBColor(220, 50, 32),
+    RGBColor(0, 140, 70),
+    RGBColor(230, 140, 0),
+    RGBColor(120, 60, 160),
+];
+
+/// Renders `plot` to an SVG file at `path`.
+pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
+    let transformed: Vec<Shape> = plot.series.iter().map(|series| transform(plot, &series.shape)).collect();
+    let (x_range, y_range) = ranges(plot, &transformed);
+    let size = if plot.equal_aspect { (760, 800) } else { (900, 600) };
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&plot.title, ("sans-serif", 22))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
+    let x_format = tick_formatter(plot.x.scale);
+    let y_format = tick_formatter(plot.y.scale);
+    chart
+        .configure_mesh()
+        .x_desc(plot.x.label.as_str())
+        .y_desc(plot.y.label.as_str())
+        .x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    let arrow_head = 0.025 * (x_range.1 - x_range.0).max(y_range.1 - y_range.0);
+    for (index, (series, shape)) in plot.series.iter().zip(transformed).enumerate() {
+        let color = PALETTE[index % PALETTE.len()];
+        let annotation = match shape {
+            Shape::Line(points) => {
+                chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?
+            }
+            Shape::Circles(points) => chart
+                .draw_series(points.into_iter().map(|point| Circle::new(point, 3, color.filled())))?,
+            Shape::Squares(points) => chart.draw_series(points.into_iter().map(|point| {
+                EmptyElement::at(point) + Rectangle::new([(-4, -4), (4, 4)], color.stroke_width(1))
+            }))?,
+            Shape::Arrows(arrows) => chart.draw_series(
+                arrows
+                    .into_iter()
+                    .map(|(from, to)| PathElement::new(arrow_path(from, to, arrow_head), color)),
+            )?,
+        };
+        if !series.label.is_empty() {
+            annotation.label(series.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        }
+    }
+    if plot.series.iter().any(|series| !series.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// The polyline of an arrow: shaft, then a two-stroke head at `to` of length
+/// at most `head` (and at most a third of the shaft).
+fn arrow_path(from: (f64, f64), to: (f64, f64), head: f64) -> Vec<(f64, f64)> {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let length = dx.hypot(dy);
+    if length == 0.0 {
+        return vec![from, to];
+    }
+    let size = head.min(length / 3.0);
+    let (ux, uy) = (dx / length, dy / length);
+    let (cos, sin) = (0.25_f64.cos(), 0.25_f64.sin());
+    let one_side = (to.0 - size * (ux * cos - uy * sin), to.1 - size * (uy * cos + ux * sin));
+    let other_side = (to.0 - size * (ux * cos + uy * sin), to.1 - size * (uy * cos - ux * sin));
+    vec![from, to, one_side, to, other_side]
+}
+
+fn transform(plot: &Plot, shape: &Shape) -> Shape {
+    let map = |point: (f64, f64)| -> Option<(f64, f64)> {
+        let x = to_axis(point.0, plot.x.scale)?;
+        let y = to_axis(point.1, plot.y.scale)?;
+        Some((x, y))
+    };
+    let map_all =
+        |points: &[(f64, f64)]| -> Vec<(f64, f64)> { points.iter().filter_map(|&p| map(p)).collect() };
+    match shape {
+        Shape::Line(points) => Shape::Line(map_all(points)),
+        Shape::Circles(points) => Shape::Circles(map_all(points)),
+        Shape::Squares(points) => Shape::Squares(map_all(points)),
+        Shape::Arrows(arrows) => Shape::Arrows(
+            arrows.iter().filter_map(|&(from, to)| Some((map(from)?, map(to)?))).collect(),
+        ),
+    }
+}
+
+fn to_axis(value: f64, scale: Scale) -> Option<f64> {
+    match scale {
+        Scale::Linear => value.is_finite().then_some(value),
+        Scale::Log => (value.is_finite() && value > 0.0).then(|| value.log10()),
+    }
+}
+
+fn tick_formatter(scale: Scale) -> impl Fn(&f64) -> String {
+    move |&value: &f64| match scale {
+        Scale::Linear if value != 0.0 && value.abs() < 1e-3 => format!("{value:.2e}"),
+        Scale::Linear => format!("{value:.3}").trim_end_matches('0').trim_end_matches('.').to_owned(),
+        Scale::Log if (value - value.round()).abs() < 1e-9 => format!("1e{}", value.round()),
+        Scale::Log => format!("{:.1e}", 10_f64.powf(value)),
+    }
+}
+
+type Range = (f64, f64);
+
+fn ranges(plot: &Plot, shapes: &[Shape]) -> (Range, Range) {
+    let points: Vec<(f64, f64)> = shapes
+        .iter()
+        .flat_map(|shape| match shape {
+            Shape::Line(points) | Shape::Circles(points) | Shape::Squares(points) => points.clone(),
+            Shape::Arrows(arrows) => arrows.iter().flat_map(|&(from, to)| [from, to]).collect(),
+        })
+        .collect();
+    let x = axis_range(points.iter().map(|point| point.0), plot.x.scale);
+    let y = axis_range(points.iter().map(|point| point.1), plot.y.scale);
+    if plot.equal_aspect {
+        let half = 0.5 * (x.1 - x.0).max(y.1 - y.0);
+        let (cx, cy) = (0.5 * (x.0 + x.1), 0.5 * (y.0 + y.1));
+        ((cx - half, cx + half), (cy - half, cy + half))
+    } else {
+        (x, y)
+    }
+}
+
+fn axis_range(values: impl Iterator<Item = f64>, scale: Scale) -> Range {
+    let (low, high) =
+        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), v| (low.min(v), high.max(v)));
+    if low > high {
+        return (0.0, 1.0);
+    }
+    match scale {
+        Scale::Log => {
+            let (low, high) = (low.floor(), high.ceil());
+            if low == high { (low, high + 1.0) } else { (low, high) }
+        }
+        Scale::Linear => {
+            let pad = if high > low { 0.05 * (high - low) } else { 0.1 * low.abs().max(1.0) };
+            (low - pad, high + pad)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    #[test]
+    fn log_axes_drop_non_positive_values_and_span_whole_decades() {
+        let plot = Plot {
+            name: "test".to_owned(),
+            title: "test".to_owned(),
+            x: Axis::log("dt (s)"),
+            y: Axis::log("error (m)"),
+            series: vec![Series::new(
+                "",
+                Shape::Line(vec![(0.0, 1.0), (1e-3, 2e-3), (0.3, 0.16), (0.1, -1.0)]),
+            )],
+            equal_aspect: false,
+        };
+        let shapes: Vec<Shape> = plot.series.iter().map(|s| transform(&plot, &s.shape)).collect();
+        let Shape::Line(points) = &shapes[0] else { panic!("line stays a line") };
+        assert_eq!(points.len(), 2);
+        let ((x_low, x_high), (y_low, y_high)) = ranges(&plot, &shapes);
+        assert_eq!((x_low, x_high, y_low, y_high), (-3.0, 0.0, -3.0, 0.0));
+        assert_eq!(tick_formatter(Scale::Log)(&-3.0), "1e-3");
+    }
+
+    #[test]
+    fn rendering_writes_an_svg_with_axis_labels_and_legend() {
+        let dir = std::env::temp_dir().join(format!("xtask-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let plot = Plot {
+            name: "render".to_owned(),
+            title: "a test figure".to_owned(),
+            x: Axis::linear("x (m)"),
+            y: Axis::linear("y (m)"),
+            series: vec![
+                Series::new("path", Shape::Line(vec![(0.0, 0.0), (1.0, 1.0)])),
+                Series::new("points", Shape::Squares(vec![(0.0, 0.0), (1.0, 1.0)])),
+                Series::new("centres", Shape::Circles(vec![(0.5, 0.2)])),
+                Series::new("vectors", Shape::Arrows(vec![((0.0, 0.0), (0.5, 0.2))])),
+            ],
+            equal_aspect: true,
+        };
+        let path = dir.join(plot.file_name());
+        render(&plot, &path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        for text in ["<svg", "a test figure", "x (m)", "y (m)", "path", "centres", "vectors"] {
+            assert!(svg.contains(text), "svg lacks {text}");
+        }
+    }
+
+    #[test]
+    fn an_arrow_ends_at_its_tip_with_a_head_on_both_sides() {
+        let path = arrow_path((0.0, 0.0), (1.0, 0.0), 0.1);
+        assert_eq!(path[1], (1.0, 0.0));
+        assert!(path[2].0 < 1.0 && path[4].0 < 1.0);
+        assert!(path[2].1 * path[4].1 < 0.0, "head strokes on opposite sides: {path:?}");
+    }
+}
