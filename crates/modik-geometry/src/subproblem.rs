@@ -29,13 +29,14 @@ pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>
     let up = u - axis.into_inner() * axis.dot(u);
     let vp = v - axis.into_inner() * axis.dot(v);
     for (original, projected) in [(u, &up), (v, &vp)] {
-        let norm = projected.norm();
-        if norm.is_nan() || norm <= DEGENERACY_RELATIVE_TOL * original.norm().max(f64::MIN_POSITIVE)
-        {
+        // Squared norms: no square root on the hot path.
+        let norm_sq = projected.norm_squared();
+        let floor_sq = DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
+        if norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE) {
             return Err(Error::ZeroProjection {
                 axis: array(axis),
                 vector: array(original),
-                projected_norm: norm,
+                projected_norm: norm_sq.sqrt(),
             });
         }
     }
