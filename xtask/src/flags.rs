@@ -74,7 +74,12 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> anyhow::Result<Task> {
 }
 
 fn parse_reproduce(mut args: impl Iterator<Item = String>) -> anyhow::Result<Task> {
-    let mut flags = ReproduceFlags { ids: Vec::new(), out: None, quick: false, mode: Mode::Run };
+    let mut flags = ReproduceFlags {
+        ids: Vec::new(),
+        out: None,
+        quick: false,
+        mode: Mode::Run,
+    };
     let mut check = false;
     let mut bless = false;
     while let Some(arg) = args.next() {
@@ -92,7 +97,10 @@ fn parse_reproduce(mut args: impl Iterator<Item = String>) -> anyhow::Result<Tas
             }
             id => {
                 if artifacts::find(id).is_none() {
-                    bail!("unknown artifact `{id}`; valid ids: {}", artifacts::ids().join(", "));
+                    bail!(
+                        "unknown artifact `{id}`; valid ids: {}",
+                        artifacts::ids().join(", ")
+                    );
                 }
                 if !flags.ids.iter().any(|seen| seen == id) {
                     flags.ids.push(id.to_owned());
@@ -146,7 +154,12 @@ mod tests {
         let flags = reproduce("reproduce");
         assert_eq!(
             flags,
-            ReproduceFlags { ids: Vec::new(), out: None, quick: false, mode: Mode::Run }
+            ReproduceFlags {
+                ids: Vec::new(),
+                out: None,
+                quick: false,
+                mode: Mode::Run
+            }
         );
     }
 
@@ -154,7 +167,9 @@ mod tests {
     fn ids_keep_their_order_without_duplicates() {
         let first = artifacts::ALL[0].id;
         let last = artifacts::ALL[artifacts::ALL.len() - 1].id;
-        let flags = reproduce(&format!("reproduce {last} {first} {last} --quick --out /tmp/x"));
+        let flags = reproduce(&format!(
+            "reproduce {last} {first} {last} --quick --out /tmp/x"
+        ));
         assert_eq!(flags.ids, vec![last.to_owned(), first.to_owned()]);
         assert!(flags.quick);
         assert_eq!(flags.out, Some(PathBuf::from("/tmp/x")));

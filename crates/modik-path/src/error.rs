@@ -128,7 +128,7 @@ pub enum Error {
     /// The CSV reader failed (I/O or invalid UTF-8) at a line.
     #[error("csv line {line}: {source}")]
     CsvRead {
-        /// 1-based line number (0 if unknown).
+        /// 1-based line number.
         line: u64,
         /// The underlying error.
         #[source]

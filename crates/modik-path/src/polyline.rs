@@ -25,21 +25,27 @@ impl Samples {
     /// first), [`Error::CsvBadField`] (a field that is not a
     /// finite number) and [`Error::CsvRead`], each naming the 1-based line.
     pub fn read_csv<R: Read>(reader: R) -> Result<Self> {
+        // A final newline makes every record end with one, so the record just
+        // read is on the line before the reader's position (csv's own record
+        // positions point before any skipped blank or comment lines).
         let mut csv = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
             .trim(csv::Trim::All)
             .comment(Some(b'#'))
-            .from_reader(reader);
+            .from_reader(reader.chain(&b"\n"[..]));
         let mut names: Option<&'static [&'static str]> = None;
         let mut points = Vec::new();
         let mut times = Vec::new();
-        for record in csv.records() {
-            let record = record.map_err(|source| Error::CsvRead {
-                line: source.position().map_or(0, csv::Position::line),
-                source,
-            })?;
-            let line = record.position().map_or(0, csv::Position::line);
+        let mut record = csv::StringRecord::new();
+        loop {
+            let read = csv.read_record(&mut record);
+            let line = csv.position().line().saturating_sub(1);
+            match read {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(source) => return Err(Error::CsvRead { line, source }),
+            }
             let layout = match names {
                 Some(layout) => layout,
                 None => {

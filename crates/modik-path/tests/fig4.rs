@@ -23,7 +23,11 @@ fn circle_sample_counts_match_arange() {
         let path = Path::from_curve(&Circle::paper(), &Sampling::Step { dt }).unwrap();
         assert_eq!(path.point_count(), n, "dt = {dt}");
         let last = *path.times().unwrap().last().unwrap();
-        assert_eq!(last, (n - 1) as f64 * dt, "t_k = t0 + k·dt, not repeated addition");
+        assert_eq!(
+            last,
+            (n - 1) as f64 * dt,
+            "t_k = t0 + k·dt, not repeated addition"
+        );
     }
 }
 
@@ -39,35 +43,52 @@ fn curved_sinusoid_sample_count_matches_arange() {
 
 #[test]
 fn fig4_first_order_mean_error_at_dt_0_1() {
-    let mean = circle_map(0.1).replay(Reconstruction::FirstOrder).error.mean_m;
+    let mean = circle_map(0.1)
+        .replay(Reconstruction::FirstOrder)
+        .error
+        .mean_m;
     println!("dt = 0.1: first-order mean error {mean} m");
     assert!((mean - 0.169).abs() <= FIG4_BAND_DT_0_1_M, "mean = {mean}");
 }
 
 #[test]
 fn fig4_first_order_mean_error_at_dt_0_001() {
-    let mean = circle_map(0.001).replay(Reconstruction::FirstOrder).error.mean_m;
+    let mean = circle_map(0.001)
+        .replay(Reconstruction::FirstOrder)
+        .error
+        .mean_m;
     println!("dt = 0.001: first-order mean error {mean} m");
-    assert!((mean - 0.00157).abs() <= FIG4_BAND_DT_0_001_M, "mean = {mean}");
+    assert!(
+        (mean - 0.00157).abs() <= FIG4_BAND_DT_0_001_M,
+        "mean = {mean}"
+    );
 }
 
 #[test]
 fn fig4_exact_mean_error_is_round_off() {
     for dt in [0.1, 0.001] {
         let error = circle_map(dt).replay(Reconstruction::Exact).error;
-        println!("dt = {dt}: exact mean error {} m, max {} m", error.mean_m, error.max_m);
-        assert!(error.mean_m <= tol::REPLAY, "dt = {dt}: mean = {}", error.mean_m);
+        println!(
+            "dt = {dt}: exact mean error {} m, max {} m",
+            error.mean_m, error.max_m
+        );
+        assert!(
+            error.mean_m <= tol::REPLAY,
+            "dt = {dt}: mean = {}",
+            error.mean_m
+        );
     }
 }
 
 #[test]
 fn fig4_centre_of_mass_stays_near_the_origin() {
-    // d = radius and u = +z (counter-clockwise): e_k points inwards, so g_k is
-    // the chord midpoint's inward offset, within dt²/8 of the centre.
+    // d = radius and u = +z (counter-clockwise), so e_k is the inward unit
+    // normal of chord k, turned dt/2 from p_k's radius: |g_k| = 2 sin(dt/4).
     let dt = 0.1;
     let map = circle_map(dt);
     assert!(map.normal().z > 0.0);
+    let expected = 2.0 * (dt / 4.0).sin();
     for g in map.centres() {
-        assert!(g.coords.norm() <= dt * dt / 8.0 + tol::REPLAY, "g = {g}");
+        assert!((g.coords.norm() - expected).abs() <= tol::REPLAY, "g = {g}");
     }
 }

@@ -44,6 +44,23 @@ pub mod tol {
     /// exact arithmetic: the error accumulates ε per step, ≈ 1e-12 after 10⁴
     /// steps.
     pub const REPLAY: f64 = 1e-12;
+
+    /// Fitted log–log slope of an error that is first order in the step,
+    /// measured over steps where the next-order term is at most a few percent
+    /// of the leading one (dt·κ ≤ 0.02 for unit-size curves): the slope may
+    /// differ from 1 by that relative size, comfortably below 0.1.
+    pub const CONVERGENCE_ORDER: f64 = 0.1;
+
+    /// Normal of a least-squares plane fitted to exactly planar points of size
+    /// ≤ 3: the eigenvector's error is about ε·λ_max/(λ_mid − λ_min) of the
+    /// scatter; for arcs of ≥ 1 rad with axis ratio ≤ 4, λ_max/λ_mid ≤ 10⁴,
+    /// i.e. ≈ 1e-12, well below 1e-10.
+    pub const PLANE_FIT: f64 = 1e-10;
+
+    /// Least-squares slope and intercept of `ln y` on `ln x` for exact power
+    /// laws, |ln| ≤ 20 and x spread ≥ a factor of 2: round-off ε·|ln y| /
+    /// spread of ln x ≈ 1e-14 per point, summed over ≤ 10 points.
+    pub const LOG_LOG_FIT: f64 = 1e-12;
 }
 
 /// Where an angle is drawn from.

@@ -70,7 +70,8 @@ pub fn bless(selected: &[&'static Artifact]) -> anyhow::Result<()> {
     for item in &produced {
         let id = item.artifact.id;
         let expected = expected_root().join(id);
-        fs::create_dir_all(&expected).with_context(|| format!("creating {}", expected.display()))?;
+        fs::create_dir_all(&expected)
+            .with_context(|| format!("creating {}", expected.display()))?;
         for stale in output::compared_files(&expected)? {
             fs::remove_file(expected.join(&stale))?;
         }
@@ -147,6 +148,8 @@ fn compare_meta(fresh: &Path, expected: &Path) -> anyhow::Result<Vec<String>> {
     Ok(if fresh == expected {
         Vec::new()
     } else {
-        vec![format!("differs (git revision ignored):\n    fresh    {fresh}\n    expected {expected}")]
+        vec![format!(
+            "differs (git revision ignored):\n    fresh    {fresh}\n    expected {expected}"
+        )]
     })
 }

@@ -21,7 +21,6 @@ mod check;
 mod output;
 mod plot;
 mod report;
-mod stats;
 mod table;
 mod verdict;
 
@@ -52,8 +51,10 @@ pub fn run(flags: &ReproduceFlags) -> anyhow::Result<()> {
     let selected = artifacts::select(&flags.ids);
     match flags.mode {
         Mode::Run => {
-            let out =
-                flags.out.clone().unwrap_or_else(|| output::workspace_root().join("target/reproduce"));
+            let out = flags
+                .out
+                .clone()
+                .unwrap_or_else(|| output::workspace_root().join("target/reproduce"));
             produce(&selected, &out, flags.quick)?;
             eprintln!("wrote {}", out.join(report::REPORT_MD).display());
             Ok(())
@@ -83,7 +84,12 @@ pub fn produce(
         let files = output::write_artifact(&out.join(artifact.id), artifact, &output, quick)?;
         let elapsed_s = start.elapsed().as_secs_f64();
         eprintln!("{}: done in {elapsed_s:.2} s", artifact.id);
-        produced.push(Produced { artifact, output, files, elapsed_s });
+        produced.push(Produced {
+            artifact,
+            output,
+            files,
+            elapsed_s,
+        });
     }
     report::write(out, &produced, quick, &output::git_revision())?;
     Ok(produced)
@@ -105,8 +111,13 @@ mod tests {
         let steps = if context.quick { 3 } else { 5 };
         let mut output = Output::default();
         output.parameter("steps", steps);
-        let mut table = Table::new("squares", &["k", "x_m", "noise_m"])
-            .with_tolerance("noise_m", Tolerance::absolute(1e-12));
+        let mut table = Table::new("squares", &["k", "x_m", "noise_m"]).with_tolerance(
+            "noise_m",
+            Tolerance {
+                abs: 1e-12,
+                rel: 0.0,
+            },
+        );
         for k in 0..steps {
             let x = k as f64 * 0.1;
             table.push(vec![k.into(), x.into(), (x * 1e-16).into()]);
@@ -119,14 +130,21 @@ mod tests {
             y: Axis::log("x (m)"),
             series: vec![Series::new("x", Shape::Line(vec![(1.0, 0.1), (2.0, 0.2)]))],
             equal_aspect: false,
+            legend: plot::LegendPosition::UpperLeft,
         });
         let paper = PaperValue::printed("0.2", "demo");
-        output.summary.push(SummaryRow::against_paper("x_last", "m", 0.2, &paper, None));
+        output
+            .summary
+            .push(SummaryRow::against_paper("x_last", "m", 0.2, &paper, None));
         Ok(output)
     }
 
-    const DEMO: Artifact =
-        Artifact { id: "demo", title: "a demo", paper_item: "Fig. 0", run: demo_run };
+    const DEMO: Artifact = Artifact {
+        id: "demo",
+        title: "a demo",
+        paper_item: "Fig. 0",
+        run: demo_run,
+    };
 
     fn scratch(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("xtask-mod-{}-{name}", std::process::id()));
@@ -146,10 +164,27 @@ mod tests {
     }
 
     #[test]
+    fn every_registered_artifact_has_committed_expected_outputs() {
+        for artifact in artifacts::ALL {
+            let dir = check::expected_root().join(artifact.id);
+            let files = output::compared_files(&dir).unwrap();
+            assert!(
+                files.contains(output::META_JSON) && files.contains(output::SUMMARY_CSV),
+                "{} lacks expected outputs: run `cargo xtask reproduce --quick --bless {}`",
+                dir.display(),
+                artifact.id
+            );
+        }
+    }
+
+    #[test]
     fn produce_writes_every_output_and_a_computed_summary() {
         let out = scratch("produce");
         let produced = produce(&[&DEMO], &out, true).unwrap();
-        assert_eq!(produced[0].files, ["squares.csv", "summary.csv", "line.svg", "meta.json"]);
+        assert_eq!(
+            produced[0].files,
+            ["squares.csv", "summary.csv", "line.svg", "meta.json"]
+        );
         for file in &produced[0].files {
             assert!(out.join("demo").join(file).is_file(), "{file} missing");
         }
@@ -158,8 +193,16 @@ mod tests {
                 .unwrap();
         let row = summary[0].as_object().unwrap();
         let keys: Vec<&str> = row.keys().map(String::as_str).collect();
-        let mut expected =
-            ["artifact", "quantity", "paper", "ours", "unit", "tolerance", "verdict", "reason"];
+        let mut expected = [
+            "artifact",
+            "quantity",
+            "paper",
+            "ours",
+            "unit",
+            "tolerance",
+            "verdict",
+            "reason",
+        ];
         expected.sort_unstable();
         assert_eq!(keys, expected);
         assert_eq!(row["artifact"], "demo");
@@ -188,16 +231,37 @@ mod tests {
         let mut meta: serde_json::Value = serde_json::from_str(&meta).unwrap();
         meta["git_revision"] = "0123abc".into();
         std::fs::write(&meta_path, meta.to_string()).unwrap();
-        assert!(check::compare_artifact(&fresh_dir, &expected_dir, output).unwrap().is_empty());
+        assert!(
+            check::compare_artifact(&fresh_dir, &expected_dir, output)
+                .unwrap()
+                .is_empty()
+        );
         // Noise within its declared absolute tolerance is no difference either.
         let csv = std::fs::read_to_string(expected_dir.join("squares.csv")).unwrap();
-        let noisy = csv.replace("2,0.2,0.00000000000000002", "2,0.2,5e-13");
+        let noisy: String = csv
+            .lines()
+            .map(|line| {
+                if line.starts_with("2,") {
+                    "2,0.2,5e-13".to_owned()
+                } else {
+                    line.to_owned()
+                }
+            })
+            .map(|line| line + "\n")
+            .collect();
         assert_ne!(noisy, csv, "{csv}");
         std::fs::write(expected_dir.join("squares.csv"), &noisy).unwrap();
-        assert!(check::compare_artifact(&fresh_dir, &expected_dir, output).unwrap().is_empty());
+        assert!(
+            check::compare_artifact(&fresh_dir, &expected_dir, output)
+                .unwrap()
+                .is_empty()
+        );
         // A changed number, a changed parameter and a missing file are.
-        std::fs::write(expected_dir.join("squares.csv"), noisy.replace("2,0.2,", "2,0.21,"))
-            .unwrap();
+        std::fs::write(
+            expected_dir.join("squares.csv"),
+            noisy.replace("2,0.2,", "2,0.21,"),
+        )
+        .unwrap();
         meta["parameters"]["steps"] = 4.into();
         std::fs::write(&meta_path, meta.to_string()).unwrap();
         std::fs::remove_file(fresh_dir.join("summary.csv")).unwrap();

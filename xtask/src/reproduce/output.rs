@@ -66,7 +66,15 @@ pub fn compared_files(dir: &Path) -> anyhow::Result<BTreeSet<String>> {
 pub fn summary_table(rows: &[SummaryRow]) -> Table {
     let mut table = Table::new(
         SUMMARY_CSV.trim_end_matches(".csv"),
-        &["quantity", "paper", "ours", "unit", "tolerance", "verdict", "reason"],
+        &[
+            "quantity",
+            "paper",
+            "ours",
+            "unit",
+            "tolerance",
+            "verdict",
+            "reason",
+        ],
     );
     for row in rows {
         table.push(vec![
@@ -142,7 +150,9 @@ fn claim(files: &mut Vec<String>, name: String, artifact: &Artifact) -> anyhow::
 fn remove_stale(dir: &Path) -> anyhow::Result<()> {
     for entry in fs::read_dir(dir).with_context(|| format!("listing {}", dir.display()))? {
         let path = entry?.path();
-        let name = path.file_name().map(|name| name.to_string_lossy().into_owned());
+        let name = path
+            .file_name()
+            .map(|name| name.to_string_lossy().into_owned());
         if name.is_some_and(|name| is_compared(&name) || name.ends_with(".svg")) {
             fs::remove_file(&path).with_context(|| format!("removing {}", path.display()))?;
         }

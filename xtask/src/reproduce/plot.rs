@@ -9,6 +9,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+/// Where the legend sits inside the plotting area.
+pub use plotters::chart::SeriesLabelPosition as LegendPosition;
+
 /// Axis scale.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scale {
@@ -30,12 +33,18 @@ pub struct Axis {
 impl Axis {
     /// A linear axis.
     pub fn linear(label: &str) -> Self {
-        Self { label: label.to_owned(), scale: Scale::Linear }
+        Self {
+            label: label.to_owned(),
+            scale: Scale::Linear,
+        }
     }
 
     /// A logarithmic axis.
     pub fn log(label: &str) -> Self {
-        Self { label: label.to_owned(), scale: Scale::Log }
+        Self {
+            label: label.to_owned(),
+            scale: Scale::Log,
+        }
     }
 }
 
@@ -64,7 +73,10 @@ pub struct Series {
 impl Series {
     /// A labelled series.
     pub fn new(label: &str, shape: Shape) -> Self {
-        Self { label: label.to_owned(), shape }
+        Self {
+            label: label.to_owned(),
+            shape,
+        }
     }
 }
 
@@ -83,6 +95,8 @@ pub struct Plot {
     pub series: Vec<Series>,
     /// Same scale on both axes (for paths in a plane).
     pub equal_aspect: bool,
+    /// Legend placement (pick the corner the data leave empty).
+    pub legend: LegendPosition,
 }
 
 impl Plot {
@@ -103,9 +117,17 @@ const PALETTE: [RGBColor; 6] = [
 
 /// Renders `plot` to an SVG file at `path`.
 pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
-    let transformed: Vec<Shape> = plot.series.iter().map(|series| transform(plot, &series.shape)).collect();
+    let transformed: Vec<Shape> = plot
+        .series
+        .iter()
+        .map(|series| transform(plot, &series.shape))
+        .collect();
     let (x_range, y_range) = ranges(plot, &transformed);
-    let size = if plot.equal_aspect { (760, 800) } else { (900, 600) };
+    let size = if plot.equal_aspect {
+        (760, 800)
+    } else {
+        (900, 600)
+    };
     let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -114,8 +136,8 @@ pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
         .x_label_area_size(50)
         .y_label_area_size(90)
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
-    let x_format = tick_formatter(plot.x.scale);
-    let y_format = tick_formatter(plot.y.scale);
+    let x_format = tick_formatter(plot.x.scale, x_range.1 - x_range.0);
+    let y_format = tick_formatter(plot.y.scale, y_range.1 - y_range.0);
     chart
         .configure_mesh()
         .x_desc(plot.x.label.as_str())
@@ -128,31 +150,57 @@ pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
     let arrow_head = 0.025 * (x_range.1 - x_range.0).max(y_range.1 - y_range.0);
     for (index, (series, shape)) in plot.series.iter().zip(transformed).enumerate() {
         let color = PALETTE[index % PALETTE.len()];
-        let annotation = match shape {
+        let has_label = !series.label.is_empty();
+        let label = series.label.as_str();
+        match shape {
             Shape::Line(points) => {
-                chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?
+                let drawn = chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?;
+                if has_label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
             }
-            Shape::Circles(points) => chart
-                .draw_series(points.into_iter().map(|point| Circle::new(point, 3, color.filled())))?,
-            Shape::Squares(points) => chart.draw_series(points.into_iter().map(|point| {
-                EmptyElement::at(point) + Rectangle::new([(-4, -4), (4, 4)], color.stroke_width(1))
-            }))?,
-            Shape::Arrows(arrows) => chart.draw_series(
-                arrows
-                    .into_iter()
-                    .map(|(from, to)| PathElement::new(arrow_path(from, to, arrow_head), color)),
-            )?,
-        };
-        if !series.label.is_empty() {
-            annotation.label(series.label.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+            Shape::Circles(points) => {
+                let drawn = chart.draw_series(
+                    points
+                        .into_iter()
+                        .map(|point| Circle::new(point, 3, color.filled())),
+                )?;
+                if has_label {
+                    drawn
+                        .label(label)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+                }
+            }
+            Shape::Squares(points) => {
+                let drawn = chart.draw_series(points.into_iter().map(|point| {
+                    EmptyElement::at(point)
+                        + Rectangle::new([(-4, -4), (4, 4)], color.stroke_width(1))
+                }))?;
+                if has_label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        Rectangle::new([(x + 6, y - 4), (x + 14, y + 4)], color.stroke_width(1))
+                    });
+                }
+            }
+            Shape::Arrows(arrows) => {
+                let drawn =
+                    chart.draw_series(arrows.into_iter().map(|(from, to)| {
+                        PathElement::new(arrow_path(from, to, arrow_head), color)
+                    }))?;
+                if has_label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        PathElement::new(arrow_path((x, y), (x + 20, y), 6), color)
+                    });
+                }
+            }
         }
     }
     if plot.series.iter().any(|series| !series.label.is_empty()) {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(plot.legend.clone())
             .label_font(("sans-serif", 14))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
@@ -164,7 +212,39 @@ pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
 
 /// The polyline of an arrow: shaft, then a two-stroke head at `to` of length
 /// at most `head` (and at most a third of the shaft).
-fn arrow_path(from: (f64, f64), to: (f64, f64), head: f64) -> Vec<(f64, f64)> {
+fn arrow_path<T: ArrowCoord>(from: (T, T), to: (T, T), head: T) -> Vec<(T, T)> {
+    let [from, to] = [from, to].map(|(x, y)| (x.to_f64(), y.to_f64()));
+    arrow_path_f64(from, to, head.to_f64())
+        .into_iter()
+        .map(|(x, y)| (T::from_f64(x), T::from_f64(y)))
+        .collect()
+}
+
+/// Data coordinates (`f64`) and pixel coordinates (`i32`, for the legend).
+trait ArrowCoord: Copy {
+    fn to_f64(self) -> f64;
+    fn from_f64(value: f64) -> Self;
+}
+
+impl ArrowCoord for f64 {
+    fn to_f64(self) -> f64 {
+        self
+    }
+    fn from_f64(value: f64) -> Self {
+        value
+    }
+}
+
+impl ArrowCoord for i32 {
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+    fn from_f64(value: f64) -> Self {
+        value.round() as i32
+    }
+}
+
+fn arrow_path_f64(from: (f64, f64), to: (f64, f64), head: f64) -> Vec<(f64, f64)> {
     let (dx, dy) = (to.0 - from.0, to.1 - from.1);
     let length = dx.hypot(dy);
     if length == 0.0 {
@@ -173,8 +253,14 @@ fn arrow_path(from: (f64, f64), to: (f64, f64), head: f64) -> Vec<(f64, f64)> {
     let size = head.min(length / 3.0);
     let (ux, uy) = (dx / length, dy / length);
     let (cos, sin) = (0.25_f64.cos(), 0.25_f64.sin());
-    let one_side = (to.0 - size * (ux * cos - uy * sin), to.1 - size * (uy * cos + ux * sin));
-    let other_side = (to.0 - size * (ux * cos + uy * sin), to.1 - size * (uy * cos - ux * sin));
+    let one_side = (
+        to.0 - size * (ux * cos - uy * sin),
+        to.1 - size * (uy * cos + ux * sin),
+    );
+    let other_side = (
+        to.0 - size * (ux * cos + uy * sin),
+        to.1 - size * (uy * cos - ux * sin),
+    );
     vec![from, to, one_side, to, other_side]
 }
 
@@ -184,14 +270,18 @@ fn transform(plot: &Plot, shape: &Shape) -> Shape {
         let y = to_axis(point.1, plot.y.scale)?;
         Some((x, y))
     };
-    let map_all =
-        |points: &[(f64, f64)]| -> Vec<(f64, f64)> { points.iter().filter_map(|&p| map(p)).collect() };
+    let map_all = |points: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        points.iter().filter_map(|&p| map(p)).collect()
+    };
     match shape {
         Shape::Line(points) => Shape::Line(map_all(points)),
         Shape::Circles(points) => Shape::Circles(map_all(points)),
         Shape::Squares(points) => Shape::Squares(map_all(points)),
         Shape::Arrows(arrows) => Shape::Arrows(
-            arrows.iter().filter_map(|&(from, to)| Some((map(from)?, map(to)?))).collect(),
+            arrows
+                .iter()
+                .filter_map(|&(from, to)| Some((map(from)?, map(to)?)))
+                .collect(),
         ),
     }
 }
@@ -203,10 +293,16 @@ fn to_axis(value: f64, scale: Scale) -> Option<f64> {
     }
 }
 
-fn tick_formatter(scale: Scale) -> impl Fn(&f64) -> String {
+/// Tick labels; on a linear axis a value within 1e-9 of the span from 0 is
+/// printed as 0 (not `-2.22e-16`).
+fn tick_formatter(scale: Scale, span: f64) -> impl Fn(&f64) -> String {
     move |&value: &f64| match scale {
+        Scale::Linear if value.abs() <= 1e-9 * span => "0".to_owned(),
         Scale::Linear if value != 0.0 && value.abs() < 1e-3 => format!("{value:.2e}"),
-        Scale::Linear => format!("{value:.3}").trim_end_matches('0').trim_end_matches('.').to_owned(),
+        Scale::Linear => format!("{value:.3}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_owned(),
         Scale::Log if (value - value.round()).abs() < 1e-9 => format!("1e{}", value.round()),
         Scale::Log => format!("{:.1e}", 10_f64.powf(value)),
     }
@@ -234,18 +330,27 @@ fn ranges(plot: &Plot, shapes: &[Shape]) -> (Range, Range) {
 }
 
 fn axis_range(values: impl Iterator<Item = f64>, scale: Scale) -> Range {
-    let (low, high) =
-        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), v| (low.min(v), high.max(v)));
+    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), v| {
+        (low.min(v), high.max(v))
+    });
     if low > high {
         return (0.0, 1.0);
     }
     match scale {
         Scale::Log => {
             let (low, high) = (low.floor(), high.ceil());
-            if low == high { (low, high + 1.0) } else { (low, high) }
+            if low == high {
+                (low, high + 1.0)
+            } else {
+                (low, high)
+            }
         }
         Scale::Linear => {
-            let pad = if high > low { 0.05 * (high - low) } else { 0.1 * low.abs().max(1.0) };
+            let pad = if high > low {
+                0.05 * (high - low)
+            } else {
+                0.1 * low.abs().max(1.0)
+            };
             (low - pad, high + pad)
         }
     }
@@ -269,13 +374,21 @@ mod tests {
                 Shape::Line(vec![(0.0, 1.0), (1e-3, 2e-3), (0.3, 0.16), (0.1, -1.0)]),
             )],
             equal_aspect: false,
+            legend: LegendPosition::UpperRight,
         };
-        let shapes: Vec<Shape> = plot.series.iter().map(|s| transform(&plot, &s.shape)).collect();
-        let Shape::Line(points) = &shapes[0] else { panic!("line stays a line") };
+        assert_eq!(tick_formatter(Scale::Linear, 2.0)(&-2.2e-16), "0");
+        let shapes: Vec<Shape> = plot
+            .series
+            .iter()
+            .map(|s| transform(&plot, &s.shape))
+            .collect();
+        let Shape::Line(points) = &shapes[0] else {
+            panic!("line stays a line")
+        };
         assert_eq!(points.len(), 2);
         let ((x_low, x_high), (y_low, y_high)) = ranges(&plot, &shapes);
         assert_eq!((x_low, x_high, y_low, y_high), (-3.0, 0.0, -3.0, 0.0));
-        assert_eq!(tick_formatter(Scale::Log)(&-3.0), "1e-3");
+        assert_eq!(tick_formatter(Scale::Log, 3.0)(&-3.0), "1e-3");
     }
 
     #[test]
@@ -294,12 +407,21 @@ mod tests {
                 Series::new("vectors", Shape::Arrows(vec![((0.0, 0.0), (0.5, 0.2))])),
             ],
             equal_aspect: true,
+            legend: LegendPosition::LowerLeft,
         };
         let path = dir.join(plot.file_name());
         render(&plot, &path).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        for text in ["<svg", "a test figure", "x (m)", "y (m)", "path", "centres", "vectors"] {
+        for text in [
+            "<svg",
+            "a test figure",
+            "x (m)",
+            "y (m)",
+            "path",
+            "centres",
+            "vectors",
+        ] {
             assert!(svg.contains(text), "svg lacks {text}");
         }
     }
@@ -309,6 +431,9 @@ mod tests {
         let path = arrow_path((0.0, 0.0), (1.0, 0.0), 0.1);
         assert_eq!(path[1], (1.0, 0.0));
         assert!(path[2].0 < 1.0 && path[4].0 < 1.0);
-        assert!(path[2].1 * path[4].1 < 0.0, "head strokes on opposite sides: {path:?}");
+        assert!(
+            path[2].1 * path[4].1 < 0.0,
+            "head strokes on opposite sides: {path:?}"
+        );
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 use anyhow::Context as _;
 
 use super::Produced;
-use super::verdict::{PAPER_REL_TOL, SummaryRow, Verdict};
+use super::verdict::{PAPER_REL_TOL, SummaryRow, Verdict, with_unit};
 
 /// File name of the machine-readable summary.
 pub const SUMMARY_JSON: &str = "summary.json";
@@ -16,8 +16,16 @@ pub const SUMMARY_JSON: &str = "summary.json";
 pub const REPORT_MD: &str = "REPORT.md";
 
 /// Writes `summary.json` and `REPORT.md` into `out`.
-pub fn write(out: &Path, produced: &[Produced], quick: bool, git_revision: &str) -> anyhow::Result<()> {
-    let rows: Vec<&SummaryRow> = produced.iter().flat_map(|item| &item.output.summary).collect();
+pub fn write(
+    out: &Path,
+    produced: &[Produced],
+    quick: bool,
+    git_revision: &str,
+) -> anyhow::Result<()> {
+    let rows: Vec<&SummaryRow> = produced
+        .iter()
+        .flat_map(|item| &item.output.summary)
+        .collect();
     let summary_path = out.join(SUMMARY_JSON);
     fs::write(&summary_path, serde_json::to_string_pretty(&rows)? + "\n")
         .with_context(|| format!("writing {}", summary_path.display()))?;
@@ -77,8 +85,11 @@ fn markdown(produced: &[Produced], quick: bool, git_revision: &str) -> String {
             "\n## {}\n\n{} — {}.\n",
             artifact.id, artifact.paper_item, artifact.title
         );
-        let links: Vec<String> =
-            item.files.iter().map(|file| format!("[{file}]({}/{file})", artifact.id)).collect();
+        let links: Vec<String> = item
+            .files
+            .iter()
+            .map(|file| format!("[{file}]({}/{file})", artifact.id))
+            .collect();
         let _ = writeln!(text, "Files: {}\n", links.join(", "));
         if item.output.summary.is_empty() {
             text.push_str("No numbers to compare.\n");
@@ -95,8 +106,10 @@ fn markdown(produced: &[Produced], quick: bool, git_revision: &str) -> String {
                 row.quantity,
                 with_unit(row.paper, &row.unit),
                 with_unit(row.ours, &row.unit),
-                row.relative_difference()
-                    .map_or_else(|| "—".to_owned(), |relative| format!("{:.2} %", relative * 100.0)),
+                row.relative_difference().map_or_else(
+                    || "—".to_owned(),
+                    |relative| format!("{:.2} %", relative * 100.0)
+                ),
                 with_unit(row.tolerance, &row.unit),
                 row.verdict.as_str(),
                 row.reason.replace('|', "\\|"),
@@ -104,42 +117,4 @@ fn markdown(produced: &[Produced], quick: bool, git_revision: &str) -> String {
         }
     }
     text
-}
-
-fn with_unit(value: Option<f64>, unit: &str) -> String {
-    match value {
-        None => "—".to_owned(),
-        Some(value) if unit == "1" => number(value),
-        Some(value) => format!("{} {unit}", number(value)),
-    }
-}
-
-/// Five significant digits, plain for moderate magnitudes, scientific else.
-fn number(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return value.to_string();
-    }
-    let magnitude = value.abs().log10().floor();
-    if (-3.0..5.0).contains(&magnitude) {
-        let decimals = usize::try_from((4.0 - magnitude) as i64).unwrap_or(0);
-        format!("{value:.decimals$}")
-    } else {
-        format!("{value:.4e}")
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_have_five_significant_digits() {
-        assert_eq!(number(0.1609), "0.16090");
-        assert_eq!(number(546.3976), "546.40");
-        assert_eq!(number(0.0016), "0.0016000");
-        assert_eq!(number(3.1e-16), "3.1000e-16");
-        assert_eq!(number(0.0), "0");
-        assert_eq!(with_unit(Some(1.0), "1"), "1.0000");
-        assert_eq!(with_unit(None, "m"), "—");
-    }
 }

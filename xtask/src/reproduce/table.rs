@@ -11,7 +11,8 @@ use anyhow::Context as _;
 /// One CSV cell.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Cell {
-    /// A real number, written in Rust's shortest round-trip form.
+    /// A real number, written in its shortest round-trip form (Rust's `{:?}`:
+    /// scientific below 1e-4 and from 1e16).
     Number(f64),
     /// A count or an index.
     Integer(i64),
@@ -24,7 +25,7 @@ pub enum Cell {
 impl fmt::Display for Cell {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Number(value) => write!(f, "{value}"),
+            Self::Number(value) => write!(f, "{value:?}"),
             Self::Integer(value) => write!(f, "{value}"),
             Self::Text(text) => f.write_str(text),
             Self::Empty => Ok(()),
@@ -77,13 +78,10 @@ impl Tolerance {
     /// machine gives the same bits, so only a few ulps of drift (from a
     /// reordered sum, a different libm) are allowed; the absolute part covers
     /// round-off noise around zero in quantities of order 1.
-    pub const DEFAULT: Self = Self { abs: 1e-14, rel: 1e-9 };
-
-    /// An absolute tolerance only, for columns that are round-off noise (an
-    /// exact reconstruction's error of 1e-16 m has no stable digits).
-    pub const fn absolute(abs: f64) -> Self {
-        Self { abs, rel: 0.0 }
-    }
+    pub const DEFAULT: Self = Self {
+        abs: 1e-14,
+        rel: 1e-9,
+    };
 
     /// Whether `fresh` is within the tolerance of `expected` (NaN equals NaN).
     pub fn accepts(self, fresh: f64, expected: f64) -> bool {
@@ -108,10 +106,13 @@ pub struct Table {
 
 impl Table {
     /// An empty table with the given column names.
-    pub fn new(name: &str, columns: &[&str]) -> Self {
+    pub fn new(name: &str, columns: &[impl AsRef<str>]) -> Self {
         Self {
             name: name.to_owned(),
-            columns: columns.iter().map(|&column| column.to_owned()).collect(),
+            columns: columns
+                .iter()
+                .map(|column| column.as_ref().to_owned())
+                .collect(),
             rows: Vec::new(),
             tolerances: BTreeMap::new(),
         }
@@ -159,7 +160,10 @@ impl Table {
 
     /// The tolerance `--check` applies to `column`.
     pub fn tolerance(&self, column: &str) -> Tolerance {
-        self.tolerances.get(column).copied().unwrap_or(Tolerance::DEFAULT)
+        self.tolerances
+            .get(column)
+            .copied()
+            .unwrap_or(Tolerance::DEFAULT)
     }
 
     /// Writes the table as CSV with a header row.
@@ -170,7 +174,9 @@ impl Table {
         for row in &self.rows {
             writer.write_record(row.iter().map(ToString::to_string))?;
         }
-        writer.flush().with_context(|| format!("writing {}", path.display()))?;
+        writer
+            .flush()
+            .with_context(|| format!("writing {}", path.display()))?;
         Ok(())
     }
 }
@@ -207,11 +213,18 @@ pub fn compare_csv(
     max_lines: usize,
 ) -> Vec<String> {
     if fresh.columns != expected.columns {
-        return vec![format!("columns {:?}, expected {:?}", fresh.columns, expected.columns)];
+        return vec![format!(
+            "columns {:?}, expected {:?}",
+            fresh.columns, expected.columns
+        )];
     }
     let mut differences = Vec::new();
     if fresh.rows.len() != expected.rows.len() {
-        differences.push(format!("{} rows, expected {}", fresh.rows.len(), expected.rows.len()));
+        differences.push(format!(
+            "{} rows, expected {}",
+            fresh.rows.len(),
+            expected.rows.len()
+        ));
     }
     let mut count = differences.len();
     for (index, (fresh_row, expected_row)) in fresh.rows.iter().zip(&expected.rows).enumerate() {
@@ -253,16 +266,31 @@ mod tests {
     use super::*;
 
     fn sample_table() -> Table {
-        let mut table = Table::new("sample", &["mode", "k", "t_s", "error_m"])
-            .with_tolerance("error_m", Tolerance::absolute(1e-12));
-        table.push(vec!["first_order".into(), 0_usize.into(), 0.0.into(), 0.0.into()]);
+        let mut table = Table::new("sample", &["mode", "k", "t_s", "error_m"]).with_tolerance(
+            "error_m",
+            Tolerance {
+                abs: 1e-12,
+                rel: 0.0,
+            },
+        );
+        table.push(vec![
+            "first_order".into(),
+            0_usize.into(),
+            0.0.into(),
+            0.0.into(),
+        ]);
         table.push(vec![
             "exact, quoted".into(),
             1_usize.into(),
             0.1.into(),
             Cell::from(1.0 / 3.0),
         ]);
-        table.push(vec!["first_order".into(), 2_usize.into(), Cell::Empty, f64::NAN.into()]);
+        table.push(vec![
+            "first_order".into(),
+            2_usize.into(),
+            Cell::Empty,
+            f64::NAN.into(),
+        ]);
         table
     }
 
@@ -296,7 +324,10 @@ mod tests {
 
     #[test]
     fn tolerance_accepts_within_and_rejects_beyond() {
-        let tolerance = Tolerance { abs: 1e-12, rel: 1e-9 };
+        let tolerance = Tolerance {
+            abs: 1e-12,
+            rel: 1e-9,
+        };
         assert!(tolerance.accepts(1.0, 1.0 + 0.5e-9));
         assert!(!tolerance.accepts(1.0, 1.0 + 2e-9));
         assert!(tolerance.accepts(0.0, 0.9e-12));
@@ -319,8 +350,14 @@ mod tests {
         fresh.rows[0][0] = "exact".to_owned();
         let differences = compare_csv(&fresh, &expected, |column| table.tolerance(column), 10);
         assert_eq!(differences.len(), 2, "{differences:?}");
-        assert!(differences[0].contains("row 1 column `mode`"), "{differences:?}");
-        assert!(differences[1].contains("row 2 column `t_s`"), "{differences:?}");
+        assert!(
+            differences[0].contains("row 1 column `mode`"),
+            "{differences:?}"
+        );
+        assert!(
+            differences[1].contains("row 2 column `t_s`"),
+            "{differences:?}"
+        );
         let capped = compare_csv(&fresh, &expected, |column| table.tolerance(column), 1);
         assert_eq!(capped.len(), 2);
         assert!(capped[1].contains("1 more"), "{capped:?}");
@@ -336,7 +373,10 @@ mod tests {
         assert_eq!(differences, ["2 rows, expected 3"]);
         let mut renamed = expected.clone();
         renamed.columns[2] = "t".to_owned();
-        assert_eq!(compare_csv(&renamed, &expected, |_| Tolerance::DEFAULT, 10).len(), 1);
+        assert_eq!(
+            compare_csv(&renamed, &expected, |_| Tolerance::DEFAULT, 10).len(),
+            1
+        );
     }
 
     #[test]

@@ -41,7 +41,12 @@ impl Verdict {
     }
 
     /// Every verdict, in report order.
-    pub const ALL: [Self; 4] = [Self::Reproduced, Self::Trend, Self::NotReproducible, Self::Differs];
+    pub const ALL: [Self; 4] = [
+        Self::Reproduced,
+        Self::Trend,
+        Self::NotReproducible,
+        Self::Differs,
+    ];
 }
 
 /// A number taken from the paper.
@@ -65,7 +70,9 @@ impl PaperValue {
         let value: f64 = printed
             .parse()
             .unwrap_or_else(|_| panic!("paper value `{printed}` is not a number"));
-        let decimals = printed.split_once('.').map_or(0, |(_, fraction)| fraction.len());
+        let decimals = printed
+            .split_once('.')
+            .map_or(0, |(_, fraction)| fraction.len());
         let half_unit = 0.5 * 10_f64.powi(-i32::try_from(decimals).unwrap_or(i32::MAX));
         Self {
             value,
@@ -77,7 +84,11 @@ impl PaperValue {
     /// A number derived from the paper's printed numbers (e.g. the slope their
     /// ratio implies); tolerance [`PAPER_REL_TOL`] relative.
     pub fn derived(value: f64, how: &str) -> Self {
-        Self { value, tolerance: PAPER_REL_TOL * value.abs(), source: format!("derived: {how}") }
+        Self {
+            value,
+            tolerance: PAPER_REL_TOL * value.abs(),
+            source: format!("derived: {how}"),
+        }
     }
 
     /// The number.
@@ -129,7 +140,13 @@ impl SummaryRow {
         paper: &PaperValue,
         trend: Option<Trend>,
     ) -> Self {
-        let (verdict, reason) = compare(ours, paper.value, paper.tolerance, unit, trend.as_ref());
+        let (verdict, reason) = compare(
+            ours,
+            ("paper", paper.value),
+            paper.tolerance,
+            unit,
+            trend.as_ref(),
+        );
         Self {
             artifact: String::new(),
             quantity: quantity.to_owned(),
@@ -154,7 +171,7 @@ impl SummaryRow {
         tolerance: f64,
         section: &str,
     ) -> Self {
-        let (verdict, reason) = compare(ours, expected, tolerance, unit, None);
+        let (verdict, reason) = compare(ours, ("expected", expected), tolerance, unit, None);
         Self {
             artifact: String::new(),
             quantity: quantity.to_owned(),
@@ -163,7 +180,10 @@ impl SummaryRow {
             unit: unit.to_owned(),
             tolerance: Some(tolerance),
             verdict,
-            reason: format!("no paper value; {reason} ({section}, expected {expected:e} {unit})"),
+            reason: format!(
+                "no paper value; expected {} ({section}); {reason}",
+                with_unit(Some(expected), unit)
+            ),
         }
     }
 
@@ -176,25 +196,66 @@ impl SummaryRow {
     }
 }
 
+/// A number with five significant digits, plain for moderate magnitudes and
+/// scientific otherwise.
+pub fn number(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return value.to_string();
+    }
+    let magnitude = value.abs().log10().floor();
+    if (-3.0..5.0).contains(&magnitude) {
+        let decimals = usize::try_from((4.0 - magnitude) as i64).unwrap_or(0);
+        format!("{value:.decimals$}")
+    } else {
+        format!("{value:.4e}")
+    }
+}
+
+/// [`number`] followed by the unit (none for the dimensionless `"1"`); `—`
+/// for no value.
+pub fn with_unit(value: Option<f64>, unit: &str) -> String {
+    match value {
+        None => "—".to_owned(),
+        Some(value) if unit == "1" => number(value),
+        Some(value) => format!("{} {unit}", number(value)),
+    }
+}
+
 fn compare(
     ours: f64,
-    reference: f64,
+    (reference_name, reference): (&str, f64),
     tolerance: f64,
     unit: &str,
     trend: Option<&Trend>,
 ) -> (Verdict, String) {
     if !ours.is_finite() {
-        return (Verdict::NotReproducible, format!("modik produced no finite value ({ours})"));
+        return (
+            Verdict::NotReproducible,
+            format!("modik produced no finite value ({ours})"),
+        );
     }
     let difference = (ours - reference).abs();
-    let within = format!("|ours − ref| = {difference:.3e} {unit}");
+    let within = format!(
+        "|ours − {reference_name}| = {}",
+        with_unit(Some(difference), unit)
+    );
+    let tolerance_text = with_unit(Some(tolerance), unit);
     if difference <= tolerance {
-        return (Verdict::Reproduced, format!("{within} ≤ tolerance {tolerance:.3e} {unit}"));
+        return (
+            Verdict::Reproduced,
+            format!("{within} ≤ tolerance {tolerance_text}"),
+        );
     }
-    let beyond = format!("{within} > tolerance {tolerance:.3e} {unit}");
+    let beyond = format!("{within} > tolerance {tolerance_text}");
     match trend {
-        Some(trend) if trend.holds => (Verdict::Trend, format!("{beyond}; trend holds: {}", trend.description)),
-        Some(trend) => (Verdict::Differs, format!("{beyond}; trend fails: {}", trend.description)),
+        Some(trend) if trend.holds => (
+            Verdict::Trend,
+            format!("{beyond}; trend holds: {}", trend.description),
+        ),
+        Some(trend) => (
+            Verdict::Differs,
+            format!("{beyond}; trend fails: {}", trend.description),
+        ),
         None => (Verdict::Differs, beyond),
     }
 }
@@ -204,7 +265,10 @@ mod tests {
     use super::*;
 
     fn trend(holds: bool) -> Option<Trend> {
-        Some(Trend { holds, description: "slope 1.0 ≈ 1".to_owned() })
+        Some(Trend {
+            holds,
+            description: "slope 1.0 ≈ 1".to_owned(),
+        })
     }
 
     #[test]
@@ -234,7 +298,11 @@ mod tests {
         let outside = 0.1609 * (1.0 + 2.0 * PAPER_REL_TOL);
         let with_trend = SummaryRow::against_paper("e", "m", outside, &paper, trend(true));
         assert_eq!(with_trend.verdict, Verdict::Trend);
-        assert!(with_trend.reason.contains("trend holds: slope"), "{}", with_trend.reason);
+        assert!(
+            with_trend.reason.contains("trend holds: slope"),
+            "{}",
+            with_trend.reason
+        );
         let against = SummaryRow::against_paper("e", "m", outside, &paper, trend(false));
         assert_eq!(against.verdict, Verdict::Differs);
         assert!(against.reason.contains("trend fails"), "{}", against.reason);
@@ -260,6 +328,18 @@ mod tests {
         assert!(met.reason.starts_with("no paper value"), "{}", met.reason);
         let missed = SummaryRow::against_spec("exact", "m", 2e-12, 0.0, 1e-12, "SPEC §2");
         assert_eq!(missed.verdict, Verdict::Differs);
+    }
+
+    #[test]
+    fn numbers_have_five_significant_digits() {
+        assert_eq!(number(0.1609), "0.16090");
+        assert_eq!(number(546.3976), "546.40");
+        assert_eq!(number(0.0016), "0.0016000");
+        assert_eq!(number(3.1e-16), "3.1000e-16");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(with_unit(Some(1.0), "1"), "1.0000");
+        assert_eq!(with_unit(Some(0.5), "m"), "0.50000 m");
+        assert_eq!(with_unit(None, "m"), "—");
     }
 
     #[test]

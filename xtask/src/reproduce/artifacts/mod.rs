@@ -6,8 +6,11 @@
 
 use super::Artifact;
 
+mod fig1;
+mod fig4;
+
 /// Every artifact, in report order.
-pub const ALL: &[Artifact] = &[];
+pub const ALL: &[Artifact] = &[fig1::ARTIFACT, fig4::ARTIFACT];
 
 /// The artifact with this id.
 pub fn find(id: &str) -> Option<&'static Artifact> {

@@ -1,0 +1,6 @@
+//! The `modik` command line (being written).
+
+mod atomic;
+mod progress;
+
+fn main() {}

@@ -1,0 +1,192 @@
+//! The mapping crate's error type.
+
+use crate::track::Trajectory;
+
+/// Everything that can go wrong when loading an arm, solving a linearised
+/// step or mapping a task onto an arm.
+///
+/// Sample indices are 0-based; joint indices are 0-based positions in the
+/// chain.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A chain file could not be read.
+    #[error("cannot read chain file {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A chain file's extension is neither `.toml` nor `.json`.
+    #[error("chain file {path} has no .toml or .json extension")]
+    UnknownFormat {
+        /// The file.
+        path: String,
+    },
+    /// A chain description did not parse (or described an invalid chain).
+    #[error("invalid {format} chain description: {message}")]
+    Parse {
+        /// `"toml"` or `"json"`.
+        format: &'static str,
+        /// The parser's message (line and column included when it knows them).
+        message: String,
+    },
+    /// A joint vector has the wrong length for the chain.
+    #[error("joint vector has {found} values but the chain has {expected} joints")]
+    DofMismatch {
+        /// The chain's number of joints.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A joint value given as input is NaN or infinite.
+    #[error("joint {joint} value {value} is not finite")]
+    NonFiniteJoint {
+        /// Index of the joint.
+        joint: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A matrix or vector handed to the linearised step holds a NaN or an
+    /// infinity.
+    #[error("{what} entry {index} is not finite ({value})")]
+    NonFiniteInput {
+        /// Which input (`"jacobian"`, `"rhs"`, `"secondary"`).
+        what: &'static str,
+        /// Index of the entry (column-major for a matrix).
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A task has no targets.
+    #[error("a task needs at least 1 target, got 0")]
+    EmptyTask,
+    /// A target position or angle sum is NaN or infinite.
+    #[error("target {sample}: {what} is not finite ({value})")]
+    NonFiniteTarget {
+        /// Index of the target.
+        sample: usize,
+        /// `"position"` or `"angle sum"`.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An angle-sum constraint names a joint the chain does not have.
+    #[error("target {sample}: angle sum names joint {joint} but the chain has {dof} joints")]
+    AngleSumJointOutOfRange {
+        /// Index of the target.
+        sample: usize,
+        /// The joint index given.
+        joint: usize,
+        /// The chain's number of joints.
+        dof: usize,
+    },
+    /// Consecutive targets constrain different joint sums, so their
+    /// increments are undefined.
+    #[error("target {sample}: angle-sum joints differ from those of target 0")]
+    AngleSumStructureChanged {
+        /// Index of the first target whose joint sets differ.
+        sample: usize,
+    },
+    /// A sequence of increments has the wrong length for the task.
+    #[error("{what}: expected {expected} increments, got {found}")]
+    IncrementCountMismatch {
+        /// Which sequence.
+        what: &'static str,
+        /// `targets − 1`.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A setting is out of its valid range.
+    #[error("invalid setting {what} = {value}")]
+    InvalidConfig {
+        /// The setting (field name with unit).
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The fast normal-equations solver was asked for something only the SVD
+    /// step provides.
+    #[error("the normal-equations solver does not support {feature}; use StepSolver::Svd")]
+    SolverUnsupported {
+        /// What was asked for.
+        feature: &'static str,
+    },
+    /// faer's SVD did not converge.
+    #[error("the svd of a {rows}x{cols} matrix did not converge")]
+    SvdFailed {
+        /// Rows of the matrix.
+        rows: usize,
+        /// Columns of the matrix.
+        cols: usize,
+    },
+    /// The constraint Jacobian has fewer independent rows than constraints
+    /// and the step is undamped, so some target direction cannot be followed.
+    #[error(
+        "constraint jacobian has rank {rank} < {rows} rows (singular values {singular_values:?}); an undamped step cannot follow every constraint"
+    )]
+    RankDeficient {
+        /// Numerical rank under the configured cut-off.
+        rank: usize,
+        /// Number of constraint rows.
+        rows: usize,
+        /// All singular values, nonincreasing.
+        singular_values: Vec<f64>,
+    },
+    /// The target lies outside a sphere that contains every position the
+    /// tool can reach.
+    #[error("target is {distance_m:.6} m from the first joint but the arm reaches at most {reach_m:.6} m")]
+    Unreachable {
+        /// Distance of the target from the reach sphere's centre, m.
+        distance_m: f64,
+        /// Radius of the reach sphere, m.
+        reach_m: f64,
+    },
+    /// Newton's method did not reach the tolerance.
+    #[error(
+        "newton did not converge in {iterations} iterations: best residual {best_residual_m:e} m (tolerance {tolerance_m:e} m)"
+    )]
+    NotConverged {
+        /// Linear steps taken.
+        iterations: usize,
+        /// The position tolerance asked for, m.
+        tolerance_m: f64,
+        /// Position residual of the best iterate, m.
+        best_residual_m: f64,
+        /// Largest angle-sum residual of the best iterate, rad (0 without
+        /// angle-sum rows).
+        best_angle_residual_rad: f64,
+        /// The best iterate (smallest position residual).
+        best_q: Vec<f64>,
+    },
+    /// A joint left its limits and the policy is
+    /// [`LimitPolicy::Reject`](crate::LimitPolicy::Reject).
+    #[error("joint {joint} ('{name}') = {value} is outside its limits [{lower}, {upper}]")]
+    JointLimit {
+        /// Index of the joint.
+        joint: usize,
+        /// Joint name.
+        name: String,
+        /// The joint value reached (rad or m).
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// Tracking stopped at a sample; the samples before it are kept.
+    #[error("sample {sample}: {source}")]
+    SampleFailed {
+        /// Index of the first failing sample.
+        sample: usize,
+        /// Why it failed.
+        source: Box<Error>,
+        /// The trajectory of the samples before `sample`.
+        completed: Box<Trajectory>,
+    },
+}
+
+/// Short for `Result<T, modik_mapping::Error>`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,1 @@
+//! Modules and configurations of modik (being written).

@@ -1,0 +1,144 @@
+//! Bounded selection of the best K results.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Compares two ranking keys, lower first, with NaN after every number (a
+/// configuration whose cost could not be computed never outranks one whose
+/// cost could). `-0.0` and `0.0` compare equal.
+pub fn compare_keys(a: f64, b: f64) -> Ordering {
+    match (a.is_nan(), b.is_nan()) {
+        (false, false) => a.partial_cmp(&b).unwrap_or(Ordering::Equal),
+        (true, true) => Ordering::Equal,
+        (true, false) => Ordering::Greater,
+        (false, true) => Ordering::Less,
+    }
+}
+
+/// One entry of a [`TopK`]: the ranking key, the enumeration index that
+/// breaks ties, and the item.
+#[derive(Debug, Clone)]
+struct Entry<T> {
+    key: f64,
+    index: u64,
+    item: T,
+}
+
+impl<T> Entry<T> {
+    /// The strict total order of the ranking: key, then enumeration index.
+    fn order(&self, other: &Self) -> Ordering {
+        compare_keys(self.key, other.key).then(self.index.cmp(&other.index))
+    }
+}
+
+impl<T> PartialEq for Entry<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.order(other) == Ordering::Equal
+    }
+}
+
+impl<T> Eq for Entry<T> {}
+
+impl<T> PartialOrd for Entry<T> {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl<T> Ord for Entry<T> {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.order(other)
+    }
+}
+
+/// The K items with the smallest keys seen so far, ties broken by the
+/// smaller enumeration index, holding at most K items at any time.
+///
+/// Because `(key, index)` is a strict total order when indices are distinct,
+/// the selection does not depend on the order in which items are pushed: the
+/// same K come out, in the same order, however the work was split.
+#[derive(Debug, Clone)]
+pub struct TopK<T> {
+    capacity: usize,
+    /// A max-heap: its top is the worst of the kept items.
+    heap: BinaryHeap<Entry<T>>,
+}
+
+impl<T> TopK<T> {
+    /// An empty selection that keeps the best `capacity` items
+    /// (`usize::MAX` keeps everything).
+    pub fn new(capacity: usize) -> Self {
+        Self {
+            capacity,
+            heap: BinaryHeap::with_capacity(capacity.min(1024)),
+        }
+    }
+
+    /// How many items it keeps at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// How many items it holds now (at most [`TopK::capacity`]).
+    pub fn len(&self) -> usize {
+        self.heap.len()
+    }
+
+    /// Whether it holds no item.
+    pub fn is_empty(&self) -> bool {
+        self.heap.is_empty()
+    }
+
+    /// Offers an item with its ranking key and enumeration index; keeps it
+    /// if it is among the best `capacity` seen so far.
+    pub fn push(&mut self, key: f64, index: u64, item: T) {
+        if self.capacity == 0 {
+            return;
+        }
+        let entry = Entry { key, index, item };
+        if self.heap.len() < self.capacity {
+            self.heap.push(entry);
+        } else if let Some(mut worst) = self.heap.peek_mut()
+            && entry < *worst
+        {
+            *worst = entry;
+        }
+    }
+
+    /// The kept items, best first.
+    pub fn into_sorted_vec(self) -> Vec<T> {
+        self.heap
+            .into_sorted_vec()
+            .into_iter()
+            .map(|entry| entry.item)
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nan_ranks_after_infinity() {
+        assert_eq!(compare_keys(f64::NAN, f64::INFINITY), Ordering::Greater);
+        assert_eq!(compare_keys(f64::NEG_INFINITY, f64::NAN), Ordering::Less);
+        assert_eq!(compare_keys(-0.0, 0.0), Ordering::Equal);
+    }
+
+    #[test]
+    fn zero_capacity_keeps_nothing() {
+        let mut top = TopK::new(0);
+        top.push(1.0, 0, "a");
+        assert!(top.is_empty());
+    }
+
+    #[test]
+    fn ties_go_to_the_earlier_index() {
+        let mut top = TopK::new(2);
+        for (index, item) in ["c", "a", "b"].into_iter().enumerate().rev() {
+            top.push(1.0, index as u64, item);
+        }
+        assert_eq!(top.into_sorted_vec(), ["c", "a"]);
+    }
+}
