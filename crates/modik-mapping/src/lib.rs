@@ -1,1 +1,28 @@
-//! modik-mapping (being written).
+#![doc = include_str!("../README.md")]
+
+mod arm;
+mod config;
+mod error;
+mod objective;
+mod solve;
+mod step;
+mod svd;
+mod task;
+mod track;
+
+pub use arm::{
+    PAPER_ARM_LINK_LENGTHS_M, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS,
+    ReachBound, chain_from_json, chain_from_toml, load_chain, paper_arm, paper_arm_description,
+    paper_arm_task_curve, reach_bound_m,
+};
+pub use config::{LimitPolicy, MappingConfig, NewtonConfig, StepSolver, TrackingMode};
+pub use error::{Error, Result};
+pub use objective::SecondaryObjective;
+pub use solve::{Solution, StepReport, solve};
+pub use step::{
+    Damping, LinearStep, NullSpace, RankCutoff, StepConfig, null_space, solve_linearised,
+};
+pub use task::{AngleSum, Target, Task};
+pub use track::{StepDiagnostics, TrackSummary, Trajectory, track};
+
+pub use modik_geometry::{Chain, nalgebra};

@@ -113,17 +113,20 @@ impl Configuration {
     /// range).
     #[track_caller]
     pub fn label(&self, catalog: &Catalog, style: LabelStyle) -> String {
-        let labels: Vec<&str> = self
-            .modules
-            .iter()
-            .map(|&i| catalog.modules()[i].label())
-            .collect();
-        let separator = match style {
-            LabelStyle::Compact => "",
-            LabelStyle::Dashed => "-",
-        };
-        format!("({})", labels.join(separator))
+        join_labels(
+            self.modules.iter().map(|&i| catalog.modules()[i].label()),
+            style,
+        )
     }
+}
+
+/// `(1234)` or `(1-2-3)` from module labels in order.
+pub(crate) fn join_labels<'a>(labels: impl Iterator<Item = &'a str>, style: LabelStyle) -> String {
+    let separator = match style {
+        LabelStyle::Compact => "",
+        LabelStyle::Dashed => "-",
+    };
+    format!("({})", labels.collect::<Vec<_>>().join(separator))
 }
 
 /// The number of configurations of a pool of `n` modules,
@@ -154,6 +157,7 @@ pub struct Configurations {
     used: Vec<bool>,
     remaining: Option<u64>,
     started: bool,
+    finished: bool,
 }
 
 impl Configurations {
@@ -165,6 +169,7 @@ impl Configurations {
             used: vec![false; n],
             remaining: configuration_count(n),
             started: false,
+            finished: n == 0,
         }
     }
 
@@ -206,7 +211,7 @@ impl Iterator for Configurations {
     type Item = Configuration;
 
     fn next(&mut self) -> Option<Configuration> {
-        if self.n == 0 {
+        if self.finished {
             return None;
         }
         if !self.started {
@@ -215,6 +220,7 @@ impl Iterator for Configurations {
         } else if !self.advance_same_size() {
             let k = self.current.len() + 1;
             if k > self.n {
+                self.finished = true;
                 return None;
             }
             self.start_size(k);
@@ -228,14 +234,11 @@ impl Iterator for Configurations {
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
-        let remaining = if self.started || self.n == 0 {
-            self.remaining
-        } else {
-            self.remaining
-        };
-        match remaining.and_then(|r| usize::try_from(r).ok()) {
+        match self.remaining.and_then(|r| usize::try_from(r).ok()) {
             Some(r) => (r, Some(r)),
             None => (usize::MAX, None),
         }
     }
 }
+
+impl std::iter::FusedIterator for Configurations {}

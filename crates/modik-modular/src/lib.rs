@@ -1,1 +1,25 @@
-//! Modules and configurations of modik (being written).
+#![doc = include_str!("../README.md")]
+
+mod catalog;
+mod configuration;
+mod error;
+mod module;
+mod ops;
+mod planar;
+mod robot;
+mod run;
+mod simple;
+mod split;
+
+pub use catalog::{Catalog, CatalogDescription, SlotDescription};
+pub use configuration::{Configuration, Configurations, LabelStyle, configuration_count};
+pub use error::{Error, Format, Location, Result};
+pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
+pub use ops::{OpCount, StepOperations, count_step_operations};
+pub use planar::{PlanarSettings, follow_planar};
+pub use robot::ModularRobot;
+pub use run::{ConfigurationRun, JointStart, JointTrajectory, StepErrors};
+pub use simple::{
+    Branch, BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, ik_step, replay_simple,
+    simple_ik,
+};

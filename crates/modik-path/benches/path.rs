@@ -25,10 +25,20 @@ fn bench_map(c: &mut Criterion) {
     group.bench_function("map/per_point", |b| {
         b.iter(|| map_path(black_box(&path), black_box(&settings)))
     });
+    let given = MapSettings {
+        normal: modik_path::PlaneNormal::Given(map.normal()),
+        ..settings
+    };
+    group.bench_function("map/given_normal/per_point", |b| {
+        b.iter(|| map_path(black_box(&path), black_box(&given)))
+    });
     let mut out: Vec<Point3<f64>> = Vec::with_capacity(path.point_count());
     for (name, mode) in [
         ("reconstruct/exact/per_point", Reconstruction::Exact),
-        ("reconstruct/first_order/per_point", Reconstruction::FirstOrder),
+        (
+            "reconstruct/first_order/per_point",
+            Reconstruction::FirstOrder,
+        ),
     ] {
         group.bench_function(name, |b| {
             b.iter(|| black_box(&map).reconstruct_into(mode, &mut out));
@@ -36,7 +46,10 @@ fn bench_map(c: &mut Criterion) {
     }
     for (name, mode) in [
         ("map_reconstruct/exact/per_point", Reconstruction::Exact),
-        ("map_reconstruct/first_order/per_point", Reconstruction::FirstOrder),
+        (
+            "map_reconstruct/first_order/per_point",
+            Reconstruction::FirstOrder,
+        ),
     ] {
         group.bench_function(name, |b| {
             b.iter(|| {

@@ -21,6 +21,10 @@ pub trait Curve {
 /// A circle in the plane `z = centre.z`: `centre + r (cos t, sin t, 0)`,
 /// `0 ≤ t < 2π`, counter-clockwise about +z.
 ///
+/// Sampled with [`Sampling::Step`](crate::Sampling::Step) the circle is
+/// half-open; with [`Sampling::Count`](crate::Sampling::Count) the last point
+/// repeats the first (at `t = 2π`).
+///
 /// Paper: Eq. (49), Fig. 4.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Circle {

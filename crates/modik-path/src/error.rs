@@ -186,6 +186,12 @@ pub enum Error {
         /// z component.
         z: f64,
     },
+    /// Fitting a plane needs at least three points.
+    #[error("fitting a plane needs at least 3 points, got {count}")]
+    TooFewPlanePoints {
+        /// Number of points given.
+        count: usize,
+    },
     /// The path lies on a line (within the tolerance), so no plane normal can be fitted.
     #[error(
         "path is collinear within {max_distance_m} m of its best-fit line; \

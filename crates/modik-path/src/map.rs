@@ -148,7 +148,12 @@ pub fn map_path(path: &Path, settings: &MapSettings) -> Result<PathMap> {
     };
     let n = points.len();
     let mut segments = Vec::with_capacity(n - 1);
-    let mut directions = Vec::with_capacity(n - 1);
+    let mut effectors = Vec::with_capacity(n - 1);
+    let mut centres = Vec::with_capacity(n - 1);
+    let mut translations = Vec::with_capacity(n - 2);
+    let mut rotations = Vec::with_capacity(n - 2);
+    // Direction n_{k−1} and centre g_{k−1} of the previous segment.
+    let mut previous: Option<(Vector3<f64>, Point3<f64>)> = None;
     for (index, w) in points.windows(2).enumerate() {
         let l = w[1] - w[0];
         let across = normal.cross(&l);
@@ -162,16 +167,18 @@ pub fn map_path(path: &Path, settings: &MapSettings) -> Result<PathMap> {
                 limit: DEGENERATE_SEGMENT_SINE,
             });
         }
+        let direction = across / across_sq.sqrt();
+        let e = d * direction;
+        let g = w[0] + e;
+        if let Some((previous_direction, previous_g)) = previous {
+            translations.push(g - previous_g);
+            rotations.push(signed_angle(&previous_direction, &direction, &normal));
+        }
+        previous = Some((direction, g));
         segments.push(l);
-        directions.push(across / across_sq.sqrt());
+        effectors.push(e);
+        centres.push(g);
     }
-    let effectors: Vec<Vector3<f64>> = directions.iter().map(|dir| d * dir).collect();
-    let centres: Vec<Point3<f64>> = points.iter().zip(&effectors).map(|(p, e)| p + e).collect();
-    let translations = centres.windows(2).map(|w| w[1] - w[0]).collect();
-    let rotations = directions
-        .windows(2)
-        .map(|w| signed_angle(&w[0], &w[1], &normal))
-        .collect();
     Ok(PathMap {
         path: path.clone(),
         normal,

@@ -34,13 +34,13 @@ pub struct PlaneFit {
 /// Orientation (deterministic): the normal makes the path turn
 /// counter-clockwise about it, i.e. `⟨u, Σ_k (p_k − c) × (p_{k+1} − c)⟩ > 0`
 /// (a CCW circle in the x–y plane gets +z). When that net signed area is
-/// negligible (below 1e-9 of `Σ_k |(p_k − c) × (p_{k+1} − c)|`, e.g. a
+/// negligible (below 1e-9 of `Σ_k ‖(p_k − c) × (p_{k+1} − c)‖₁`, e.g. a
 /// sinusoid over whole periods), the normal's component of largest magnitude
 /// is made positive instead.
 ///
 /// # Errors
 /// [`Error::InvalidTolerance`] (`tolerance_m` negative or not finite),
-/// [`Error::TooFewPoints`] (fewer than 3 points),
+/// [`Error::TooFewPlanePoints`] (fewer than 3 points),
 /// [`Error::CollinearPath`] (every point within `tolerance_m` of one line, or
 /// the spread across the line below 1e-9 of the spread along it) and
 /// [`Error::NonPlanar`] (a point farther than `tolerance_m` from the plane,
@@ -50,7 +50,7 @@ pub fn fit_plane(points: &[Point3<f64>], tolerance_m: f64) -> Result<PlaneFit> {
         return Err(Error::InvalidTolerance { value: tolerance_m });
     }
     if points.len() < 3 {
-        return Err(Error::TooFewPoints {
+        return Err(Error::TooFewPlanePoints {
             count: points.len(),
         });
     }
@@ -67,85 +67,85 @@ pub fn fit_plane(points: &[Point3<f64>], tolerance_m: f64) -> Result<PlaneFit> {
     let mut order = [0, 1, 2];
     order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
     let [smallest, middle, largest] = order;
-    let along = Unit::new_normalize(eigen.eigenvectors.column(largest).into_owned());
-    let line_distance = max_distance(
-        points,
-        |r| (r - along.as_ref() * along.dot(&r)).norm(),
-        centroid,
-    );
+    let along = eigen.eigenvectors.column(largest).into_owned();
+    let across = eigen.eigenvectors.column(smallest).into_owned();
+    let spread = Spread::measure(points, centroid, &along, &across);
     let spread_ratio = (eigen.eigenvalues[middle].max(0.0) / eigen.eigenvalues[largest]).sqrt();
-    if line_distance.distance_m <= tolerance_m
+    let line_distance_m = spread.line_distance_sq.sqrt();
+    if line_distance_m <= tolerance_m
         || spread_ratio.is_nan()
         || spread_ratio <= MIN_RELATIVE_SPREAD
     {
         return Err(Error::CollinearPath {
-            max_distance_m: line_distance.distance_m,
+            max_distance_m: line_distance_m,
         });
     }
-    let normal = orient(
-        points,
-        centroid,
-        eigen.eigenvectors.column(smallest).into_owned(),
-    );
-    let plane_distance = max_distance(points, |r| normal.dot(&r).abs(), centroid);
-    if plane_distance.distance_m > tolerance_m {
+    if spread.plane_distance_m > tolerance_m {
         return Err(Error::NonPlanar {
-            index: plane_distance.index,
-            distance_m: plane_distance.distance_m,
+            index: spread.farthest_index,
+            distance_m: spread.plane_distance_m,
             tolerance_m,
         });
     }
+    let turning = across.dot(&spread.net_area);
+    let sign = if turning.abs() > MIN_RELATIVE_AREA * spread.total_area {
+        turning.signum()
+    } else {
+        across[across.iamax()].signum()
+    };
     Ok(PlaneFit {
-        normal,
+        normal: Unit::new_normalize(sign * across),
         centroid,
-        max_distance_m: plane_distance.distance_m,
-        farthest_index: plane_distance.index,
+        max_distance_m: spread.plane_distance_m,
+        farthest_index: spread.farthest_index,
     })
 }
 
-struct Farthest {
-    index: usize,
-    distance_m: f64,
+/// One pass over the points after the eigen-decomposition.
+struct Spread {
+    /// Largest squared distance from the best-fit line, m².
+    line_distance_sq: f64,
+    /// Largest distance from the best-fit plane, m.
+    plane_distance_m: f64,
+    /// Index of the point at that distance (the first, on ties).
+    farthest_index: usize,
+    /// Net signed area vector `Σ_k (p_k − c) × (p_{k+1} − c)`, m².
+    net_area: Vector3<f64>,
+    /// `Σ_k ‖(p_k − c) × (p_{k+1} − c)‖₁`, a scale for `net_area`, m².
+    total_area: f64,
 }
 
-fn max_distance(
-    points: &[Point3<f64>],
-    distance: impl Fn(Vector3<f64>) -> f64,
-    centroid: Point3<f64>,
-) -> Farthest {
-    points.iter().enumerate().fold(
-        Farthest {
-            index: 0,
-            distance_m: 0.0,
-        },
-        |best, (index, p)| {
-            let distance_m = distance(p - centroid);
-            if distance_m > best.distance_m {
-                Farthest { index, distance_m }
-            } else {
-                best
+impl Spread {
+    fn measure(
+        points: &[Point3<f64>],
+        centroid: Point3<f64>,
+        along: &Vector3<f64>,
+        across: &Vector3<f64>,
+    ) -> Self {
+        let mut spread = Spread {
+            line_distance_sq: 0.0,
+            plane_distance_m: 0.0,
+            farthest_index: 0,
+            net_area: Vector3::zeros(),
+            total_area: 0.0,
+        };
+        let mut previous: Option<Vector3<f64>> = None;
+        for (index, p) in points.iter().enumerate() {
+            let r = p - centroid;
+            let off_line = r - along * along.dot(&r);
+            spread.line_distance_sq = spread.line_distance_sq.max(off_line.norm_squared());
+            let h = across.dot(&r).abs();
+            if h > spread.plane_distance_m {
+                spread.plane_distance_m = h;
+                spread.farthest_index = index;
             }
-        },
-    )
-}
-
-fn orient(
-    points: &[Point3<f64>],
-    centroid: Point3<f64>,
-    normal: Vector3<f64>,
-) -> Unit<Vector3<f64>> {
-    let (net, total) = points
-        .windows(2)
-        .fold((Vector3::zeros(), 0.0), |(net, total), w| {
-            let a = (w[0] - centroid).cross(&(w[1] - centroid));
-            (net + a, total + a.norm())
-        });
-    let turning = normal.dot(&net);
-    let sign = if turning.abs() > MIN_RELATIVE_AREA * total {
-        turning.signum()
-    } else {
-        let largest = normal.iamax();
-        normal[largest].signum()
-    };
-    Unit::new_normalize(sign * normal)
+            if let Some(q) = previous {
+                let area = q.cross(&r);
+                spread.net_area += area;
+                spread.total_area += area.abs().sum();
+            }
+            previous = Some(r);
+        }
+        spread
+    }
 }

@@ -136,3 +136,34 @@ fn zero_com_distance_maps_the_path_onto_itself() {
     let replay = map.replay(Reconstruction::FirstOrder);
     assert!(replay.error.max_m <= tol::REPLAY);
 }
+
+#[test]
+fn deserialising_a_path_validates_it() {
+    let path = Path::from_curve(&Circle::paper(), &Sampling::Count { n: 4 }).unwrap();
+    let json = serde_json::to_string(&path).unwrap();
+    assert_eq!(serde_json::from_str::<Path>(&json).unwrap(), path);
+    let duplicate = r#"{"points":[[0,0,0],[0,0,0],[1,0,0]],"times":null}"#;
+    let err = serde_json::from_str::<Path>(duplicate).unwrap_err();
+    assert!(
+        err.to_string().contains("points 0 and 1 are equal"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sinusoid_without_net_turning_gets_the_normal_with_positive_largest_component() {
+    // Two whole wavelengths, point-symmetric about their centroid: the net
+    // signed area vanishes, so the orientation falls back to +y whichever way
+    // the path runs.
+    let curve = PlanarSinusoid::paper(Point3::new(0.0, 0.3, 0.0), Interval::new(0.0, 1.0));
+    let forward = Path::from_curve(&curve, &Sampling::Count { n: 101 }).unwrap();
+    let backward = Path::new(forward.points().iter().rev().copied().collect()).unwrap();
+    let settings = MapSettings {
+        com_distance_m: 0.05,
+        normal: PlaneNormal::Fitted { tolerance_m: 1e-9 },
+    };
+    for path in [forward, backward] {
+        let map = map_path(&path, &settings).unwrap();
+        assert!((map.normal().into_inner() - Vector3::y()).norm() <= tol::PLANE_FIT);
+    }
+}

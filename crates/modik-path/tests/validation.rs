@@ -341,7 +341,17 @@ fn straight_path_cannot_have_its_normal_fitted() {
 #[test]
 fn fitting_a_plane_to_two_points_is_too_few_points() {
     let err = fit_plane(&square(2), 1e-9).unwrap_err();
-    assert!(matches!(err, Error::TooFewPoints { count: 2 }), "{err:?}");
+    assert!(
+        matches!(err, Error::TooFewPlanePoints { count: 2 }),
+        "{err:?}"
+    );
+    assert!(message(&err).contains("at least 3 points, got 2"), "{err}");
+    let path = Path::new(square(2)).unwrap();
+    let err = map_path(&path, &MapSettings::fig4()).unwrap_err();
+    assert!(
+        matches!(err, Error::TooFewPlanePoints { count: 2 }),
+        "{err:?}"
+    );
 }
 
 #[test]

@@ -1,6 +1,17 @@
-//! Configuration search of modik (being written).
+#![doc = include_str!("../README.md")]
 
+mod cost;
+mod equivalence;
+mod error;
+mod evaluate;
+mod search;
+mod sort;
 mod stream;
 mod topk;
 
+pub use cost::{CostTerms, CostWeights};
+pub use error::{Error, Result};
+pub use evaluate::{Evaluation, EvaluationSettings, Evaluator, FollowMethod, evaluate};
+pub use search::{Ranked, Ranking, SearchProgress, SearchSettings, search, search_with_progress};
+pub use sort::{SortKey, UnknownSortKey};
 pub use topk::{TopK, compare_keys};

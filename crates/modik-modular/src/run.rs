@@ -1,0 +1,168 @@
+//! What running a configuration along a path produces: joint trajectories,
+//! per-step errors and the generated path.
+
+use modik_path::ErrorStats;
+use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::robot::ModularRobot;
+
+/// The joint values a run starts from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum JointStart {
+    /// Every joint at the lower end of its range (0 for an unlimited joint).
+    /// For the paper's pools this is the all-zero home of Eq. (50).
+    Lower,
+    /// Every joint at the middle of its range (0 for an unlimited joint).
+    Middle,
+    /// Explicit values, one per chain joint (m or rad).
+    Values(Vec<f64>),
+}
+
+impl JointStart {
+    /// The start values for `robot`.
+    ///
+    /// # Errors
+    /// [`Error::StartLength`] for explicit values of the wrong length and
+    /// [`Error::StartOutOfRange`] for a value outside its joint's range or
+    /// not finite.
+    pub fn resolve(&self, robot: &ModularRobot) -> Result<Vec<f64>> {
+        let joints = robot.chain().joints();
+        let limits = |i: usize| joints[i].limits;
+        match self {
+            JointStart::Lower => Ok((0..joints.len())
+                .map(|i| limits(i).map_or(0.0, |l| l.lower))
+                .collect()),
+            JointStart::Middle => Ok((0..joints.len())
+                .map(|i| limits(i).map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
+                .collect()),
+            JointStart::Values(values) => {
+                if values.len() != joints.len() {
+                    return Err(Error::StartLength {
+                        dof: joints.len(),
+                        found: values.len(),
+                    });
+                }
+                for (joint, (&value, j)) in values.iter().zip(joints).enumerate() {
+                    let (lower, upper) = j
+                        .limits
+                        .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+                    if !(value.is_finite() && (lower..=upper).contains(&value)) {
+                        return Err(Error::StartOutOfRange {
+                            joint,
+                            name: j.name.clone(),
+                            value,
+                            lower,
+                            upper,
+                        });
+                    }
+                }
+                Ok(values.clone())
+            }
+        }
+    }
+}
+
+/// Joint values per sample: `sample(k)[j]` is joint j at sample k (m or
+/// rad), accumulated from the start values by the run's increments.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointTrajectory {
+    joint_count: usize,
+    values: Vec<f64>,
+}
+
+impl JointTrajectory {
+    pub(crate) fn with_capacity(joint_count: usize, samples: usize) -> Self {
+        Self {
+            joint_count,
+            values: Vec::with_capacity(joint_count * samples),
+        }
+    }
+
+    pub(crate) fn push(&mut self, sample: &[f64]) {
+        debug_assert_eq!(sample.len(), self.joint_count);
+        self.values.extend_from_slice(sample);
+    }
+
+    /// Number of joints.
+    pub fn joint_count(&self) -> usize {
+        self.joint_count
+    }
+
+    /// Number of samples.
+    pub fn sample_count(&self) -> usize {
+        self.values.len().checked_div(self.joint_count).unwrap_or(0)
+    }
+
+    /// The joint values at sample `k`.
+    ///
+    /// # Panics
+    /// If `k ≥ sample_count()`.
+    #[track_caller]
+    pub fn sample(&self, k: usize) -> &[f64] {
+        &self.values[k * self.joint_count..(k + 1) * self.joint_count]
+    }
+
+    /// Joint `j`'s displacement from its start value at sample `k`
+    /// (the x̃, ỹ, z̃, θ̃ of SPEC §5).
+    ///
+    /// # Panics
+    /// If `k` or `j` is out of range.
+    #[track_caller]
+    pub fn displacement(&self, k: usize, j: usize) -> f64 {
+        self.sample(k)[j] - self.sample(0)[j]
+    }
+}
+
+/// Per-sample error of a run, with `per_sample_m[0] = 0` and
+/// `per_sample_m[k + 1]` the error of step k; the mean is over all samples
+/// including k = 0, as in Eq. (10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepErrors {
+    /// Error after each step, m.
+    pub per_sample_m: Vec<f64>,
+    /// Mean over the samples, m.
+    pub mean_m: f64,
+    /// Largest error, m.
+    pub max_m: f64,
+    /// Sample index of the largest error (the first, on ties).
+    pub max_index: usize,
+}
+
+impl StepErrors {
+    pub(crate) fn from_per_sample(per_sample_m: Vec<f64>) -> Self {
+        let count = per_sample_m.len().max(1) as f64;
+        let mean_m = per_sample_m.iter().sum::<f64>() / count;
+        let (max_index, max_m) = per_sample_m
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0), |best, (k, e)| if e > best.1 { (k, e) } else { best });
+        Self {
+            per_sample_m,
+            mean_m,
+            max_m,
+            max_index,
+        }
+    }
+}
+
+/// The result of running one configuration along a path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConfigurationRun {
+    /// Chain joint names, e.g. `4.theta_z`.
+    pub joint_names: Vec<String>,
+    /// Accumulated joint values per sample (one row per path point).
+    pub trajectory: JointTrajectory,
+    /// Per-step error of the configuration (what its modules could not do in
+    /// each step), m.
+    pub step_error: StepErrors,
+    /// The generated path, one point per path point, m.
+    pub generated: Vec<Point3<f64>>,
+    /// The generated path's error against the desired path after
+    /// re-aligning the start (eqs 9–10, 1-norm of Table 2).
+    pub error: ErrorStats,
+    /// Steps in which a joint range cut an increment.
+    pub clamped_steps: Vec<usize>,
+}

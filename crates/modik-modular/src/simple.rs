@@ -1,0 +1,370 @@
+//! The simple robot's inverse kinematics by Paden–Kahan subproblem 2 (SPEC
+//! §4) and the replay of its increments through a configuration's generated
+//! forward kinematics.
+
+use modik_geometry::{JointKind, Pose, Subproblem2, Subproblem2Kind, rot_x, rot_z, subproblem2};
+use modik_path::{ErrorStats, Path};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::module::ModuleKind;
+use crate::robot::ModularRobot;
+use crate::run::{ConfigurationRun, JointStart, JointTrajectory, StepErrors};
+use crate::split::{Splitter, clamp_increment};
+
+/// Which of subproblem 2's two solutions a step takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum BranchRule {
+    /// The solution with the smaller `|θ_z| + |θ_x|`.
+    SmallestMagnitude,
+    /// The solution closest (in `|Δθ_z| + |Δθ_x|`) to the previous step's
+    /// increments; the smallest one at the first step.
+    ClosestToPrevious,
+}
+
+/// Settings of [`simple_ik`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SimpleIkSettings {
+    /// The rotary centre `r` through which both rotation axes pass, m.
+    pub rotary_centre_m: Point3<f64>,
+    /// How to choose between the two solutions.
+    pub branch_rule: BranchRule,
+}
+
+impl SimpleIkSettings {
+    /// The paper's reading: the rotary centre at the origin
+    /// (`r = [0, 0, 0, 1]ᵀ`, Eq. 13 context), the smaller solution.
+    pub fn paper() -> Self {
+        Self {
+            rotary_centre_m: Point3::origin(),
+            branch_rule: BranchRule::SmallestMagnitude,
+        }
+    }
+}
+
+/// Subproblem 2's `+γ` or `−γ` solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Branch {
+    /// `c = α a1 + β a2 + γ a3`.
+    Plus,
+    /// `c = α a1 + β a2 − γ a3`.
+    Minus,
+}
+
+/// How a step's rotation was found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum StepStatus {
+    /// Two exact rotations (`γ² > 0`); the branch rule chose one.
+    TwoSolutions,
+    /// One exact rotation (`γ² = 0` to rounding).
+    OneSolution,
+    /// No rotation takes `p` exactly to `q` (`γ² < 0`): `γ = 0` gives the
+    /// least-squares rotation and the translation takes the rest.
+    LeastSquares {
+        /// The negative `γ²`, m².
+        gamma_squared_m2: f64,
+    },
+    /// `p` lies on the x axis or `q` on the z axis through the rotary
+    /// centre, so an angle is undetermined: the step does not rotate and the
+    /// translation takes it all.
+    Degenerate {
+        /// What subproblem 2 reported.
+        reason: String,
+    },
+}
+
+/// One step `p → q` of the simple robot: rotation increments, the
+/// translation, and how they were found.
+///
+/// The full robot's step motion is `x ↦ r + R (x − r) + d` with
+/// `R = R_z(θ_z) R_x(θ_x)` about the rotary centre r, and
+/// `d = (q − r) − R (p − r)` takes `p` exactly to `q`.
+///
+/// Paper: Eqs. (11)–(22).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IkStep {
+    /// Rotation increment about z, rad.
+    pub theta_z: f64,
+    /// Rotation increment about the local x axis, rad.
+    pub theta_x: f64,
+    /// Translation increment `d`, m.
+    pub translation: Vector3<f64>,
+    /// `R = R_z(θ_z) R_x(θ_x)`.
+    pub rotation: UnitQuaternion<f64>,
+    /// The solution taken (`Plus` when both coincide).
+    pub branch: Branch,
+    /// How the rotation was found.
+    pub status: StepStatus,
+}
+
+impl IkStep {
+    /// The full simple robot's step motion `x ↦ R x + (d + r − R r)`.
+    pub fn motion(&self, rotary_centre_m: &Point3<f64>) -> Pose {
+        let r = rotary_centre_m.coords;
+        Pose::from_parts(
+            (self.translation + r - self.rotation * r).into(),
+            self.rotation,
+        )
+    }
+}
+
+/// One step of the simple robot's inverse kinematics: subproblem 2 with
+/// `a1 = z`, `a2 = x` through the rotary centre, then `d = q − R p`.
+///
+/// Paper: Eqs. (11)–(22); SPEC §4.
+pub fn ik_step(
+    p: &Point3<f64>,
+    q: &Point3<f64>,
+    previous: Option<&IkStep>,
+    settings: &SimpleIkSettings,
+) -> IkStep {
+    let r = settings.rotary_centre_m;
+    let (pr, qr) = (p - r, q - r);
+    match subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &pr, &qr) {
+        Ok(solution) => {
+            let (pair, branch) = choose(&solution, previous, settings.branch_rule);
+            let rotation = rot_z(pair.theta_1) * rot_x(pair.theta_2);
+            IkStep {
+                theta_z: pair.theta_1,
+                theta_x: pair.theta_2,
+                translation: qr - rotation * pr,
+                rotation,
+                branch,
+                status: match solution.kind {
+                    Subproblem2Kind::TwoSolutions => StepStatus::TwoSolutions,
+                    Subproblem2Kind::OneSolution => StepStatus::OneSolution,
+                    Subproblem2Kind::LeastSquares { gamma_squared } => StepStatus::LeastSquares {
+                        gamma_squared_m2: gamma_squared,
+                    },
+                },
+            }
+        }
+        Err(reason) => IkStep {
+            theta_z: 0.0,
+            theta_x: 0.0,
+            translation: q - p,
+            rotation: UnitQuaternion::identity(),
+            branch: Branch::Plus,
+            status: StepStatus::Degenerate {
+                reason: reason.to_string(),
+            },
+        },
+    }
+}
+
+fn choose(
+    solution: &Subproblem2,
+    previous: Option<&IkStep>,
+    rule: BranchRule,
+) -> (modik_geometry::AnglePair, Branch) {
+    if solution.kind != Subproblem2Kind::TwoSolutions {
+        return (solution.plus, Branch::Plus);
+    }
+    let take_minus = match (rule, previous) {
+        (BranchRule::ClosestToPrevious, Some(prev)) => {
+            let distance = |a: &modik_geometry::AnglePair| {
+                (a.theta_1 - prev.theta_z).abs() + (a.theta_2 - prev.theta_x).abs()
+            };
+            distance(&solution.minus) < distance(&solution.plus)
+        }
+        _ => solution.minus.magnitude() < solution.plus.magnitude(),
+    };
+    if take_minus {
+        (solution.minus, Branch::Minus)
+    } else {
+        (solution.plus, Branch::Plus)
+    }
+}
+
+/// The simple robot's inverse kinematic map of a path: one [`IkStep`] per
+/// segment, with the steps that needed attention listed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimpleIkMap {
+    path: Path,
+    settings: SimpleIkSettings,
+    steps: Vec<IkStep>,
+    least_squares_steps: Vec<usize>,
+    degenerate_steps: Vec<usize>,
+    branch_flips: Vec<usize>,
+}
+
+impl SimpleIkMap {
+    /// The mapped path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The settings used.
+    pub fn settings(&self) -> &SimpleIkSettings {
+        &self.settings
+    }
+
+    /// Step k takes `p_k` to `p_{k+1}`, `k = 0..n−1`.
+    pub fn steps(&self) -> &[IkStep] {
+        &self.steps
+    }
+
+    /// Steps without an exact rotation (`γ² < 0`).
+    pub fn least_squares_steps(&self) -> &[usize] {
+        &self.least_squares_steps
+    }
+
+    /// Steps where an angle was undetermined (a point on an axis).
+    pub fn degenerate_steps(&self) -> &[usize] {
+        &self.degenerate_steps
+    }
+
+    /// Steps that took the other branch than the step before (both with two
+    /// solutions).
+    pub fn branch_flips(&self) -> &[usize] {
+        &self.branch_flips
+    }
+}
+
+/// The simple robot's inverse kinematics along `path` (SPEC §4).
+///
+/// # Errors
+/// [`Error::InvalidSetting`] for a non-finite rotary centre.
+pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap> {
+    if let Some(&value) = settings.rotary_centre_m.iter().find(|v| !v.is_finite()) {
+        return Err(Error::InvalidSetting {
+            name: "rotary_centre_m",
+            value,
+        });
+    }
+    let points = path.points();
+    let mut steps: Vec<IkStep> = Vec::with_capacity(points.len() - 1);
+    let (mut least_squares_steps, mut degenerate_steps, mut branch_flips) =
+        (Vec::new(), Vec::new(), Vec::new());
+    for (k, w) in points.windows(2).enumerate() {
+        let step = ik_step(&w[0], &w[1], steps.last(), settings);
+        match step.status {
+            StepStatus::LeastSquares { .. } => least_squares_steps.push(k),
+            StepStatus::Degenerate { .. } => degenerate_steps.push(k),
+            StepStatus::TwoSolutions => {
+                if let Some(prev) = steps.last()
+                    && prev.status == StepStatus::TwoSolutions
+                    && prev.branch != step.branch
+                {
+                    branch_flips.push(k);
+                }
+            }
+            StepStatus::OneSolution => {}
+        }
+        steps.push(step);
+    }
+    Ok(SimpleIkMap {
+        path: path.clone(),
+        settings: *settings,
+        steps,
+        least_squares_steps,
+        degenerate_steps,
+        branch_flips,
+    })
+}
+
+/// Replays the simple robot's increments through `robot`'s generated forward
+/// kinematics, step by step (the paper's relative joint space: each step's
+/// joint values are increments).
+///
+/// Per step k, with the full robot's step motion `M_k = (R, t)`
+/// ([`IkStep::motion`]):
+///
+/// ```text
+/// Δq:   the first rotary_zx module takes (θ_z, θ_x) (clamped to its ranges);
+///       other revolute joints stay still
+/// T₀  = T(Δq) with the prismatic increments 0
+/// Σ_j s_j w_j ≈ t − t(T₀)        prismatic increments s_j along their world
+///                                 directions w_j at Δq, shared per direction in
+///                                 proportion to the ranges, clamped
+/// T_k = T(Δq),   p̂_{k+1} = T_k p̂_k,   ε_k = |p_{k+1} − T_k p_k|
+/// ```
+///
+/// so a configuration without the rotary module loses the rotation
+/// (`R = I`), and one without a prismatic module loses that component of the
+/// translation: `ε = |q − (R p + mask∘d)|` when every prismatic module sits
+/// before the rotary one (SPEC §4). A prismatic module after the rotary one
+/// moves along rotated axes (`w = R a`), so its increment is expressed in the
+/// frame where it sits: the order matters only for configurations that miss
+/// a module. The trajectory accumulates the increments from `start`.
+///
+/// # Errors
+/// Those of [`JointStart::resolve`].
+pub fn replay_simple(
+    robot: &ModularRobot,
+    map: &SimpleIkMap,
+    start: &JointStart,
+) -> Result<ConfigurationRun> {
+    let chain = robot.chain();
+    let joints = chain.joints();
+    let dof = chain.dof();
+    let points = map.path.points();
+    let n = points.len();
+    let rotary = robot
+        .modules()
+        .iter()
+        .position(|m| m.kind() == ModuleKind::RotaryZx)
+        .map(|position| robot.joints_of(position).start);
+    let prismatic: Vec<usize> = (0..dof)
+        .filter(|&j| joints[j].kind == JointKind::Prismatic)
+        .collect();
+
+    let mut current = start.resolve(robot)?;
+    let mut trajectory = JointTrajectory::with_capacity(dof, n);
+    trajectory.push(&current);
+    let mut per_sample = Vec::with_capacity(n);
+    per_sample.push(0.0);
+    let mut generated = Vec::with_capacity(n);
+    generated.push(points[0]);
+    let mut clamped_steps = Vec::new();
+
+    let mut increments = vec![0.0; dof];
+    let mut frames = vec![Pose::identity(); dof];
+    let mut splitter = Splitter::default();
+    let mut replayed = points[0];
+    for (k, (step, w)) in map.steps.iter().zip(points.windows(2)).enumerate() {
+        let target = step.motion(&map.settings.rotary_centre_m);
+        increments.iter_mut().for_each(|v| *v = 0.0);
+        let mut clamped = false;
+        if let Some(jz) = rotary {
+            for (j, angle) in [(jz, step.theta_z), (jz + 1, step.theta_x)] {
+                let (granted, cut) = clamp_increment(angle, joints[j].limits, current[j]);
+                increments[j] = granted;
+                clamped |= cut;
+            }
+        }
+        let unshifted = chain.joint_frames_into(&increments, &mut frames);
+        splitter.clear();
+        for &j in &prismatic {
+            splitter.push(
+                j,
+                frames[j].rotation * joints[j].axis.into_inner(),
+                joints[j].limits,
+                current[j],
+            );
+        }
+        let needed = target.translation.vector - unshifted.translation.vector;
+        clamped |= splitter.split_vector(&needed, &mut increments);
+        let motion = chain.forward_kinematics(&increments);
+        per_sample.push((w[1] - motion * w[0]).norm());
+        replayed = motion * replayed;
+        generated.push(replayed);
+        for (value, inc) in current.iter_mut().zip(&increments) {
+            *value += inc;
+        }
+        trajectory.push(&current);
+        if clamped {
+            clamped_steps.push(k);
+        }
+    }
+    let error = ErrorStats::between(points, &generated);
+    Ok(ConfigurationRun {
+        joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+        trajectory,
+        step_error: StepErrors::from_per_sample(per_sample),
+        generated,
+        error,
+        clamped_steps,
+    })
+}

@@ -1,0 +1,298 @@
+//! Dividing a translation (or a rotation about one axis) among the joints
+//! that can produce it, in proportion to their ranges and clamped to them.
+//!
+//! Paper: "the amount of rotation and translation is divided among the joints
+//! in proportion with the total amount of movement the joint is capable of"
+//! (Materials and methods); SPEC §4.
+
+use modik_geometry::JointLimits;
+use nalgebra::{Matrix3, Matrix3xX, Vector3};
+
+/// Largest sine of the angle between two joint directions that still counts
+/// as "the same axis": such joints share one component of the motion. Far
+/// below any designed misalignment, far above the rounding of unit vectors
+/// rotated a few thousand times.
+pub(crate) const PARALLEL_AXIS_SINE: f64 = 1e-9;
+
+/// Singular values of the direction matrix at or below this are treated as
+/// zero in the least-squares fallback (directions are unit vectors, so the
+/// largest singular value is at least 1).
+const DIRECTION_RANK_TOL: f64 = 1e-12;
+
+#[derive(Debug, Clone, Copy)]
+struct Member {
+    joint: usize,
+    group: usize,
+    /// +1 or −1: the joint's direction relative to its group's.
+    sign: f64,
+    /// Bounds of the contribution along the group direction.
+    lo: f64,
+    hi: f64,
+    contribution: f64,
+    active: bool,
+}
+
+/// Reusable scratch space for one division per step, allocation-free after
+/// the first steps.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Splitter {
+    members: Vec<Member>,
+    groups: Vec<Vector3<f64>>,
+    coefficients: Vec<f64>,
+}
+
+impl Splitter {
+    pub(crate) fn clear(&mut self) {
+        self.members.clear();
+        self.groups.clear();
+    }
+
+    /// Adds chain joint `joint`, currently at `value`, moving along (or
+    /// about) the unit world direction `direction`.
+    pub(crate) fn push(
+        &mut self,
+        joint: usize,
+        direction: Vector3<f64>,
+        limits: Option<JointLimits>,
+        value: f64,
+    ) {
+        let found = self
+            .groups
+            .iter()
+            .position(|g| g.cross(&direction).norm() <= PARALLEL_AXIS_SINE);
+        let group = found.unwrap_or_else(|| {
+            self.groups.push(direction);
+            self.groups.len() - 1
+        });
+        let sign = if self.groups[group].dot(&direction) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        // Room for the increment s: value + s must stay within the range.
+        let (s_lo, s_hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| {
+            (l.lower - value, l.upper - value)
+        });
+        let (lo, hi) = if sign > 0.0 {
+            (s_lo, s_hi)
+        } else {
+            (-s_hi, -s_lo)
+        };
+        self.members.push(Member {
+            joint,
+            group,
+            sign,
+            lo,
+            hi,
+            contribution: 0.0,
+            active: true,
+        });
+    }
+
+    /// Divides `target` among the pushed joints: least-squares components
+    /// along the distinct directions, each shared by the joints along it.
+    /// Writes each joint's increment into `out[joint]`; returns whether a
+    /// range cut an increment.
+    pub(crate) fn split_vector(&mut self, target: &Vector3<f64>, out: &mut [f64]) -> bool {
+        if self.groups.is_empty() {
+            return false;
+        }
+        self.solve_components(target);
+        let mut clamped = false;
+        for group in 0..self.groups.len() {
+            clamped |= self.distribute(group, self.coefficients[group]);
+        }
+        self.write(out);
+        clamped
+    }
+
+    /// Divides a rotation `amount` about `axis` among the pushed joints, all
+    /// of which must be parallel to `axis`.
+    pub(crate) fn split_scalar(&mut self, axis: &Vector3<f64>, amount: f64, out: &mut [f64]) -> bool {
+        let Some(first) = self.groups.first() else {
+            return false;
+        };
+        debug_assert_eq!(self.groups.len(), 1, "rotation joints must be parallel");
+        let along = if first.dot(axis) >= 0.0 { amount } else { -amount };
+        let clamped = self.distribute(0, along);
+        self.write(out);
+        clamped
+    }
+
+    fn write(&self, out: &mut [f64]) {
+        for m in &self.members {
+            out[m.joint] = m.sign * m.contribution;
+        }
+    }
+
+    /// Least-squares `c` with `Σ_g c_g u_g ≈ target`: normal equations by
+    /// Cholesky for up to three independent directions, the SVD's
+    /// minimum-norm solution otherwise.
+    fn solve_components(&mut self, target: &Vector3<f64>) {
+        let g = self.groups.len();
+        self.coefficients.clear();
+        if g <= 3 {
+            let mut gram = Matrix3::identity();
+            let mut rhs = Vector3::zeros();
+            for a in 0..g {
+                rhs[a] = self.groups[a].dot(target);
+                for b in 0..g {
+                    gram[(a, b)] = self.groups[a].dot(&self.groups[b]);
+                }
+            }
+            if let Some(cholesky) = gram.cholesky() {
+                let c = cholesky.solve(&rhs);
+                self.coefficients.extend(c.iter().take(g));
+                return;
+            }
+        }
+        let directions = Matrix3xX::from_columns(&self.groups);
+        let c = directions
+            .svd(true, true)
+            .solve(target, DIRECTION_RANK_TOL)
+            .unwrap_or_else(|_| nalgebra::DVector::zeros(g));
+        self.coefficients.extend(c.iter());
+    }
+
+    /// Shares `amount` among the members of `group` in proportion to their
+    /// ranges (equally if any is unlimited), clamping each and handing what
+    /// a clamped member cannot take to the others. Returns whether any
+    /// member was clamped.
+    fn distribute(&mut self, group: usize, amount: f64) -> bool {
+        let in_group = |m: &Member| m.group == group;
+        let all_limited = self
+            .members
+            .iter()
+            .filter(|m| in_group(m))
+            .all(|m| m.lo.is_finite() && m.hi.is_finite());
+        let weight = |m: &Member| if all_limited { m.hi - m.lo } else { 1.0 };
+        let mut remaining = amount;
+        let mut clamped = false;
+        let rounds = self.members.iter().filter(|m| in_group(m)).count();
+        for _ in 0..rounds {
+            let total: f64 = self
+                .members
+                .iter()
+                .filter(|m| in_group(m) && m.active)
+                .map(weight)
+                .sum();
+            if remaining == 0.0 || total <= 0.0 {
+                break;
+            }
+            let mut hit = false;
+            let mut spent = 0.0;
+            for m in self.members.iter_mut().filter(|m| in_group(m) && m.active) {
+                let wanted = m.contribution + remaining * weight(m) / total;
+                let granted = wanted.clamp(m.lo, m.hi);
+                if granted != wanted {
+                    hit = true;
+                    m.active = false;
+                }
+                spent += granted - m.contribution;
+                m.contribution = granted;
+            }
+            remaining -= spent;
+            clamped |= hit;
+            if !hit {
+                break;
+            }
+        }
+        clamped
+    }
+}
+
+/// `value` clamped so that `current + value` stays within `limits`, and
+/// whether it was cut.
+pub(crate) fn clamp_increment(value: f64, limits: Option<JointLimits>, current: f64) -> (f64, bool) {
+    match limits {
+        None => (value, false),
+        Some(l) => {
+            let granted = value.clamp(l.lower - current, l.upper - current);
+            (granted, granted != value)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    fn limits(lower: f64, upper: f64) -> Option<JointLimits> {
+        Some(JointLimits { lower, upper })
+    }
+
+    #[test]
+    fn parallel_joints_share_in_proportion_to_their_ranges() {
+        let mut s = Splitter::default();
+        s.push(0, Vector3::x(), limits(0.0, 1.0), 0.0);
+        s.push(1, Vector3::x(), limits(0.0, 0.15), 0.0);
+        s.push(2, Vector3::z(), limits(0.0, 0.15), 0.0);
+        let mut out = [0.0; 3];
+        let clamped = s.split_vector(&Vector3::new(0.23, 0.0, 0.01), &mut out);
+        assert!(!clamped);
+        assert!((out[0] - 0.2).abs() < 1e-15);
+        assert!((out[1] - 0.03).abs() < 1e-15);
+        assert!((out[2] - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_clamped_joint_hands_its_excess_to_the_others() {
+        let mut s = Splitter::default();
+        s.push(0, Vector3::x(), limits(0.0, 1.0), 0.0);
+        s.push(1, Vector3::x(), limits(0.0, 0.15), 0.14);
+        let mut out = [0.0; 2];
+        assert!(s.split_vector(&Vector3::new(0.115, 0.0, 0.0), &mut out));
+        assert!((out[1] - 0.01).abs() < 1e-15);
+        assert!((out[0] - 0.105).abs() < 1e-15);
+    }
+
+    #[test]
+    fn what_no_joint_can_take_is_left_over() {
+        let mut s = Splitter::default();
+        s.push(0, Vector3::z(), limits(0.0, 0.15), 0.0);
+        let mut out = [0.0; 1];
+        assert!(s.split_vector(&Vector3::new(0.0, 0.0, -0.01), &mut out));
+        assert_eq!(out[0], 0.0);
+    }
+
+    #[test]
+    fn antiparallel_joints_move_in_opposite_senses() {
+        let mut s = Splitter::default();
+        s.push(0, Vector3::y(), None, 0.0);
+        s.push(1, -Vector3::y(), None, 0.0);
+        let mut out = [0.0; 2];
+        s.split_vector(&Vector3::new(0.0, 0.2, 0.0), &mut out);
+        assert!((out[0] - 0.1).abs() < 1e-15);
+        assert!((out[1] + 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn more_than_three_directions_take_the_minimum_norm_solution() {
+        let mut s = Splitter::default();
+        let d = Vector3::new(1.0, 1.0, 0.0).normalize();
+        for (j, axis) in [Vector3::x(), Vector3::y(), Vector3::z(), d].iter().enumerate() {
+            s.push(j, *axis, None, 0.0);
+        }
+        let mut out = [0.0; 4];
+        let target = Vector3::new(0.3, -0.2, 0.1);
+        s.split_vector(&target, &mut out);
+        let achieved = Vector3::x() * out[0] + Vector3::y() * out[1] + Vector3::z() * out[2] + d * out[3];
+        assert!((achieved - target).norm() < 1e-14);
+    }
+
+    #[test]
+    fn a_scalar_rotation_is_shared_about_the_axis() {
+        let mut s = Splitter::default();
+        s.push(0, -Vector3::y(), limits(0.0, 1.0), 0.5);
+        let mut out = [0.0; 1];
+        assert!(!s.split_scalar(&Vector3::y(), 0.2, &mut out));
+        assert!((out[0] + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn an_increment_is_clamped_to_the_room_left() {
+        assert_eq!(clamp_increment(0.3, limits(0.0, 1.0), 0.8), (0.2, true));
+        assert_eq!(clamp_increment(-0.3, None, 0.8), (-0.3, false));
+    }
+}

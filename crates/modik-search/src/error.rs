@@ -1,0 +1,47 @@
+//! The crate's single error type.
+
+/// Everything that can go wrong when evaluating or ranking configurations.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A cost weight that is negative or not finite.
+    #[error("cost weight `{name}` is {value}, which is not a finite non-negative number")]
+    InvalidWeight {
+        /// The weight's field name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The reachability tolerance is negative or not finite.
+    #[error("reach tolerance {value} m must be finite and non-negative")]
+    InvalidReachTolerance {
+        /// The value given, m.
+        value: f64,
+    },
+    /// A pool so large that its configurations cannot be counted in 64 bits.
+    #[error("a pool of {modules} modules has more than 2^64 configurations")]
+    PoolTooLarge {
+        /// Number of modules in the pool.
+        modules: usize,
+    },
+    /// The path could not be mapped (for example, a non-planar path given to
+    /// the planar method).
+    #[error("path: {0}")]
+    Path(#[from] modik_path::Error),
+    /// The modular crate rejected a setting (e.g. a non-finite rotary
+    /// centre).
+    #[error("invalid settings: {0}")]
+    Settings(#[source] modik_modular::Error),
+    /// The modular crate rejected a configuration or its start values.
+    #[error("configuration {label}: {source}")]
+    Configuration {
+        /// The configuration's label.
+        label: String,
+        /// What went wrong.
+        #[source]
+        source: modik_modular::Error,
+    },
+}
+
+/// Short for `Result<T, modik_search::Error>`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
