@@ -292,7 +292,8 @@ mod tests {
 
     #[test]
     fn an_increment_is_clamped_to_the_room_left() {
-        assert_eq!(clamp_increment(0.3, limits(0.0, 1.0), 0.8), (0.2, true));
+        let (granted, cut) = clamp_increment(0.3, limits(0.0, 1.0), 0.75);
+        assert_eq!((granted, cut), (0.25, true));
         assert_eq!(clamp_increment(-0.3, None, 0.8), (-0.3, false));
     }
 }
