@@ -1,2 +1,96 @@
-//! Mapping benches (being written).
-fn main() {}
+//! Mapping benches: forward kinematics and Jacobian, the SVD step, and the
+//! tracking pipeline on SPEC §6's arm and path (dt = 0.001, 1048 samples).
+//!
+//! Per-point times are the `track/*` medians divided by the sample count
+//! (criterion also prints them as element throughput).
+
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::hint::black_box;
+
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use modik_mapping::nalgebra::{DMatrix, DVector, Matrix6xX};
+use modik_mapping::{
+    MappingConfig, PAPER_ARM_Q_START, RankCutoff, StepConfig, StepSolver, Task, null_space,
+    paper_arm, paper_arm_task_curve, solve_linearised, track,
+};
+use modik_path::{Path, Sampling};
+use modik_testkit::SeededRng;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::snake;
+
+fn joints(rng: &mut SeededRng, n: usize) -> Vec<f64> {
+    (0..n).map(|_| 3.0 * rng.uniform()).collect()
+}
+
+fn kinematics(c: &mut Criterion) {
+    let arm = paper_arm();
+    let mut rng = SeededRng::new(1);
+    let mut jacobian = Matrix6xX::zeros(6);
+    c.bench_function("mapping/kinematics/fk_jacobian/paper_arm", |b| {
+        b.iter_batched(
+            || joints(&mut rng, 6),
+            |q| black_box(arm.jacobian_into(&q, &mut jacobian)),
+            BatchSize::SmallInput,
+        )
+    });
+    c.bench_function("mapping/kinematics/fk/paper_arm", |b| {
+        b.iter_batched(
+            || joints(&mut rng, 6),
+            |q| black_box(arm.forward_kinematics(&q)),
+            BatchSize::SmallInput,
+        )
+    });
+}
+
+fn steps(c: &mut Criterion) {
+    let mut rng = SeededRng::new(2);
+    for (name, chain) in [("paper_arm", paper_arm()), ("snake_30", snake(30))] {
+        let n = chain.dof();
+        let q = joints(&mut rng, n);
+        let jc: DMatrix<f64> = chain.jacobian(&q).rows(3, 3).into_owned();
+        let rhs = DVector::from_fn(3, |_, _| 1e-3 * rng.uniform());
+        let z = DVector::from_fn(n, |_, _| 1e-2 * rng.uniform());
+        let config = StepConfig::minimum_norm();
+        c.bench_function(&format!("mapping/step/svd_min_norm/{name}"), |b| {
+            b.iter(|| black_box(solve_linearised(&jc, &rhs, None, &config).unwrap()))
+        });
+        c.bench_function(&format!("mapping/step/svd_null_space/{name}"), |b| {
+            b.iter(|| black_box(solve_linearised(&jc, &rhs, Some(&z), &config).unwrap()))
+        });
+    }
+    let square = DMatrix::from_fn(7, 7, |_, _| rng.uniform());
+    c.bench_function("mapping/svd/full_7x7", |b| {
+        b.iter(|| black_box(null_space(&square, RankCutoff::MachinePrecision).unwrap()))
+    });
+}
+
+fn tracking(c: &mut Criterion) {
+    let arm = paper_arm();
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 1e-3 }).unwrap();
+    let task = Task::from_path(&path);
+    let mut group = c.benchmark_group("mapping/track");
+    group.throughput(Throughput::Elements(task.len() as u64));
+    let configs = [
+        ("newton", MappingConfig::reference()),
+        ("closed_loop", MappingConfig::reference_closed_loop()),
+        ("open_loop", MappingConfig::reference_open_loop()),
+    ];
+    for (mode, config) in configs {
+        for (solver_name, solver) in [
+            ("normal_equations", StepSolver::NormalEquations),
+            ("svd", StepSolver::Svd),
+        ] {
+            let config = config.clone().with_solver(solver);
+            group.bench_function(format!("{mode}/{solver_name}"), |b| {
+                b.iter(|| black_box(track(&arm, &task, &PAPER_ARM_Q_START, &config).unwrap()))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, kinematics, steps, tracking);
+criterion_main!(benches);

@@ -122,10 +122,11 @@ pub enum Error {
         /// Columns of the matrix.
         cols: usize,
     },
-    /// The constraint Jacobian has fewer independent rows than constraints
-    /// and the step is undamped, so some target direction cannot be followed.
+    /// The constraint Jacobian has fewer independent rows than constraints,
+    /// the increment leaves its range and the step is undamped, so some
+    /// target direction cannot be followed.
     #[error(
-        "constraint jacobian has rank {rank} < {rows} rows (singular values {singular_values:?}); an undamped step cannot follow every constraint"
+        "constraint jacobian has rank {rank} < {rows} rows (singular values {singular_values:?}) and the increment leaves its range by {residual:e}; an undamped step cannot follow it"
     )]
     RankDeficient {
         /// Numerical rank under the configured cut-off.
@@ -134,10 +135,14 @@ pub enum Error {
         rows: usize,
         /// All singular values, nonincreasing.
         singular_values: Vec<f64>,
+        /// `|J δ − Δ|` of the minimum-norm step, in the rows' units.
+        residual: f64,
     },
     /// The target lies outside a sphere that contains every position the
     /// tool can reach.
-    #[error("target is {distance_m:.6} m from the first joint but the arm reaches at most {reach_m:.6} m")]
+    #[error(
+        "target is {distance_m:.6} m from the first joint but the arm reaches at most {reach_m:.6} m"
+    )]
     Unreachable {
         /// Distance of the target from the reach sphere's centre, m.
         distance_m: f64,

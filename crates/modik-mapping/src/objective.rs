@@ -69,11 +69,19 @@ impl SecondaryObjective {
     /// [`SecondaryObjective::validate`]).
     #[track_caller]
     pub fn velocity(&self, chain: &Chain, q: &[f64]) -> Option<DVector<f64>> {
-        assert_eq!(q.len(), chain.dof(), "joint vector length must equal the chain's dof");
+        assert_eq!(
+            q.len(),
+            chain.dof(),
+            "joint vector length must equal the chain's dof"
+        );
         match self {
             SecondaryObjective::None => None,
             SecondaryObjective::Posture { reference, gain } => {
-                assert_eq!(reference.len(), q.len(), "posture length must equal the chain's dof");
+                assert_eq!(
+                    reference.len(),
+                    q.len(),
+                    "posture length must equal the chain's dof"
+                );
                 Some(DVector::from_iterator(
                     q.len(),
                     reference.iter().zip(q).map(|(r, v)| gain * (r - v)),

@@ -207,6 +207,12 @@ fn check_finite(what: &'static str, values: &[f64]) -> Result<()> {
     }
 }
 
+/// Largest `|J δ − Δ| / |Δ|` for which an undamped rank-deficient system
+/// still counts as consistent (`Δ` in the range of `J`): √ε, half the digits,
+/// far above the round-off of a consistent solve and far below any
+/// increment that genuinely leaves the range.
+const CONSISTENT_RESIDUAL_RATIO: f64 = 1.5e-8;
+
 /// One solved linearised step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearStep {
@@ -276,8 +282,11 @@ fn row_sigma_min(sigma: &DVector<f64>, rows: usize) -> f64 {
 ///
 /// # Errors
 /// [`Error::InvalidConfig`], [`Error::NonFiniteInput`], [`Error::SvdFailed`],
-/// and [`Error::RankDeficient`] when the step is undamped and the rank is
-/// below the number of rows.
+/// and [`Error::RankDeficient`] when the step is undamped, the rank is below
+/// the number of rows and `Δ` leaves the range of `J` (the constraints are
+/// inconsistent: `|J δ − Δ| > √ε·|Δ|`). A rank-deficient but consistent
+/// system (say a planar arm on a planar path) is solved, and the step
+/// reports its rank.
 ///
 /// # Panics
 /// If `rhs.len() != jacobian.nrows()` or `secondary` does not have
@@ -290,9 +299,17 @@ pub fn solve_linearised(
     config: &StepConfig,
 ) -> Result<LinearStep> {
     let (rows, cols) = jacobian.shape();
-    assert_eq!(rhs.len(), rows, "rhs must have one entry per constraint row");
+    assert_eq!(
+        rhs.len(),
+        rows,
+        "rhs must have one entry per constraint row"
+    );
     if let Some(z) = secondary {
-        assert_eq!(z.len(), cols, "secondary objective must have one entry per joint");
+        assert_eq!(
+            z.len(),
+            cols,
+            "secondary objective must have one entry per joint"
+        );
     }
     config.validate()?;
     check_finite("jacobian", jacobian.as_slice())?;
@@ -309,13 +326,6 @@ pub fn solve_linearised(
     let rank = numerical_rank(&f.singular_values, config.rank_cutoff, rows, cols);
     let sigma_min = row_sigma_min(&f.singular_values, rows);
     let lambda = config.damping.lambda(sigma_min);
-    if rank < rows && lambda == 0.0 {
-        return Err(Error::RankDeficient {
-            rank,
-            rows,
-            singular_values: f.singular_values.as_slice().to_vec(),
-        });
-    }
     let mut delta = DVector::zeros(cols);
     for i in 0..rank {
         let s = f.singular_values[i];
@@ -324,9 +334,18 @@ pub fn solve_linearised(
     }
     if let Some(z) = secondary {
         let basis = f.v.columns(rank, cols - rank);
-        delta += &basis * (basis.transpose() * z);
+        delta += basis * (basis.transpose() * z);
     }
     let constraint_residual = (jacobian * &delta - rhs).norm();
+    if rank < rows && lambda == 0.0 && constraint_residual > CONSISTENT_RESIDUAL_RATIO * rhs.norm()
+    {
+        return Err(Error::RankDeficient {
+            rank,
+            rows,
+            singular_values: f.singular_values.as_slice().to_vec(),
+            residual: constraint_residual,
+        });
+    }
     Ok(LinearStep {
         delta,
         rank,
@@ -363,7 +382,9 @@ pub(crate) fn normal_equations_step(
     let Some(cholesky) = a.cholesky() else {
         return false;
     };
-    if !(cholesky.determinant() >= NORMAL_EQUATIONS_MIN_DET_RATIO * trace * trace * trace) {
+    // Written so that a NaN determinant also refuses.
+    let trusted = cholesky.determinant() >= NORMAL_EQUATIONS_MIN_DET_RATIO * trace * trace * trace;
+    if !trusted {
         return false;
     }
     let y = cholesky.solve(rhs);

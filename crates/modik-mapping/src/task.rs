@@ -126,7 +126,12 @@ impl Task {
     /// A position-only task through the points of a path (already validated).
     pub fn from_path(path: &Path) -> Self {
         Self {
-            targets: path.points().iter().copied().map(Target::position).collect(),
+            targets: path
+                .points()
+                .iter()
+                .copied()
+                .map(Target::position)
+                .collect(),
         }
     }
 

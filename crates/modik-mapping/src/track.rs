@@ -34,8 +34,8 @@ pub struct StepDiagnostics {
     pub sigma_min: Option<f64>,
     /// `σ_max / σ_min` of the last step.
     pub condition_number: Option<f64>,
-    /// Whether the last step's rank was below its number of rows (only
-    /// possible with damping; undamped, it is an error).
+    /// Whether the last step's rank was below its number of rows (damped,
+    /// or undamped with consistent constraints; otherwise it is an error).
     pub rank_deficient: bool,
     /// Damping λ of the last step, m (0 when undamped or no step).
     pub damping_m: f64,
@@ -149,23 +149,30 @@ impl Trajectory {
     pub fn summary(&self) -> TrackSummary {
         let count = self.steps.len().max(1) as f64;
         let errors = self.steps.iter().map(|s| s.position_error_m);
-        let (max_error_sample, max_error_m) =
-            errors
-                .clone()
-                .enumerate()
-                .fold((0, 0.0), |best, (k, e)| if e > best.1 { (k, e) } else { best });
+        let (max_error_sample, max_error_m) = errors.clone().enumerate().fold(
+            (0, 0.0),
+            |best, (k, e)| if e > best.1 { (k, e) } else { best },
+        );
         TrackSummary {
             samples: self.steps.len(),
             mean_error_m: errors.clone().sum::<f64>() / count,
             max_error_m,
             max_error_sample,
             rms_error_m: (errors.map(|e| e * e).sum::<f64>() / count).sqrt(),
-            max_joint_jump: self.steps.iter().map(|s| s.max_joint_jump).fold(0.0, f64::max),
+            max_joint_jump: self
+                .steps
+                .iter()
+                .map(|s| s.max_joint_jump)
+                .fold(0.0, f64::max),
             total_iterations: self.steps.iter().map(|s| s.iterations).sum(),
             limit_violation_samples: self.steps.iter().filter(|s| s.limit_violations > 0).count(),
             rank_deficient_samples: self.steps.iter().filter(|s| s.rank_deficient).count(),
             first_flagged_sample: self.steps.iter().position(StepDiagnostics::is_flagged),
-            min_sigma: self.steps.iter().filter_map(|s| s.sigma_min).reduce(f64::min),
+            min_sigma: self
+                .steps
+                .iter()
+                .filter_map(|s| s.sigma_min)
+                .reduce(f64::min),
         }
     }
 }
@@ -258,7 +265,10 @@ fn diagnostics(
         .zip(previous_q)
         .map(|(a, b)| (a - b).abs())
         .enumerate()
-        .fold((0, 0.0), |best, (i, d)| if d > best.1 { (i, d) } else { best });
+        .fold(
+            (0, 0.0),
+            |best, (i, d)| if d > best.1 { (i, d) } else { best },
+        );
     let violations = chain
         .joints()
         .iter()

@@ -1,2 +1,67 @@
-//! Benchmarks (being written).
-fn main() {}
+//! Modular benches: generated forward kinematics, one IK step, and all 64
+//! configurations of the simple robot on the curved sinusoid (seeded inputs).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use modik_geometry::nalgebra::Point3;
+use modik_modular::{
+    Catalog, Configuration, JointStart, ModularRobot, SimpleIkSettings, ik_step, replay_simple,
+    simple_ik,
+};
+use modik_path::{CurvedSinusoid, Path, Sampling};
+use modik_testkit::SeededRng;
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let mut rng = SeededRng::new(0x5eed);
+    let catalog = Catalog::simple_robot();
+    let robot =
+        ModularRobot::new(&catalog, &Configuration::parse(&catalog, "(1234)").unwrap()).unwrap();
+    let mut group = c.benchmark_group("modular");
+    group.bench_function("fk/4_modules", |b| {
+        b.iter_batched(
+            || {
+                let v = rng.vector(0.01);
+                let w = rng.vector(0.01);
+                [v.x, v.y, v.z, w.x, w.y]
+            },
+            |q| robot.chain().forward_kinematics(black_box(&q)),
+            BatchSize::SmallInput,
+        )
+    });
+    let settings = SimpleIkSettings::paper();
+    group.bench_function("ik/step", |b| {
+        b.iter_batched(
+            || {
+                let p = Point3::from(rng.vector(1.0));
+                (p, p + rng.vector(0.01))
+            },
+            |(p, q)| ik_step(black_box(&p), black_box(&q), None, &settings),
+            BatchSize::SmallInput,
+        )
+    });
+    let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
+    let robots: Vec<ModularRobot> = catalog
+        .configurations()
+        .map(|c| ModularRobot::new(&catalog, &c).unwrap())
+        .collect();
+    group.sample_size(20);
+    group.bench_function("replay/all_64_curved_sinusoid", |b| {
+        b.iter(|| {
+            let map = simple_ik(black_box(&path), &settings).unwrap();
+            robots
+                .iter()
+                .map(|r| {
+                    replay_simple(r, &map, &JointStart::Lower)
+                        .unwrap()
+                        .step_error
+                        .mean_m
+                })
+                .sum::<f64>()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

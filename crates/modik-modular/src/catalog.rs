@@ -86,10 +86,7 @@ impl Catalog {
     /// validation errors of [`Catalog::from_description`].
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let description: CatalogDescription = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|span| line_column(text, span.start))
-                .unzip();
+            let (line, column) = e.span().map(|span| line_column(text, span.start)).unzip();
             Error::Parse {
                 format: Format::Toml,
                 line,
@@ -288,7 +285,10 @@ impl Catalog {
     /// The slot transform at configuration position `position` (identity
     /// beyond the catalog's slot list).
     pub fn slot(&self, position: usize) -> Pose {
-        self.slots.get(position).copied().unwrap_or_else(Pose::identity)
+        self.slots
+            .get(position)
+            .copied()
+            .unwrap_or_else(Pose::identity)
     }
 
     /// The index of the module labelled `label`.
@@ -386,7 +386,10 @@ fn validate(description: CatalogDescription, lines: Option<&LineLookup<'_>>) -> 
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(before.len(), |nl| before.len() - nl - 1) + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |nl| before.len() - nl - 1)
+        + 1;
     (line, column)
 }
 

@@ -65,12 +65,10 @@ impl Configuration {
             .and_then(|s| s.strip_suffix(')'))
             .unwrap_or(inner);
         let lookup = |label: &str| {
-            catalog
-                .index_of(label)
-                .ok_or_else(|| Error::UnknownModule {
-                    text: text.to_owned(),
-                    label: label.to_owned(),
-                })
+            catalog.index_of(label).ok_or_else(|| Error::UnknownModule {
+                text: text.to_owned(),
+                label: label.to_owned(),
+            })
         };
         let indices = if inner.contains('-') {
             inner

@@ -142,7 +142,9 @@ pub enum Error {
     },
     /// A joint range that is empty (`lower = upper`), inverted
     /// (`lower > upper`) or not finite.
-    #[error("{at}: range {dof} is [{lower}, {upper}] (m or rad), which is empty, inverted or not finite")]
+    #[error(
+        "{at}: range {dof} is [{lower}, {upper}] (m or rad), which is empty, inverted or not finite"
+    )]
     InvalidRange {
         /// Where the range is.
         at: Location,
@@ -186,7 +188,9 @@ pub enum Error {
     #[error("a configuration needs at least one module, got 0")]
     EmptyConfiguration,
     /// A configuration naming a module index the catalog does not have.
-    #[error("configuration position {position}: module index {index} is out of range for a catalog of {count} modules")]
+    #[error(
+        "configuration position {position}: module index {index} is out of range for a catalog of {count} modules"
+    )]
     ModuleIndexOutOfRange {
         /// 0-based position in the configuration.
         position: usize,
@@ -230,7 +234,9 @@ pub enum Error {
         found: usize,
     },
     /// A start joint value outside the joint's range (or not finite).
-    #[error("start value {value} of joint {joint} ('{name}') lies outside its range [{lower}, {upper}] (m or rad)")]
+    #[error(
+        "start value {value} of joint {joint} ('{name}') lies outside its range [{lower}, {upper}] (m or rad)"
+    )]
     StartOutOfRange {
         /// 0-based joint index in the robot's chain.
         joint: usize,

@@ -346,7 +346,7 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         .zip(ranges)
         .map(|(axis, range)| ModuleJoint {
             kind: joint_kind,
-            axis: Unit::new_normalize(axis),
+            axis: unit_axis(axis),
             range,
         })
         .collect();
@@ -359,6 +359,16 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         centre_of_mass_m: Vector3::from(d.centre_of_mass_m),
         end_effector_m: Vector3::from(d.end_effector_m),
     })
+}
+
+/// The unit axis along `axis`, left untouched when it is already unit to
+/// rounding, so that loading a saved catalog gives back the same axes.
+fn unit_axis(axis: Vector3<f64>) -> Unit<Vector3<f64>> {
+    if (axis.norm() - 1.0).abs() <= 4.0 * f64::EPSILON {
+        Unit::new_unchecked(axis)
+    } else {
+        Unit::new_normalize(axis)
+    }
 }
 
 fn check_inertia(inertia: &Matrix3<f64>, at: impl FnOnce() -> Location) -> Result<()> {

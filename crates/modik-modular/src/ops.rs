@@ -87,10 +87,26 @@ thread_local! {
     }) };
 }
 
-fn tally(f: impl FnOnce(&mut OpCount)) {
+#[derive(Debug, Clone, Copy)]
+enum Op {
+    Multiplication,
+    Addition,
+    Division,
+    SquareRoot,
+    Trigonometric,
+}
+
+fn tally(op: Op) {
     TALLY.with(|t| {
         let mut c = t.get();
-        f(&mut c);
+        let field = match op {
+            Op::Multiplication => &mut c.multiplications,
+            Op::Addition => &mut c.additions,
+            Op::Division => &mut c.divisions,
+            Op::SquareRoot => &mut c.square_roots,
+            Op::Trigonometric => &mut c.trigonometric,
+        };
+        *field += 1;
         t.set(c);
     });
 }
@@ -108,16 +124,16 @@ pub(crate) struct Counted(f64);
 
 impl Counted {
     fn sqrt(self) -> Self {
-        tally(|t| t.square_roots += 1);
+        tally(Op::SquareRoot);
         Counted(self.0.sqrt())
     }
     fn sin_cos(self) -> (Self, Self) {
-        tally(|t| t.trigonometric += 1);
+        tally(Op::Trigonometric);
         let (s, c) = self.0.sin_cos();
         (Counted(s), Counted(c))
     }
     fn atan2(self, x: Self) -> Self {
-        tally(|t| t.trigonometric += 1);
+        tally(Op::Trigonometric);
         Counted(self.0.atan2(x.0))
     }
     fn abs(self) -> Self {
@@ -128,7 +144,7 @@ impl Counted {
 impl Add for Counted {
     type Output = Counted;
     fn add(self, o: Counted) -> Counted {
-        tally(|t| t.additions += 1);
+        tally(Op::Addition);
         Counted(self.0 + o.0)
     }
 }
@@ -136,7 +152,7 @@ impl Add for Counted {
 impl Sub for Counted {
     type Output = Counted;
     fn sub(self, o: Counted) -> Counted {
-        tally(|t| t.additions += 1);
+        tally(Op::Addition);
         Counted(self.0 - o.0)
     }
 }
@@ -144,7 +160,7 @@ impl Sub for Counted {
 impl Mul for Counted {
     type Output = Counted;
     fn mul(self, o: Counted) -> Counted {
-        tally(|t| t.multiplications += 1);
+        tally(Op::Multiplication);
         Counted(self.0 * o.0)
     }
 }
@@ -152,7 +168,7 @@ impl Mul for Counted {
 impl Div for Counted {
     type Output = Counted;
     fn div(self, o: Counted) -> Counted {
-        tally(|t| t.divisions += 1);
+        tally(Op::Division);
         Counted(self.0 / o.0)
     }
 }
@@ -345,14 +361,21 @@ fn subproblem1_counted(axis: V3, u: V3, v: V3) -> Counted {
     // The degeneracy test `|u'| ≤ tol · |u|` (its arithmetic is counted; the
     // comparison is not).
     for (original, projected) in [(u, up), (v, vp)] {
-        let _ = (projected.norm(), c(DEGENERACY_RELATIVE_TOL) * original.norm());
+        let _ = (
+            projected.norm(),
+            c(DEGENERACY_RELATIVE_TOL) * original.norm(),
+        );
     }
     axis.dot(up.cross(vp)).atan2(up.dot(vp))
 }
 
 /// The counting variant of [`crate::ik_step`] on a step with two solutions
 /// (the common case; the least-squares case skips one square root).
-fn ik_step_counted(p: &Point3<f64>, q: &Point3<f64>, settings: &SimpleIkSettings) -> (f64, f64, Vector3<f64>) {
+fn ik_step_counted(
+    p: &Point3<f64>,
+    q: &Point3<f64>,
+    settings: &SimpleIkSettings,
+) -> (f64, f64, Vector3<f64>) {
     let r = V3::from(&settings.rotary_centre_m.coords);
     let (pr, qr) = (V3::from(&p.coords).sub(r), V3::from(&q.coords).sub(r));
     let a1 = V3::from(&Vector3::z());
@@ -373,7 +396,12 @@ fn ik_step_counted(p: &Point3<f64>, q: &Point3<f64>, settings: &SimpleIkSettings
     let exact = gamma_squared > c(DEGENERACY_RELATIVE_TOL) * scale;
     let gamma = if exact { gamma_squared.sqrt() } else { c(0.0) };
     let base = a1.scale(alpha).add(a2.scale(beta));
-    let solve = |cv: V3| (subproblem1_counted(a1, cv, qr), subproblem1_counted(a2, pr, cv));
+    let solve = |cv: V3| {
+        (
+            subproblem1_counted(a1, cv, qr),
+            subproblem1_counted(a2, pr, cv),
+        )
+    };
     let plus = solve(base.add(a3.scale(gamma)));
     let minus = solve(base.sub(a3.scale(gamma)));
     // Subproblem2::smallest / the branch rule
@@ -408,9 +436,8 @@ pub fn count_step_operations(
         "increments must have one value per joint"
     );
     let (_, ik_step) = counting(|| ik_step_counted(p, q, settings));
-    let (_, forward_kinematics) = counting(|| {
-        forward_kinematics_counted(robot, increments).act(V3::from(&p.coords))
-    });
+    let (_, forward_kinematics) =
+        counting(|| forward_kinematics_counted(robot, increments).act(V3::from(&p.coords)));
     StepOperations {
         ik_step,
         forward_kinematics,

@@ -134,11 +134,15 @@ impl StepErrors {
     pub(crate) fn from_per_sample(per_sample_m: Vec<f64>) -> Self {
         let count = per_sample_m.len().max(1) as f64;
         let mean_m = per_sample_m.iter().sum::<f64>() / count;
-        let (max_index, max_m) = per_sample_m
-            .iter()
-            .copied()
-            .enumerate()
-            .fold((0, 0.0), |best, (k, e)| if e > best.1 { (k, e) } else { best });
+        let (max_index, max_m) =
+            per_sample_m
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, 0.0),
+                    |best, (k, e)| if e > best.1 { (k, e) } else { best },
+                );
         Self {
             per_sample_m,
             mean_m,

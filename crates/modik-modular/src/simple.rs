@@ -4,7 +4,7 @@
 
 use modik_geometry::{JointKind, Pose, Subproblem2, Subproblem2Kind, rot_x, rot_z, subproblem2};
 use modik_path::{ErrorStats, Path};
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -278,7 +278,8 @@ pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap
 /// Σ_j s_j w_j ≈ t − t(T₀)        prismatic increments s_j along their world
 ///                                 directions w_j at Δq, shared per direction in
 ///                                 proportion to the ranges, clamped
-/// T_k = T(Δq),   p̂_{k+1} = T_k p̂_k,   ε_k = |p_{k+1} − T_k p_k|
+/// T_k = T(Δq) = Trans(Σ_j s_j w_j) · T₀
+/// p̂_{k+1} = T_k p̂_k,   ε_k = |p_{k+1} − T_k p_k|
 /// ```
 ///
 /// so a configuration without the rotary module loses the rotation
@@ -321,6 +322,7 @@ pub fn replay_simple(
 
     let mut increments = vec![0.0; dof];
     let mut frames = vec![Pose::identity(); dof];
+    let mut directions = vec![Vector3::zeros(); prismatic.len()];
     let mut splitter = Splitter::default();
     let mut replayed = points[0];
     for (k, (step, w)) in map.steps.iter().zip(points.windows(2)).enumerate() {
@@ -336,17 +338,21 @@ pub fn replay_simple(
         }
         let unshifted = chain.joint_frames_into(&increments, &mut frames);
         splitter.clear();
-        for &j in &prismatic {
-            splitter.push(
-                j,
-                frames[j].rotation * joints[j].axis.into_inner(),
-                joints[j].limits,
-                current[j],
-            );
+        for (&j, w) in prismatic.iter().zip(directions.iter_mut()) {
+            *w = frames[j].rotation * joints[j].axis.into_inner();
+            splitter.push(j, *w, joints[j].limits, current[j]);
         }
         let needed = target.translation.vector - unshifted.translation.vector;
         clamped |= splitter.split_vector(&needed, &mut increments);
-        let motion = chain.forward_kinematics(&increments);
+        // A prismatic joint translates everything after it along its world
+        // direction and rotates nothing, so T(Δq) = Trans(Σ s_j w_j) · T₀:
+        // the chain's forward kinematics at Δq from the one walk above.
+        let shift: Vector3<f64> = prismatic
+            .iter()
+            .zip(&directions)
+            .map(|(&j, w)| w * increments[j])
+            .sum();
+        let motion = Translation3::from(shift) * unshifted;
         per_sample.push((w[1] - motion * w[0]).norm());
         replayed = motion * replayed;
         generated.push(replayed);

@@ -108,12 +108,21 @@ impl Splitter {
 
     /// Divides a rotation `amount` about `axis` among the pushed joints, all
     /// of which must be parallel to `axis`.
-    pub(crate) fn split_scalar(&mut self, axis: &Vector3<f64>, amount: f64, out: &mut [f64]) -> bool {
+    pub(crate) fn split_scalar(
+        &mut self,
+        axis: &Vector3<f64>,
+        amount: f64,
+        out: &mut [f64],
+    ) -> bool {
         let Some(first) = self.groups.first() else {
             return false;
         };
         debug_assert_eq!(self.groups.len(), 1, "rotation joints must be parallel");
-        let along = if first.dot(axis) >= 0.0 { amount } else { -amount };
+        let along = if first.dot(axis) >= 0.0 {
+            amount
+        } else {
+            -amount
+        };
         let clamped = self.distribute(0, along);
         self.write(out);
         clamped
@@ -203,7 +212,11 @@ impl Splitter {
 
 /// `value` clamped so that `current + value` stays within `limits`, and
 /// whether it was cut.
-pub(crate) fn clamp_increment(value: f64, limits: Option<JointLimits>, current: f64) -> (f64, bool) {
+pub(crate) fn clamp_increment(
+    value: f64,
+    limits: Option<JointLimits>,
+    current: f64,
+) -> (f64, bool) {
     match limits {
         None => (value, false),
         Some(l) => {
@@ -217,6 +230,7 @@ pub(crate) fn clamp_increment(value: f64, limits: Option<JointLimits>, current: 
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
+    use modik_testkit::tol;
 
     fn limits(lower: f64, upper: f64) -> Option<JointLimits> {
         Some(JointLimits { lower, upper })
@@ -231,9 +245,9 @@ mod tests {
         let mut out = [0.0; 3];
         let clamped = s.split_vector(&Vector3::new(0.23, 0.0, 0.01), &mut out);
         assert!(!clamped);
-        assert!((out[0] - 0.2).abs() < 1e-15);
-        assert!((out[1] - 0.03).abs() < 1e-15);
-        assert!((out[2] - 0.01).abs() < 1e-15);
+        assert!((out[0] - 0.2).abs() <= tol::COMPOSE);
+        assert!((out[1] - 0.03).abs() <= tol::COMPOSE);
+        assert!((out[2] - 0.01).abs() <= tol::COMPOSE);
     }
 
     #[test]
@@ -243,8 +257,8 @@ mod tests {
         s.push(1, Vector3::x(), limits(0.0, 0.15), 0.14);
         let mut out = [0.0; 2];
         assert!(s.split_vector(&Vector3::new(0.115, 0.0, 0.0), &mut out));
-        assert!((out[1] - 0.01).abs() < 1e-15);
-        assert!((out[0] - 0.105).abs() < 1e-15);
+        assert!((out[1] - 0.01).abs() <= tol::COMPOSE);
+        assert!((out[0] - 0.105).abs() <= tol::COMPOSE);
     }
 
     #[test]
@@ -263,22 +277,26 @@ mod tests {
         s.push(1, -Vector3::y(), None, 0.0);
         let mut out = [0.0; 2];
         s.split_vector(&Vector3::new(0.0, 0.2, 0.0), &mut out);
-        assert!((out[0] - 0.1).abs() < 1e-15);
-        assert!((out[1] + 0.1).abs() < 1e-15);
+        assert!((out[0] - 0.1).abs() <= tol::COMPOSE);
+        assert!((out[1] + 0.1).abs() <= tol::COMPOSE);
     }
 
     #[test]
     fn more_than_three_directions_take_the_minimum_norm_solution() {
         let mut s = Splitter::default();
         let d = Vector3::new(1.0, 1.0, 0.0).normalize();
-        for (j, axis) in [Vector3::x(), Vector3::y(), Vector3::z(), d].iter().enumerate() {
+        for (j, axis) in [Vector3::x(), Vector3::y(), Vector3::z(), d]
+            .iter()
+            .enumerate()
+        {
             s.push(j, *axis, None, 0.0);
         }
         let mut out = [0.0; 4];
         let target = Vector3::new(0.3, -0.2, 0.1);
         s.split_vector(&target, &mut out);
-        let achieved = Vector3::x() * out[0] + Vector3::y() * out[1] + Vector3::z() * out[2] + d * out[3];
-        assert!((achieved - target).norm() < 1e-14);
+        let achieved =
+            Vector3::x() * out[0] + Vector3::y() * out[1] + Vector3::z() * out[2] + d * out[3];
+        assert!((achieved - target).norm() <= tol::COMPOSE);
     }
 
     #[test]
@@ -287,7 +305,7 @@ mod tests {
         s.push(0, -Vector3::y(), limits(0.0, 1.0), 0.5);
         let mut out = [0.0; 1];
         assert!(!s.split_scalar(&Vector3::y(), 0.2, &mut out));
-        assert!((out[0] + 0.2).abs() < 1e-15);
+        assert!((out[0] + 0.2).abs() <= tol::COMPOSE);
     }
 
     #[test]

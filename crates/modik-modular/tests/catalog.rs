@@ -54,7 +54,11 @@ fn the_three_stage_robot_has_table_1s_parts_and_slots() {
     assert_eq!(catalog.slot(2).translation.vector.y, 0.15);
     assert_eq!(catalog.slot(3), modik_geometry::Pose::identity());
     let part2 = &catalog.modules()[1];
-    let upper: Vec<f64> = part2.joints().iter().map(|j| j.range.unwrap().upper).collect();
+    let upper: Vec<f64> = part2
+        .joints()
+        .iter()
+        .map(|j| j.range.unwrap().upper)
+        .collect();
     assert_eq!(upper, [0.15, 0.15]);
     // Inertias are symmetric positive definite (validation checked them).
     for module in catalog.modules() {
@@ -118,7 +122,8 @@ fn an_unknown_field_is_named_by_the_parser() {
 
 #[test]
 fn malformed_json_gives_its_line_and_column() {
-    let err = Catalog::from_json_str("{\n  \"modules\": [\n    {\"label\": \"1\",,}\n  ]\n}").unwrap_err();
+    let err = Catalog::from_json_str("{\n  \"modules\": [\n    {\"label\": \"1\",,}\n  ]\n}")
+        .unwrap_err();
     match &err {
         Error::Parse {
             format: Format::Json,
@@ -144,12 +149,18 @@ fn an_unknown_kind_names_the_field_and_line() {
         other => panic!("unexpected {other:?}"),
     }
     let message = err.to_string();
-    assert!(message.contains("telescopic") && message.contains("`kind`") && message.contains("line 6"), "{message}");
+    assert!(
+        message.contains("telescopic") && message.contains("`kind`") && message.contains("line 6"),
+        "{message}"
+    );
 }
 
 #[test]
 fn a_duplicate_label_names_both_entries() {
-    let text = format!("{ONE_MODULE}{}", &ONE_MODULE[ONE_MODULE.find("[[modules]]").unwrap()..]);
+    let text = format!(
+        "{ONE_MODULE}{}",
+        &ONE_MODULE[ONE_MODULE.find("[[modules]]").unwrap()..]
+    );
     let err = toml_error(&text);
     match &err {
         Error::DuplicateLabel {
@@ -186,14 +197,34 @@ fn an_empty_range_is_rejected() {
 #[test]
 fn an_inverted_range_is_rejected() {
     let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[1.0, -1.0]]"));
-    assert!(matches!(err, Error::InvalidRange { lower: 1.0, upper: -1.0, .. }), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::InvalidRange {
+                lower: 1.0,
+                upper: -1.0,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("[1, -1]"), "{err}");
 }
 
 #[test]
 fn a_range_count_other_than_the_dof_is_rejected() {
     let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[0.0, 1.0], [0.0, 2.0]]"));
-    assert!(matches!(err, Error::RangeCount { dof_count: 1, found: 2, .. }), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::RangeCount {
+                dof_count: 1,
+                found: 2,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("2 ranges"), "{err}");
 }
 
@@ -239,10 +270,15 @@ fn a_non_finite_offset_is_rejected() {
 
 #[test]
 fn a_non_finite_slot_is_rejected() {
-    let err = toml_error(&format!("{ONE_MODULE}[[slots]]\ntranslation_m = [0.0, 0.0, nan]\n"));
+    let err = toml_error(&format!(
+        "{ONE_MODULE}[[slots]]\ntranslation_m = [0.0, 0.0, nan]\n"
+    ));
     match &err {
         Error::NonFinite { at, .. } => {
-            assert_eq!((at.table, at.index, at.field, at.line), ("slots", 0, "translation_m", Some(11)));
+            assert_eq!(
+                (at.table, at.index, at.field, at.line),
+                ("slots", 0, "translation_m", Some(11))
+            );
         }
         other => panic!("unexpected {other:?}"),
     }
@@ -255,7 +291,11 @@ fn an_asymmetric_inertia_is_rejected() {
         "{ONE_MODULE}inertia_kg_m2 = [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\n"
     ));
     match &err {
-        Error::InvalidInertia { at, asymmetry_kg_m2, .. } => {
+        Error::InvalidInertia {
+            at,
+            asymmetry_kg_m2,
+            ..
+        } => {
             assert_eq!(*asymmetry_kg_m2, 0.5);
             assert_eq!(at.field, "inertia_kg_m2");
         }
@@ -279,15 +319,30 @@ fn an_inertia_with_a_negative_principal_moment_is_rejected() {
 #[test]
 fn a_prismatic_module_without_axes_is_rejected() {
     let err = toml_error("[[modules]]\nlabel = \"1\"\nkind = \"prismatic\"\n");
-    assert!(matches!(err, Error::AxisCount { kind: ModuleKind::Prismatic, found: 0, .. }), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::AxisCount {
+                kind: ModuleKind::Prismatic,
+                found: 0,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("got 0"), "{err}");
 }
 
 #[test]
 fn a_rotary_module_with_axes_is_rejected() {
-    let err = toml_error("[[modules]]\nlabel = \"4\"\nkind = \"rotary_zx\"\naxes = [[1.0, 0.0, 0.0]]\n");
+    let err =
+        toml_error("[[modules]]\nlabel = \"4\"\nkind = \"rotary_zx\"\naxes = [[1.0, 0.0, 0.0]]\n");
     match &err {
-        Error::AxisCount { at, kind: ModuleKind::RotaryZx, found: 1 } => assert_eq!(at.line, Some(4)),
+        Error::AxisCount {
+            at,
+            kind: ModuleKind::RotaryZx,
+            found: 1,
+        } => assert_eq!(at.line, Some(4)),
         other => panic!("unexpected {other:?}"),
     }
     assert!(err.to_string().contains("takes no axes, got 1"), "{err}");
@@ -296,7 +351,17 @@ fn a_rotary_module_with_axes_is_rejected() {
 #[test]
 fn a_zero_axis_is_rejected() {
     let err = toml_error(&ONE_MODULE.replace("[[1.0, 0.0, 0.0]]", "[[0.0, 0.0, 0.0]]"));
-    assert!(matches!(err, Error::ZeroAxis { dof: 0, axis: [0.0, 0.0, 0.0], .. }), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::ZeroAxis {
+                dof: 0,
+                axis: [0.0, 0.0, 0.0],
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("axis 0"), "{err}");
 }
 

@@ -1,7 +1,9 @@
 //! Configurations: labels, validation and enumeration.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use modik_modular::{Catalog, Configuration, Configurations, Error, LabelStyle, configuration_count};
+use modik_modular::{
+    Catalog, Configuration, Configurations, Error, LabelStyle, configuration_count,
+};
 
 #[test]
 fn the_count_formula_gives_the_papers_numbers() {
@@ -61,7 +63,10 @@ fn labels_follow_the_paper() {
     assert_eq!(c.indices(), [2, 0, 1]);
     assert_eq!(c.label(&three, LabelStyle::Dashed), "(3-1-2)");
     assert_eq!(Configuration::parse(&three, "1-2-3").unwrap().len(), 3);
-    assert_eq!(Configuration::parse(&simple, "41").unwrap().indices(), [3, 0]);
+    assert_eq!(
+        Configuration::parse(&simple, "41").unwrap().indices(),
+        [3, 0]
+    );
 }
 
 #[test]

@@ -3,7 +3,11 @@
 
 use std::f64::consts::TAU;
 
-use modik_geometry::{Pose, nalgebra::{Point3, Vector3}, rot_x, rot_y, rot_z};
+use modik_geometry::{
+    Pose,
+    nalgebra::{Point3, Vector3},
+    rot_x, rot_y, rot_z,
+};
 use modik_modular::{Catalog, Configuration, Error, JointStart, ModularRobot};
 use modik_testkit::{SeededRng, assert_pose_eq, tol};
 
@@ -42,10 +46,19 @@ fn generated_fk_of_the_three_stage_robot_is_eq_50() {
 #[test]
 fn the_rotary_module_becomes_two_revolute_joints_z_then_x() {
     let robot = robot(&Catalog::simple_robot(), "(4)");
-    let names: Vec<&str> = robot.chain().joints().iter().map(|j| j.name.as_str()).collect();
+    let names: Vec<&str> = robot
+        .chain()
+        .joints()
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
     assert_eq!(names, ["4.theta_z", "4.theta_x"]);
     let t = robot.chain().forward_kinematics(&[0.4, -1.1]);
-    assert_pose_eq(&t, &Pose::from_parts(Default::default(), rot_z(0.4) * rot_x(-1.1)), tol::COMPOSE);
+    assert_pose_eq(
+        &t,
+        &Pose::from_parts(Default::default(), rot_z(0.4) * rot_x(-1.1)),
+        tol::COMPOSE,
+    );
 }
 
 #[test]
@@ -56,7 +69,9 @@ fn slots_belong_to_positions() {
     assert_eq!(alone.translation.vector, Vector3::new(0.0475, 0.0, 1.950));
     // In 3-1-2 part 1 follows in slot 1, 0.15 m along y, and moves along the
     // rotated x axis.
-    let t = robot(&catalog, "(3-1-2)").chain().forward_kinematics(&[0.5, 0.2, 0.0, 0.0]);
+    let t = robot(&catalog, "(3-1-2)")
+        .chain()
+        .forward_kinematics(&[0.5, 0.2, 0.0, 0.0]);
     let expected_x = 0.0475 * 0.5f64.cos() + (0.2 + 0.125 + 0.1375) * 0.5f64.cos();
     assert!((t.translation.vector.x - expected_x).abs() <= tol::COMPOSE);
     assert!((t.translation.vector.y - 0.30).abs() <= tol::COMPOSE);
@@ -108,14 +123,22 @@ axes = [[0.0, 1.0, 0.0]]
     let catalog = Catalog::from_toml_str(text).unwrap();
     let configuration = Configuration::parse(&catalog, "12").unwrap();
     let err = ModularRobot::new(&catalog, &configuration).unwrap_err();
-    assert!(matches!(err, Error::Geometry(modik_geometry::Error::NonFinite { index: 1, .. })), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::Geometry(modik_geometry::Error::NonFinite { index: 1, .. })
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("element 1"), "{err}");
 }
 
 #[test]
 fn start_values_of_the_wrong_length_are_rejected() {
     let robot = robot(&Catalog::three_stage_robot(), "1-2-3");
-    let err = JointStart::Values(vec![0.0; 3]).resolve(&robot).unwrap_err();
+    let err = JointStart::Values(vec![0.0; 3])
+        .resolve(&robot)
+        .unwrap_err();
     assert_eq!(err, Error::StartLength { dof: 4, found: 3 });
     assert!(err.to_string().contains("3 start joint values"), "{err}");
 }
@@ -123,9 +146,17 @@ fn start_values_of_the_wrong_length_are_rejected() {
 #[test]
 fn a_start_value_outside_its_range_is_rejected() {
     let robot = robot(&Catalog::three_stage_robot(), "1-2-3");
-    let err = JointStart::Values(vec![0.0, 0.0, 0.2, 0.0]).resolve(&robot).unwrap_err();
+    let err = JointStart::Values(vec![0.0, 0.0, 0.2, 0.0])
+        .resolve(&robot)
+        .unwrap_err();
     match &err {
-        Error::StartOutOfRange { joint: 2, name, value, upper, .. } => {
+        Error::StartOutOfRange {
+            joint: 2,
+            name,
+            value,
+            upper,
+            ..
+        } => {
             assert_eq!((name.as_str(), *value, *upper), ("2.d_z", 0.2, 0.15));
         }
         other => panic!("unexpected {other:?}"),

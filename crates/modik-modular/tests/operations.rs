@@ -11,12 +11,21 @@ fn counts_depend_on_the_modules_not_their_order() {
     let mut by_set = std::collections::HashMap::new();
     for configuration in catalog.configurations() {
         let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-        let ops = count_step_operations(&robot, &p, &q, &vec![0.01; robot.dof()], &SimpleIkSettings::paper());
+        let ops = count_step_operations(
+            &robot,
+            &p,
+            &q,
+            &vec![0.01; robot.dof()],
+            &SimpleIkSettings::paper(),
+        );
         let mut set = configuration.indices().to_vec();
         set.sort_unstable();
         let previous = by_set.insert(set, ops);
         assert!(previous.is_none_or(|o| o == ops), "{configuration:?}");
-        assert_eq!(ops.total.arithmetic(), ops.ik_step.arithmetic() + ops.forward_kinematics.arithmetic());
+        assert_eq!(
+            ops.total.arithmetic(),
+            ops.ik_step.arithmetic() + ops.forward_kinematics.arithmetic()
+        );
     }
 }
 
@@ -27,7 +36,13 @@ fn every_module_adds_to_the_chain_and_the_ik_step_is_shared() {
     let count = |label: &str| {
         let configuration = modik_modular::Configuration::parse(&catalog, label).unwrap();
         let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-        count_step_operations(&robot, &p, &q, &vec![0.01; robot.dof()], &SimpleIkSettings::paper())
+        count_step_operations(
+            &robot,
+            &p,
+            &q,
+            &vec![0.01; robot.dof()],
+            &SimpleIkSettings::paper(),
+        )
     };
     let (one, two, four) = (count("(1)"), count("(12)"), count("(1234)"));
     assert_eq!(one.ik_step, four.ik_step);

@@ -44,7 +44,11 @@ fn starting_d2_at_mid_range_follows_the_sinusoid_exactly() {
     let start = JointStart::Values(vec![0.0, 0.0, 0.075, 0.0]);
     for n in [10, 100] {
         let (_, run) = run(&robot, start.clone(), n);
-        assert!(run.error.max_m <= tol::REPLAY, "n = {n}: {}", run.error.max_m);
+        assert!(
+            run.error.max_m <= tol::REPLAY,
+            "n = {n}: {}",
+            run.error.max_m
+        );
         assert_eq!(run.generated.len(), n);
     }
 }
@@ -58,7 +62,11 @@ fn from_the_home_pose_only_the_stretch_below_the_start_is_missed() {
     for (k, (&e, p)) in run.error.per_sample_m.iter().zip(path.points()).enumerate() {
         if e > tol::REPLAY {
             assert!(p.z < start_z, "sample {k} above the start has error {e}");
-            assert!(e <= start_z - p.z + tol::REPLAY, "sample {k}: {e} > {}", start_z - p.z);
+            assert!(
+                e <= start_z - p.z + tol::REPLAY,
+                "sample {k}: {e} > {}",
+                start_z - p.z
+            );
         }
     }
     // d2 never leaves its range.
@@ -73,15 +81,26 @@ fn the_x_translation_is_shared_in_proportion_to_the_ranges() {
     let (_, run) = run(&robot, JointStart::Values(vec![0.0, 0.0, 0.075, 0.0]), 40);
     let last = run.trajectory.sample(run.trajectory.sample_count() - 1);
     // a1 : a2 = 1.0 : 0.15.
-    assert!((last[0] * 0.15 - last[1] * 1.0).abs() <= tol::COMPOSE, "{last:?}");
+    assert!(
+        (last[0] * 0.15 - last[1] * 1.0).abs() <= tol::COMPOSE,
+        "{last:?}"
+    );
 }
 
 #[test]
 fn the_rotation_follows_the_tangent_whatever_the_slot() {
     let pi = std::f64::consts::PI;
     let path = sinusoid(Point3::new(0.31, 0.3, 1.95), 40);
-    let first = follow(&robot("3-1-2"), JointStart::Values(vec![pi, 0.0, 0.0, 0.075]), &path);
-    let last = follow(&robot("1-2-3"), JointStart::Values(vec![0.0, 0.0, 0.075, pi]), &path);
+    let first = follow(
+        &robot("3-1-2"),
+        JointStart::Values(vec![pi, 0.0, 0.0, 0.075]),
+        &path,
+    );
+    let last = follow(
+        &robot("1-2-3"),
+        JointStart::Values(vec![0.0, 0.0, 0.075, pi]),
+        &path,
+    );
     for k in 0..first.trajectory.sample_count() {
         let (a, b) = (first.trajectory.sample(k)[0], last.trajectory.sample(k)[3]);
         assert!((a - b).abs() <= tol::COMPOSE, "sample {k}: {a} vs {b}");

@@ -6,8 +6,8 @@ use std::collections::HashSet;
 use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_modular::{
     Catalog, CatalogDescription, Configuration, Configurations, JointStart, LabelStyle,
-    ModularRobot, ModuleDescription, SimpleIkSettings, configuration_count, ik_step,
-    replay_simple, simple_ik,
+    ModularRobot, ModuleDescription, SimpleIkSettings, configuration_count, ik_step, replay_simple,
+    simple_ik,
 };
 use modik_path::{Interval, Parametric, Path, Sampling};
 use modik_testkit::tol;
@@ -30,7 +30,11 @@ fn smooth_path() -> impl Strategy<Value = Path> {
         -3.0..3.0f64,
     )
         .prop_map(|(c, a, b, w1, w2, phase)| {
-            let (c, a, b) = (Vector3::from(c) + Vector3::new(0.0, 2.0, 0.0), Vector3::from(a), Vector3::from(b));
+            let (c, a, b) = (
+                Vector3::from(c) + Vector3::new(0.0, 2.0, 0.0),
+                Vector3::from(a),
+                Vector3::from(b),
+            );
             let curve = Parametric::new(Interval::new(0.0, 1.0), move |t: f64| {
                 Point3::from(c + a * (w1 * t + phase).cos() + b * (w2 * t).sin())
             });
@@ -44,7 +48,8 @@ fn point_off_the_axes() -> impl Strategy<Value = Point3<f64>> {
 }
 
 fn module_description() -> impl Strategy<Value = ModuleDescription> {
-    let axis = prop::array::uniform3(-1.0..1.0f64).prop_filter("non-zero", |a| Vector3::from(*a).norm() > 0.1);
+    let axis = prop::array::uniform3(-1.0..1.0f64)
+        .prop_filter("non-zero", |a| Vector3::from(*a).norm() > 0.1);
     (
         0..3usize,
         prop::collection::vec(axis, 1..3),
@@ -66,7 +71,11 @@ fn module_description() -> impl Strategy<Value = ModuleDescription> {
                 axes,
                 ranges: limited.then(|| vec![[-0.5, 1.5]; dof]),
                 mass_kg,
-                inertia_kg_m2: [[moments[0], 0.0, 0.0], [0.0, moments[1], 0.0], [0.0, 0.0, moments[2]]],
+                inertia_kg_m2: [
+                    [moments[0], 0.0, 0.0],
+                    [0.0, moments[1], 0.0],
+                    [0.0, 0.0, moments[2]],
+                ],
                 centre_of_mass_m: offset,
                 end_effector_m: [offset[1], 0.0, offset[0]],
             }

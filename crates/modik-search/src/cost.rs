@@ -134,8 +134,16 @@ fn inertia_penalty(robot: &ModularRobot, run: &ConfigurationRun) -> f64 {
     let trajectory = &run.trajectory;
     let joints = robot.chain().joints();
     let modules = robot.modules();
+    // Revolute joints that can contribute: their module has an inertia
+    // tensor or a module after it has mass (the others add exactly 0, and
+    // skipping them spares a chain walk per sample for massless pools).
     let revolute: Vec<usize> = (0..joints.len())
-        .filter(|&j| joints[j].kind == JointKind::Revolute)
+        .filter(|&j| {
+            let position = robot.position_of_joint(j);
+            joints[j].kind == JointKind::Revolute
+                && (modules[position].inertia_kg_m2().amax() != 0.0
+                    || modules[position + 1..].iter().any(|m| m.mass_kg() != 0.0))
+        })
         .collect();
     if revolute.is_empty() {
         return 0.0;

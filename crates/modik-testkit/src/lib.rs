@@ -61,6 +61,35 @@ pub mod tol {
     /// laws, |ln| ≤ 20 and x spread ≥ a factor of 2: round-off ε·|ln y| /
     /// spread of ln x ≈ 1e-14 per point, summed over ≤ 10 points.
     pub const LOG_LOG_FIT: f64 = 1e-12;
+
+    /// Identities of an SVD-based result (orthonormal null-space basis,
+    /// `J N = 0`, a consistent minimum-norm solve `J δ = Δ` relative to
+    /// `|Δ|`) for matrices up to 30 × 30 with entries ≤ 2 and condition
+    /// number ≤ 1e3: backward error ≈ c·max(m, n)·ε·|A| ≈ 1e-14, times the
+    /// condition number for solves; 1e-11 leaves a margin.
+    pub const SVD_IDENTITY: f64 = 1e-11;
+
+    /// Two factorisations of the same linearised step (faer's SVD against a
+    /// Cholesky of the normal equations `J Jᵀ + λ²I`) at condition number
+    /// ≤ 100, relative to the step: the normal equations lose cond²·ε
+    /// ≈ 2e-12; 1e-10 leaves a margin.
+    pub const STEP_AGREEMENT: f64 = 1e-10;
+
+    /// Joint values after sample 1 of the SPEC §6 min-norm Newton reference
+    /// against the peer's: two Newton steps from the same start, computed in a
+    /// different floating-point order, agree to ≈ 1e-15; 1e-9 per joint is
+    /// the issue's acceptance bound.
+    pub const PEER_JOINTS_FIRST_SAMPLE: f64 = 1e-9;
+
+    /// Joint values at sample 1047 of the same reference: each of the 1047
+    /// warm-started solves stops anywhere below its 1e-9 m tolerance, so the
+    /// iterates may drift apart by up to ≈ 1e-9 m·|J⁺| per sample; 1e-6 per
+    /// joint is the issue's acceptance bound.
+    pub const PEER_JOINTS_LAST_SAMPLE: f64 = 1e-6;
+
+    /// Relative agreement of a mean tracking error with the peer benchmarks'
+    /// value quoted to three digits (SPEC §6): the issue accepts 10 %.
+    pub const PEER_MEAN_ERROR_RELATIVE: f64 = 0.1;
 }
 
 /// Where an angle is drawn from.

@@ -1,0 +1,198 @@
+//! The command line, as clap derives it.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use modik_search::SortKey;
+
+/// Rank configurations of a modular robot on a path, track a path with an
+/// arm, and print the built-in catalogs.
+#[derive(Debug, Parser)]
+#[command(name = "modik", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evaluate every configuration of a module catalog on a path and rank
+    /// them (with no files: the paper's simple robot on the curved sinusoid).
+    Rank(RankArgs),
+    /// Track a path with an arm: the joint trajectory and per-sample
+    /// diagnostics as CSV (with no files: the built-in 6-DOF arm on its task
+    /// path).
+    Track(TrackArgs),
+    /// Print a built-in catalog or arm as a file to copy and edit (with no
+    /// name: list them).
+    Catalog(CatalogArgs),
+}
+
+/// Where the path comes from.
+#[derive(Debug, Args)]
+pub struct PathArgs {
+    /// A CSV file of points, `x,y,z` or `t,x,y,z` per line (m), header
+    /// optional.
+    #[arg(long, value_name = "FILE", conflicts_with = "curve")]
+    pub path: Option<PathBuf>,
+    /// A named curve instead of a file.
+    #[arg(long, value_enum, value_name = "NAME")]
+    pub curve: Option<CurveName>,
+    /// Sample the curve every DT (its parameter's unit), end excluded.
+    #[arg(long, value_name = "DT", conflicts_with_all = ["points", "path"])]
+    pub dt: Option<f64>,
+    /// Sample the curve at N evenly spaced parameters, both ends included.
+    #[arg(long, value_name = "N", conflicts_with = "path")]
+    pub points: Option<usize>,
+}
+
+/// The built-in curves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CurveName {
+    /// `(cos t, sin t, sin 15t)`, π/3 ≤ t ≤ 2π/3 (paper eq 53); default dt 0.001.
+    CurvedSinusoid,
+    /// The unit circle `(cos t, sin t, 0)`, 0 ≤ t < 2π (eq 49); default dt 0.1.
+    Circle,
+    /// The planar sinusoid `z = 0.01 sin(2π x / 0.5)` in the x–z plane from
+    /// the origin over 1 m of x (eqs 51–52); default 100 points.
+    PlanarSinusoid,
+    /// The arm's task path `(0.6, −0.25, 0.3) + 0.25 (cos t, sin t, sin 15t)` m
+    /// (SPEC §6); default dt 0.001.
+    ArmSinusoid,
+}
+
+/// How configurations follow the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodName {
+    /// Simple-ik for catalogs with a rotary_zx module, planar otherwise.
+    Auto,
+    /// The simple robot's inverse kinematics by subproblem 2 (SPEC §4).
+    SimpleIk,
+    /// Rotations from the path-based map, translation from the prismatic
+    /// modules (planar paths only, SPEC §5).
+    Planar,
+}
+
+/// Where joints start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StartName {
+    /// The lower end of each range (0 when unlimited).
+    Lower,
+    /// The middle of each range (0 when unlimited).
+    Middle,
+}
+
+/// Arguments of `modik rank`.
+#[derive(Debug, Args)]
+pub struct RankArgs {
+    /// A module catalog, TOML or JSON (default: the simple robot).
+    #[arg(value_name = "CATALOG")]
+    pub catalog: Option<PathBuf>,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Keep the best K configurations (default: all).
+    #[arg(long, value_name = "K")]
+    pub top: Option<usize>,
+    /// What to rank by, smallest first.
+    #[arg(long, value_name = "KEY", default_value = "cost", value_parser = parse_sort_key)]
+    pub sort_by: SortKey,
+    /// Also write the ranking as JSON (schema: docs/search-json.md).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Also write the ranking as CSV, one row per configuration.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// How configurations follow the path.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub method: MethodName,
+    /// Where joints start.
+    #[arg(long, value_enum, default_value = "lower")]
+    pub start: StartName,
+    /// Weight of the actuation term of the cost.
+    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    pub weight_actuation: f64,
+    /// Weight of the inertia term of the cost.
+    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    pub weight_inertia: f64,
+    /// Weight of the path-error term of the cost.
+    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    pub weight_error: f64,
+    /// Evaluate every configuration, even provably identical ones.
+    #[arg(long)]
+    pub no_dedup: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// Arguments of `modik track`.
+#[derive(Debug, Args)]
+pub struct TrackArgs {
+    /// An arm, TOML or JSON (as `modik catalog arm` prints; default: the
+    /// built-in 6-DOF arm).
+    #[arg(value_name = "ARM")]
+    pub arm: Option<PathBuf>,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// How each sample is reached.
+    #[arg(long, value_enum, default_value = "newton")]
+    pub mode: ModeName,
+    /// Start joint values, comma-separated (rad or m; default: the paper's
+    /// start for the built-in arm on its task path, else all zero).
+    #[arg(long, value_name = "Q", value_delimiter = ',', allow_negative_numbers = true)]
+    pub start: Option<Vec<f64>>,
+    /// Write the CSV here instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Tracking modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModeName {
+    /// Newton's method to 1e-9 m at every sample (the reference).
+    Newton,
+    /// One damped step per sample with error feedback (λ = 1e-4 m).
+    ClosedLoop,
+    /// One damped step per sample with the path's own increments.
+    OpenLoop,
+}
+
+/// Arguments of `modik catalog`.
+#[derive(Debug, Args)]
+pub struct CatalogArgs {
+    /// Which one (omit to list them).
+    #[arg(value_enum, value_name = "NAME")]
+    pub name: Option<BuiltIn>,
+    /// File format.
+    #[arg(long, value_enum, default_value = "toml")]
+    pub format: FormatName,
+    /// Write here instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// The built-in files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BuiltIn {
+    /// The paper's simple robot (Fig. 2): prismatic x, y, z and the 2-DOF rotary joint.
+    SimpleRobot,
+    /// The paper's three-stage robot (Table 1, Fig. 5).
+    ThreeStageRobot,
+    /// The 6-DOF arm of SPEC §6.
+    Arm,
+}
+
+/// File formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatName {
+    /// TOML.
+    Toml,
+    /// JSON.
+    Json,
+}
+
+fn parse_sort_key(text: &str) -> Result<SortKey, String> {
+    text.parse().map_err(|error: modik_search::UnknownSortKey| error.to_string())
+}

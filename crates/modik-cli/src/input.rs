@@ -1,0 +1,164 @@
+//! Reading the user's files and named curves, with errors that name the
+//! file and the problem on one line.
+
+use std::path::Path as FsPath;
+
+use anyhow::{Context as _, Result, bail};
+use modik_mapping::{Chain, chain_from_json, chain_from_toml, paper_arm, paper_arm_task_curve};
+use modik_modular::Catalog;
+use modik_path::nalgebra::Point3;
+use modik_path::{Circle, Curve, CurvedSinusoid, Interval, Path, PlanarSinusoid, Sampling};
+
+use crate::cli::{CurveName, PathArgs};
+
+/// A file's format, from its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Toml,
+    Json,
+}
+
+fn format_of(file: &FsPath, what: &str) -> Result<Format> {
+    match file.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("toml") => Ok(Format::Toml),
+        Some(e) if e.eq_ignore_ascii_case("json") => Ok(Format::Json),
+        _ => bail!(
+            "{}: unknown {what} format (expected a .toml or .json file)",
+            file.display()
+        ),
+    }
+}
+
+fn read_text(file: &FsPath) -> Result<String> {
+    std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))
+}
+
+/// Joins a multi-line parser message (TOML's error snippets) into one line:
+/// the lines that quote the file (`  |`, `3 | …`, `  ^`) are dropped.
+pub fn one_line(message: &str) -> String {
+    let is_snippet = |line: &str| {
+        let rest = line.trim_start().trim_start_matches(|c: char| c.is_ascii_digit());
+        rest.starts_with('|') || line.trim().chars().all(|c| c == '^' || c == '-')
+    };
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|line| !line.is_empty() && !is_snippet(line))
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+/// The module catalog in `file`, or the simple robot.
+///
+/// # Errors
+/// A message naming the file: unreadable, unknown format, malformed, or
+/// invalid (no modules, bad values).
+pub fn load_catalog(file: Option<&FsPath>) -> Result<(Catalog, String)> {
+    let Some(file) = file else {
+        return Ok((Catalog::simple_robot(), "built-in simple robot".to_owned()));
+    };
+    let format = format_of(file, "catalog")?;
+    let text = read_text(file)?;
+    let parsed = match format {
+        Format::Toml => Catalog::from_toml_str(&text),
+        Format::Json => Catalog::from_json_str(&text),
+    };
+    let catalog =
+        parsed.map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
+    Ok((catalog, file.display().to_string()))
+}
+
+/// The arm in `file`, or the built-in 6-DOF arm; and whether it is the
+/// built-in one.
+///
+/// # Errors
+/// A message naming the file, as [`load_catalog`].
+pub fn load_arm(file: Option<&FsPath>) -> Result<(Chain, bool)> {
+    let Some(file) = file else {
+        return Ok((paper_arm(), true));
+    };
+    let format = format_of(file, "arm")?;
+    let text = read_text(file)?;
+    let parsed = match format {
+        Format::Toml => chain_from_toml(&text),
+        Format::Json => chain_from_json(&text),
+    };
+    let chain = parsed
+        .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
+    Ok((chain, false))
+}
+
+/// The path the arguments name: a CSV file, or a named curve (by default
+/// `default`) sampled as asked or by the curve's default. Returns the path
+/// and a short description of its source.
+///
+/// # Errors
+/// A message naming the file or the option and the problem.
+pub fn load_path(args: &PathArgs, default: CurveName) -> Result<(Path, String)> {
+    if let Some(file) = &args.path {
+        let text = read_text(file)?;
+        let path = Path::read_csv(text.as_bytes())
+            .map_err(|error| anyhow::anyhow!("{}: {error}", file.display()))?;
+        return Ok((path, file.display().to_string()));
+    }
+    let name = args.curve.unwrap_or(default);
+    let sampling = match (args.dt, args.points) {
+        (Some(dt), _) => Sampling::Step { dt },
+        (None, Some(n)) => Sampling::Count { n },
+        (None, None) => default_sampling(name),
+    };
+    let option = match sampling {
+        Sampling::Step { .. } => "--dt",
+        Sampling::Count { .. } => "--points",
+    };
+    let path = Path::from_curve(curve(name).as_ref(), &sampling)
+        .map_err(|error| anyhow::anyhow!("{option}: {error}"))?;
+    let label = match sampling {
+        Sampling::Step { dt } => format!("{} at dt = {dt}", curve_label(name)),
+        Sampling::Count { n } => format!("{} with {n} points", curve_label(name)),
+    };
+    Ok((path, label))
+}
+
+fn curve(name: CurveName) -> Box<dyn Curve> {
+    match name {
+        CurveName::CurvedSinusoid => Box::new(CurvedSinusoid::paper()),
+        CurveName::Circle => Box::new(Circle::paper()),
+        CurveName::PlanarSinusoid => Box::new(PlanarSinusoid::paper(
+            Point3::origin(),
+            Interval::new(0.0, 1.0),
+        )),
+        CurveName::ArmSinusoid => Box::new(paper_arm_task_curve()),
+    }
+}
+
+fn default_sampling(name: CurveName) -> Sampling {
+    match name {
+        CurveName::CurvedSinusoid | CurveName::ArmSinusoid => Sampling::Step { dt: 0.001 },
+        CurveName::Circle => Sampling::Step { dt: 0.1 },
+        CurveName::PlanarSinusoid => Sampling::Count { n: 100 },
+    }
+}
+
+fn curve_label(name: CurveName) -> &'static str {
+    match name {
+        CurveName::CurvedSinusoid => "curved-sinusoid",
+        CurveName::Circle => "circle",
+        CurveName::PlanarSinusoid => "planar-sinusoid",
+        CurveName::ArmSinusoid => "arm-sinusoid",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_snippets_are_dropped() {
+        let message = "invalid toml chain description: TOML parse error at line 1, column 5\n  |\n1 | abc\n  |     ^\nexpected `.`, `=`\n";
+        assert_eq!(
+            one_line(message),
+            "invalid toml chain description: TOML parse error at line 1, column 5: expected `.`, `=`"
+        );
+    }
+}

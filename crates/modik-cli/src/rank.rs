@@ -1,0 +1,274 @@
+//! `modik rank`: evaluate and rank every configuration of a catalog.
+
+use std::fmt::Write as _;
+use std::path::Path as FsPath;
+
+use anyhow::{Context as _, Result};
+use modik_modular::JointStart;
+use modik_search::{
+    CostWeights, FollowMethod, Ranked, Ranking, SearchSettings, search_with_progress,
+};
+use serde::Serialize;
+
+use crate::atomic::write_atomically;
+use crate::cli::{CurveName, MethodName, RankArgs, StartName};
+use crate::input::{load_catalog, load_path};
+use crate::progress::Progress;
+
+/// The `schema` value of the JSON document (docs/search-json.md).
+pub const JSON_SCHEMA: &str = "modik-rank/1";
+
+/// The JSON document `--json` writes: where the numbers come from, then the
+/// library's [`Ranking`] as it is.
+#[derive(Debug, Serialize)]
+struct Document<'a> {
+    schema: &'static str,
+    catalog: CatalogInfo<'a>,
+    path: PathInfo<'a>,
+    method: &'static str,
+    #[serde(flatten)]
+    ranking: &'a Ranking,
+}
+
+#[derive(Debug, Serialize)]
+struct CatalogInfo<'a> {
+    name: &'a str,
+    source: &'a str,
+    modules: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct PathInfo<'a> {
+    source: &'a str,
+    points: usize,
+}
+
+/// One row of `--csv`.
+#[derive(Debug, Serialize)]
+struct CsvRow<'a> {
+    rank: usize,
+    label: &'a str,
+    cost: f64,
+    cost_actuation: f64,
+    cost_inertia: f64,
+    cost_error: f64,
+    mean_error_m: f64,
+    max_error_m: f64,
+    rms_error_m: f64,
+    one_norm_error_m: f64,
+    mean_step_error_m: f64,
+    reachable: bool,
+    limit_steps: usize,
+    operations_per_step: Option<u64>,
+    modules: usize,
+    dof: usize,
+    index: u64,
+    evaluated_as: &'a str,
+}
+
+impl<'a> CsvRow<'a> {
+    fn new(entry: &'a Ranked) -> Self {
+        let e = &entry.evaluation;
+        Self {
+            rank: entry.rank,
+            label: &e.label,
+            cost: e.cost,
+            cost_actuation: e.cost_terms.actuation,
+            cost_inertia: e.cost_terms.inertia,
+            cost_error: e.cost_terms.error,
+            mean_error_m: e.mean_error_m,
+            max_error_m: e.max_error_m,
+            rms_error_m: e.rms_error_m,
+            one_norm_error_m: e.one_norm_error_m,
+            mean_step_error_m: e.mean_step_error_m,
+            reachable: e.reachable,
+            limit_steps: e.limit_steps,
+            operations_per_step: e.operations_per_step,
+            modules: e.modules,
+            dof: e.dof,
+            index: e.index,
+            evaluated_as: &e.evaluated_as,
+        }
+    }
+}
+
+/// Runs `modik rank`.
+///
+/// # Errors
+/// Bad input files or options, and search failures, each as one line
+/// naming the file or option.
+pub fn run(args: &RankArgs) -> Result<()> {
+    let (catalog, catalog_source) = load_catalog(args.catalog.as_deref())?;
+    let (path, path_source) = load_path(&args.path, CurveName::CurvedSinusoid)?;
+    let settings = settings(args, &catalog);
+    let method = match settings.evaluation.method {
+        FollowMethod::SimpleIk(_) => "simple-ik",
+        FollowMethod::Planar(_) => "planar",
+    };
+    let total = modik_modular::configuration_count(catalog.len()).unwrap_or(u64::MAX);
+    let mut progress = Progress::new(total, "ranking");
+    let searched = with_threads(args.threads, || {
+        search_with_progress(&catalog, &path, &settings, &mut |p| progress.set(p.done))
+    })?;
+    progress.finish();
+    let ranking = searched.with_context(|| format!("{catalog_source} on {path_source}"))?;
+
+    print!(
+        "{}",
+        table(&ranking, catalog.name(), &path_source, path.point_count())
+    );
+    if let Some(file) = &args.json {
+        let document = Document {
+            schema: JSON_SCHEMA,
+            catalog: CatalogInfo {
+                name: catalog.name(),
+                source: &catalog_source,
+                modules: catalog.len(),
+            },
+            path: PathInfo {
+                source: &path_source,
+                points: path.point_count(),
+            },
+            method,
+            ranking: &ranking,
+        };
+        let mut text = serde_json::to_string_pretty(&document)
+            .context("cannot serialise the ranking as json")?;
+        text.push('\n');
+        write_atomically(file, text.as_bytes())?;
+    }
+    if let Some(file) = &args.csv {
+        write_atomically(file, &csv_bytes(&ranking, file)?)?;
+    }
+    Ok(())
+}
+
+fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings {
+    let mut settings = SearchSettings::for_catalog(catalog);
+    let evaluation = &mut settings.evaluation;
+    match args.method {
+        MethodName::Auto => {}
+        MethodName::SimpleIk => {
+            evaluation.method = FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper());
+        }
+        MethodName::Planar => evaluation.method = FollowMethod::Planar(FollowMethod::planar_map()),
+    }
+    evaluation.start = match args.start {
+        StartName::Lower => JointStart::Lower,
+        StartName::Middle => JointStart::Middle,
+    };
+    evaluation.weights = CostWeights {
+        actuation: args.weight_actuation,
+        inertia: args.weight_inertia,
+        error: args.weight_error,
+    };
+    settings.sort_by = args.sort_by;
+    settings.top = args.top.unwrap_or(usize::MAX);
+    settings.deduplicate = !args.no_dedup;
+    settings
+}
+
+/// Runs `f` on a pool of `threads` threads, or on the global pool.
+fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
+    match threads {
+        None => Ok(f()),
+        Some(0) => anyhow::bail!("--threads: must be at least 1"),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .context("--threads: cannot start the thread pool")?;
+            Ok(pool.install(f))
+        }
+    }
+}
+
+fn csv_bytes(ranking: &Ranking, file: &FsPath) -> Result<Vec<u8>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for entry in &ranking.results {
+        writer
+            .serialize(CsvRow::new(entry))
+            .with_context(|| format!("cannot write {}", file.display()))?;
+    }
+    writer
+        .into_inner()
+        .map_err(|error| anyhow::anyhow!("cannot write {}: {}", file.display(), error.error()))
+}
+
+/// The ranking as a plain-text table for the terminal.
+fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String {
+    let mut out = String::new();
+    let evaluated = if ranking.evaluated == ranking.configurations {
+        String::new()
+    } else {
+        format!(" ({} evaluated, the rest provably identical)", ranking.evaluated)
+    };
+    // Writing to a String cannot fail.
+    let _ = writeln!(
+        out,
+        "{catalog}: {} configurations{evaluated} on {path} ({points} points), by {}",
+        ranking.configurations, ranking.sort_by
+    );
+    let header = [
+        "rank", "config", "cost", "actuation", "inertia", "error", "mean err m", "max err m",
+        "ops/step", "reach", "limits",
+    ];
+    let rows: Vec<[String; 11]> = ranking
+        .results
+        .iter()
+        .map(|entry| {
+            let e = &entry.evaluation;
+            [
+                entry.rank.to_string(),
+                e.label.clone(),
+                number(e.cost),
+                number(e.cost_terms.actuation),
+                number(e.cost_terms.inertia),
+                number(e.cost_terms.error),
+                number(e.mean_error_m),
+                number(e.max_error_m),
+                e.operations_per_step.map_or_else(|| "-".to_owned(), |n| n.to_string()),
+                if e.reachable { "yes" } else { "no" }.to_owned(),
+                e.limit_steps.to_string(),
+            ]
+        })
+        .collect();
+    let mut widths = header.map(str::len);
+    for row in &rows {
+        for (width, cell) in widths.iter_mut().zip(row) {
+            *width = (*width).max(cell.len());
+        }
+    }
+    let line = |cells: &[&str]| {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(widths)
+            .enumerate()
+            .map(|(i, (cell, width))| {
+                if i == 1 {
+                    format!("{cell:<width$}")
+                } else {
+                    format!("{cell:>width$}")
+                }
+            })
+            .collect();
+        padded.join("  ").trim_end().to_owned()
+    };
+    let _ = writeln!(out, "{}", line(&header));
+    for row in &rows {
+        let cells: Vec<&str> = row.iter().map(String::as_str).collect();
+        let _ = writeln!(out, "{}", line(&cells));
+    }
+    out
+}
+
+/// Four significant digits, in scientific notation away from 1.
+fn number(value: f64) -> String {
+    if value == 0.0 {
+        "0".to_owned()
+    } else if (1e-3..1e5).contains(&value.abs()) {
+        format!("{value:.4}")
+    } else {
+        format!("{value:.3e}")
+    }
+}

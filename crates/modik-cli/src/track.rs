@@ -1,0 +1,110 @@
+//! `modik track`: an arm's joint trajectory along a path, with diagnostics.
+
+use std::io::Write as _;
+
+use anyhow::{Context as _, Result};
+use modik_geometry::JointKind;
+use modik_mapping::{Chain, MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, track};
+use modik_path::Path;
+
+use crate::atomic::write_atomically;
+use crate::cli::{CurveName, ModeName, TrackArgs};
+use crate::input::{load_arm, load_path};
+
+/// Runs `modik track`.
+///
+/// # Errors
+/// Bad input files or options, and tracking failures (with the sample),
+/// each as one line.
+pub fn run(args: &TrackArgs) -> Result<()> {
+    let (chain, built_in) = load_arm(args.arm.as_deref())?;
+    let arm_source = args
+        .arm
+        .as_ref()
+        .map_or_else(|| "built-in arm".to_owned(), |f| f.display().to_string());
+    let (path, path_source) = load_path(&args.path, CurveName::ArmSinusoid)?;
+    let start = match &args.start {
+        Some(values) => values.clone(),
+        None if built_in => PAPER_ARM_Q_START.to_vec(),
+        None => vec![0.0; chain.dof()],
+    };
+    let config = match args.mode {
+        ModeName::Newton => MappingConfig::reference(),
+        ModeName::ClosedLoop => MappingConfig::reference_closed_loop(),
+        ModeName::OpenLoop => MappingConfig::reference_open_loop(),
+    };
+    let trajectory = track(&chain, &Task::from_path(&path), &start, &config)
+        .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
+    let bytes = csv_bytes(&chain, &path, &trajectory)?;
+    match &args.out {
+        Some(file) => write_atomically(file, &bytes)?,
+        None => std::io::stdout()
+            .lock()
+            .write_all(&bytes)
+            .context("cannot write to standard output")?,
+    }
+    let summary = trajectory.summary();
+    eprintln!(
+        "tracked {} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m, {} flagged",
+        summary.samples,
+        summary.mean_error_m,
+        summary.max_error_m,
+        trajectory.steps().iter().filter(|s| s.is_flagged()).count()
+    );
+    Ok(())
+}
+
+/// One row per sample: the diagnostics (from `sample` on), the sample's
+/// time, target and reached position, and the joint values.
+fn csv_bytes(chain: &Chain, path: &Path, trajectory: &Trajectory) -> Result<Vec<u8>> {
+    let steps = trajectory.steps();
+    let Some(first) = steps.first() else {
+        return Ok(Vec::new());
+    };
+    let mut header = diagnostics_header(first)?;
+    for name in ["t", "target_x_m", "target_y_m", "target_z_m"] {
+        header.push(name.to_owned());
+    }
+    for name in ["achieved_x_m", "achieved_y_m", "achieved_z_m"] {
+        header.push(name.to_owned());
+    }
+    for joint in chain.joints() {
+        let unit = match joint.kind {
+            JointKind::Revolute => "rad",
+            JointKind::Prismatic => "m",
+        };
+        header.push(format!("{}_{unit}", joint.name));
+    }
+    let mut writer = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    writer.write_record(&header)?;
+    let times = path.times();
+    for (k, step) in steps.iter().enumerate() {
+        let target = path.points()[k];
+        let achieved = trajectory.achieved_m()[k];
+        let t = times.map(|t| t[k]);
+        writer.serialize((
+            step,
+            t,
+            [target.x, target.y, target.z],
+            [achieved.x, achieved.y, achieved.z],
+            trajectory.joints(k),
+        ))?;
+    }
+    writer
+        .into_inner()
+        .map_err(|error| anyhow::anyhow!("cannot write the trajectory: {}", error.error()))
+}
+
+/// The column names of the mapping crate's per-sample diagnostics, as csv
+/// derives them from the struct (so new fields appear without change here).
+fn diagnostics_header(sample: &modik_mapping::StepDiagnostics) -> Result<Vec<String>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.serialize(sample)?;
+    let bytes = writer
+        .into_inner()
+        .map_err(|error| anyhow::anyhow!("cannot write the trajectory: {}", error.error()))?;
+    let mut reader = csv::Reader::from_reader(bytes.as_slice());
+    Ok(reader.headers()?.iter().map(str::to_owned).collect())
+}

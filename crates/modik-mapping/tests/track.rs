@@ -1,0 +1,174 @@
+//! Behaviour of the tracking pipeline: modes, angle-sum rows, secondary
+//! objectives, redundant chains.
+
+#![allow(clippy::unwrap_used)]
+
+use modik_mapping::nalgebra::{Point3, Vector3};
+use modik_mapping::{
+    MappingConfig, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, RankCutoff,
+    SecondaryObjective, Task, TrackingMode, Trajectory, null_space, paper_arm,
+    paper_arm_task_curve, track,
+};
+use modik_path::{Path, Sampling};
+use modik_testkit::tol;
+
+mod common;
+use common::snake;
+
+fn arm_task(dt: f64) -> Task {
+    Task::from_path(&Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt }).unwrap())
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn last(trajectory: &Trajectory) -> &[f64] {
+    trajectory.joints(trajectory.len() - 1)
+}
+
+#[test]
+fn increments_accumulate_into_the_path() {
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 0.01 }).unwrap();
+    let points = path.points();
+    let increments: Vec<Vector3<f64>> = points.windows(2).map(|w| w[1] - w[0]).collect();
+    let task = Task::from_increments(points[0], &increments).unwrap();
+    assert_eq!(task.len(), points.len());
+    for (target, p) in task.targets().iter().zip(points) {
+        assert!((target.position_m - p).norm() <= tol::REPLAY);
+    }
+}
+
+#[test]
+fn open_loop_starts_without_a_step_and_closed_loop_corrects_the_start() {
+    let task = arm_task(0.01);
+    let open = track(
+        &paper_arm(),
+        &task,
+        &PAPER_ARM_Q_START,
+        &MappingConfig::reference_open_loop(),
+    )
+    .unwrap();
+    assert_eq!(open.steps()[0].iterations, 0);
+    assert_eq!(open.joints(0), &PAPER_ARM_Q_START);
+    assert!(open.steps()[1..].iter().all(|s| s.iterations == 1));
+    let closed = track(
+        &paper_arm(),
+        &task,
+        &PAPER_ARM_Q_START,
+        &MappingConfig::reference_closed_loop(),
+    )
+    .unwrap();
+    assert!(closed.steps().iter().all(|s| s.iterations == 1));
+    assert_eq!(closed.len(), task.len());
+    for (k, step) in closed.steps().iter().enumerate() {
+        let reached = paper_arm()
+            .forward_kinematics(closed.joints(k))
+            .translation
+            .vector;
+        assert_eq!(closed.achieved_m()[k].coords, reached);
+        assert_eq!(step.sample, k);
+    }
+}
+
+#[test]
+fn newton_with_angle_sum_rows_meets_positions_and_sums() {
+    // Hold A = q2 + q3 + q5 and B = q1 + q4 + q6 at their start values: five
+    // constraints on six joints.
+    let task = arm_task(0.01);
+    let steps = vec![0.0; task.len() - 1];
+    let sum = |joints: &[usize]| joints.iter().map(|&i| PAPER_ARM_Q_START[i]).sum::<f64>();
+    let task = task
+        .with_angle_sum_increments(&PAPER_ARM_Z_JOINTS, sum(&PAPER_ARM_Z_JOINTS), &steps)
+        .unwrap()
+        .with_angle_sum_increments(&PAPER_ARM_Y_JOINTS, sum(&PAPER_ARM_Y_JOINTS), &steps)
+        .unwrap();
+    let config = MappingConfig::reference();
+    let trajectory = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &config).unwrap();
+    let summary = trajectory.summary();
+    assert!(summary.max_error_m < config.newton.position_tol_m);
+    assert!(
+        trajectory
+            .steps()
+            .iter()
+            .all(|s| s.angle_sum_error_rad < config.newton.angle_tol_rad)
+    );
+    assert!(
+        trajectory.steps()[1..]
+            .iter()
+            .all(|s| s.rows == 5 && s.rank == Some(5))
+    );
+    for q in trajectory.joint_rows() {
+        let a = q[1] + q[2] + q[4];
+        assert!((a - sum(&PAPER_ARM_Z_JOINTS)).abs() < config.newton.angle_tol_rad);
+    }
+}
+
+#[test]
+fn posture_objective_keeps_the_tracking_and_stays_nearer_the_posture() {
+    let task = arm_task(0.002);
+    let plain = MappingConfig::reference_closed_loop();
+    let with_posture = plain.clone().with_secondary(SecondaryObjective::Posture {
+        reference: PAPER_ARM_Q_START.to_vec(),
+        gain: 0.05,
+    });
+    let a = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &plain).unwrap();
+    let b = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &with_posture).unwrap();
+    let (ea, eb) = (a.summary().mean_error_m, b.summary().mean_error_m);
+    assert!(
+        eb <= 2.0 * ea,
+        "posture raised the mean error from {ea:e} to {eb:e}"
+    );
+    let (da, db) = (
+        distance(last(&a), &PAPER_ARM_Q_START),
+        distance(last(&b), &PAPER_ARM_Q_START),
+    );
+    assert!(db < da, "distance to the posture: {db} with, {da} without");
+}
+
+#[test]
+fn redundant_chain_tracks_a_line_with_a_27_dimensional_null_space() {
+    let chain = snake(30);
+    let q0: Vec<f64> = (0..30).map(|i| 0.1 * ((i % 7) as f64 - 3.0)).collect();
+    let jc = chain.jacobian(&q0).rows(3, 3).into_owned();
+    assert_eq!(
+        null_space(&jc, RankCutoff::MachinePrecision)
+            .unwrap()
+            .basis
+            .ncols(),
+        27
+    );
+    let start = chain.forward_kinematics(&q0).translation.vector;
+    let points: Vec<Point3<f64>> = (0..50)
+        .map(|k| Point3::from(start + Vector3::new(-1.0, 1.0, 0.5) * (k as f64 * 1e-3)))
+        .collect();
+    let config = MappingConfig::reference();
+    let trajectory = track(&chain, &Task::from_points(&points).unwrap(), &q0, &config).unwrap();
+    assert!(trajectory.summary().max_error_m < config.newton.position_tol_m);
+    assert_eq!(trajectory.dof(), 30);
+}
+
+#[test]
+fn modes_rank_as_newton_closed_open() {
+    let task = arm_task(0.005);
+    let mean = |mode| {
+        let config = MappingConfig::reference_closed_loop().with_mode(mode);
+        track(&paper_arm(), &task, &PAPER_ARM_Q_START, &config)
+            .unwrap()
+            .summary()
+            .mean_error_m
+    };
+    let (newton, closed, open) = (
+        mean(TrackingMode::Newton),
+        mean(TrackingMode::ClosedLoop),
+        mean(TrackingMode::OpenLoop),
+    );
+    assert!(
+        newton < closed && closed < open,
+        "{newton:e} {closed:e} {open:e}"
+    );
+}
