@@ -41,29 +41,46 @@ fn listing() -> String {
 /// The built-in `name` in `format`, with a comment saying how to use it
 /// (TOML only: JSON has no comments).
 pub fn file_text(name: BuiltIn, format: FormatName) -> Result<String> {
-    let (usage, value) = match name {
-        BuiltIn::SimpleRobot => (
-            "a module catalog: rank it with `modik rank FILE`",
-            serde_json::to_value(Catalog::simple_robot().description())?,
-        ),
-        BuiltIn::ThreeStageRobot => (
-            "a module catalog: rank it with `modik rank FILE`",
-            serde_json::to_value(Catalog::three_stage_robot().description())?,
-        ),
-        BuiltIn::Arm => (
-            "an arm: track a path with `modik track FILE`",
-            serde_json::to_value(paper_arm_description())?,
-        ),
-    };
+    match name {
+        BuiltIn::SimpleRobot => render(&Catalog::simple_robot().description(), CATALOG_HELP, format),
+        BuiltIn::ThreeStageRobot => {
+            render(&Catalog::three_stage_robot().description(), CATALOG_HELP, format)
+        }
+        BuiltIn::Arm => render(&paper_arm_description(), ARM_HELP, format),
+    }
+}
+
+const CATALOG_HELP: &str = "\
+# A modik module catalog: rank it with `modik rank THIS_FILE`.
+# Units: m, rad, kg, kg m^2. Each [[modules]] entry is one module:
+#   label             unique, no spaces, dashes, commas or parentheses
+#   kind              prismatic | revolute | rotary_zx (R_z then local R_x, no axes)
+#   axes              one local axis per degree of freedom
+#   ranges            [lower, upper] per degree of freedom; omit for unlimited
+#   mass_kg, inertia_kg_m2 (about the centre of mass), centre_of_mass_m
+#   end_effector_m    where the next module (or the tool) attaches
+# [[slots]] (optional) place the module at each position: translation_m,
+# rotation_vector_rad; positions without a slot use the identity.
+";
+
+const ARM_HELP: &str = "\
+# A modik arm: track a path with `modik track THIS_FILE`.
+# Units: m, rad. [[elements]] in order from the base, each one of
+#   type = \"fixed\"      translation_m, rotation_vector_rad
+#   type = \"revolute\"   name, axis, optional limits_rad = [lower, upper]
+#   type = \"prismatic\"  name, axis, optional limits_m = [lower, upper]
+";
+
+fn render(value: &impl serde::Serialize, help: &str, format: FormatName) -> Result<String> {
     Ok(match format {
         FormatName::Json => {
-            let mut text = serde_json::to_string_pretty(&value)?;
+            let mut text = serde_json::to_string_pretty(value)?;
             text.push('\n');
             text
         }
         FormatName::Toml => {
-            let body = toml::to_string(&value).context("cannot write the file as toml")?;
-            format!("# modik: {usage}.\n# Units: m, rad, kg, kg m^2.\n\n{body}")
+            let body = toml::to_string(value).context("cannot write the file as toml")?;
+            format!("{help}\n{body}")
         }
     })
 }

@@ -41,7 +41,12 @@ pub struct PathArgs {
     #[arg(long, value_enum, value_name = "NAME")]
     pub curve: Option<CurveName>,
     /// Sample the curve every DT (its parameter's unit), end excluded.
-    #[arg(long, value_name = "DT", conflicts_with_all = ["points", "path"])]
+    #[arg(
+        long,
+        value_name = "DT",
+        allow_negative_numbers = true,
+        conflicts_with_all = ["points", "path"]
+    )]
     pub dt: Option<f64>,
     /// Sample the curve at N evenly spaced parameters, both ends included.
     #[arg(long, value_name = "N", conflicts_with = "path")]
@@ -111,13 +116,13 @@ pub struct RankArgs {
     #[arg(long, value_enum, default_value = "lower")]
     pub start: StartName,
     /// Weight of the actuation term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
     pub weight_actuation: f64,
     /// Weight of the inertia term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
     pub weight_inertia: f64,
     /// Weight of the path-error term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
     pub weight_error: f64,
     /// Evaluate every configuration, even provably identical ones.
     #[arg(long)]

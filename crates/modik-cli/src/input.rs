@@ -37,7 +37,10 @@ fn read_text(file: &FsPath) -> Result<String> {
 /// the lines that quote the file (`  |`, `3 | …`, `  ^`) are dropped.
 pub fn one_line(message: &str) -> String {
     let is_snippet = |line: &str| {
-        let rest = line.trim_start().trim_start_matches(|c: char| c.is_ascii_digit());
+        let rest = line
+            .trim_start()
+            .trim_start_matches(|c: char| c.is_ascii_digit())
+            .trim_start();
         rest.starts_with('|') || line.trim().chars().all(|c| c == '^' || c == '-')
     };
     message

@@ -87,6 +87,9 @@ impl Joint {
 pub struct Chain {
     joints: Vec<Joint>,
     last_from_tool: Pose,
+    /// `parent_from_joint[i] == identity`, precomputed so the walk skips
+    /// those products (slots of stacked modules are often identities).
+    identity_parents: Vec<bool>,
 }
 
 impl Chain {
@@ -112,9 +115,14 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
+        let identity_parents = joints
+            .iter()
+            .map(|j| j.parent_from_joint == Pose::identity())
+            .collect();
         Ok(Self {
             joints,
             last_from_tool,
+            identity_parents,
         })
     }
 
@@ -144,7 +152,21 @@ impl Chain {
         );
         let mut base_from_frame = Pose::identity();
         for (i, (joint, &value)) in self.joints.iter().zip(q).enumerate() {
-            base_from_frame = base_from_frame * joint.parent_from_joint * joint.motion(value);
+            if !self.identity_parents[i] {
+                base_from_frame *= joint.parent_from_joint;
+            }
+            // The joint's motion, specialised: a rotation only turns the
+            // frame, a translation only moves it (the same as composing
+            // `joint.motion(value)`, at a fraction of the cost).
+            match joint.kind {
+                JointKind::Revolute => {
+                    base_from_frame.rotation *= UnitQuaternion::from_axis_angle(&joint.axis, value);
+                }
+                JointKind::Prismatic => {
+                    base_from_frame.translation.vector +=
+                        base_from_frame.rotation * (joint.axis.into_inner() * value);
+                }
+            }
             visit(i, &base_from_frame);
         }
         base_from_frame * self.last_from_tool

@@ -162,9 +162,12 @@ pub fn subproblem2(
             theta_1: subproblem1(a1, &c, q)?,
         })
     };
-    Ok(Subproblem2 {
-        plus: solve(base + a3 * gamma)?,
-        minus: solve(base - a3 * gamma)?,
-        kind,
-    })
+    let plus = solve(base + a3 * gamma)?;
+    // With γ = 0 both branches are the same point c: solve it once.
+    let minus = if gamma == 0.0 {
+        plus
+    } else {
+        solve(base - a3 * gamma)?
+    };
+    Ok(Subproblem2 { plus, minus, kind })
 }

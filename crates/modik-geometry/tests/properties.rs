@@ -200,3 +200,25 @@ fn exp_of_pure_translation_translates() {
         0.0,
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// The specialised walk equals the defining product
+    /// `Π (parent_from_joint_i · J_i(q_i)) · last_from_tool`.
+    #[test]
+    fn forward_kinematics_is_the_product_of_joint_motions(
+        q in proptest::collection::vec(-3.0..3.0f64, 5),
+        offsets in proptest::collection::vec(vector(0.5), 5),
+        axes in proptest::collection::vec(modik_testkit::unit_vector(), 5),
+    ) {
+        let chain = random_chain(&offsets, &axes);
+        let product = chain
+            .joints()
+            .iter()
+            .zip(&q)
+            .fold(Isometry3::identity(), |t, (j, &v)| t * j.parent_from_joint * j.motion(v))
+            * chain.last_from_tool();
+        assert_pose_eq(&chain.forward_kinematics(&q), &product, tol::COMPOSE);
+    }
+}

@@ -424,4 +424,24 @@ mod tests {
         ));
         assert_eq!(delta, [7.0, 7.0]);
     }
+
+    #[test]
+    fn normal_equations_refuse_an_ill_conditioned_system_that_cholesky_accepts() {
+        // cond(J_c) = 1e5, so cond(J_c J_cᵀ) = 1e10: factorisable, not trusted.
+        let mut j = Matrix6xX::zeros(3);
+        j[(3, 0)] = 1.0;
+        j[(4, 1)] = 1.0;
+        j[(5, 2)] = 1e-5;
+        let mut a = Matrix3::zeros();
+        for column in j.column_iter() {
+            let c = column.fixed_rows::<3>(3);
+            a += c * c.transpose();
+        }
+        assert!(a.cholesky().is_some());
+        let mut delta = [0.0; 3];
+        assert!(!normal_equations_step(&j, &Vector3::x(), 0.0, &mut delta));
+        j[(5, 2)] = 1e-2;
+        assert!(normal_equations_step(&j, &Vector3::x(), 0.0, &mut delta));
+        assert_eq!(delta, [1.0, 0.0, 0.0]);
+    }
 }

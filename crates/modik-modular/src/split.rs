@@ -14,6 +14,8 @@ use nalgebra::{Matrix3, Matrix3xX, Vector3};
 /// rotated a few thousand times.
 pub(crate) const PARALLEL_AXIS_SINE: f64 = 1e-9;
 
+const PARALLEL_AXIS_SINE_SQUARED: f64 = PARALLEL_AXIS_SINE * PARALLEL_AXIS_SINE;
+
 /// Singular values of the direction matrix at or below this are treated as
 /// zero in the least-squares fallback (directions are unit vectors, so the
 /// largest singular value is at least 1).
@@ -59,7 +61,7 @@ impl Splitter {
         let found = self
             .groups
             .iter()
-            .position(|g| g.cross(&direction).norm() <= PARALLEL_AXIS_SINE);
+            .position(|g| g.cross(&direction).norm_squared() <= PARALLEL_AXIS_SINE_SQUARED);
         let group = found.unwrap_or_else(|| {
             self.groups.push(direction);
             self.groups.len() - 1
@@ -149,6 +151,12 @@ impl Splitter {
                     gram[(a, b)] = self.groups[a].dot(&self.groups[b]);
                 }
             }
+            // Orthonormal directions (every prismatic joint before any
+            // rotation, the common case): the components are the projections.
+            if gram == Matrix3::identity() {
+                self.coefficients.extend(rhs.iter().take(g));
+                return;
+            }
             if let Some(cholesky) = gram.cholesky() {
                 let c = cholesky.solve(&rhs);
                 self.coefficients.extend(c.iter().take(g));
@@ -168,7 +176,15 @@ impl Splitter {
     /// a clamped member cannot take to the others. Returns whether any
     /// member was clamped.
     fn distribute(&mut self, group: usize, amount: f64) -> bool {
+        if amount == 0.0 {
+            return false;
+        }
         let in_group = |m: &Member| m.group == group;
+        let mut members = self.members.iter_mut().filter(|m| in_group(m));
+        if let (Some(only), None) = (members.next(), members.next()) {
+            only.contribution = amount.clamp(only.lo, only.hi);
+            return only.contribution != amount;
+        }
         let all_limited = self
             .members
             .iter()

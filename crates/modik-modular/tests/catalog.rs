@@ -384,3 +384,18 @@ fn a_catalog_without_modules_is_rejected() {
     assert_eq!(err, Error::EmptyCatalog);
     assert!(err.to_string().contains("got 0"), "{err}");
 }
+
+#[test]
+fn the_readme_example_catalog_loads() {
+    let readme = include_str!("../README.md");
+    let start = readme.find("```toml\n").expect("README has a TOML example") + "```toml\n".len();
+    let end = start + readme[start..].find("```").expect("the block is closed");
+    let catalog = Catalog::from_toml_str(&readme[start..end]).unwrap();
+    let reference = Catalog::three_stage_robot();
+    assert_eq!(catalog.len(), 2);
+    assert_eq!(catalog.slot(0), reference.slot(0));
+    for (example, built_in) in catalog.modules().iter().zip(reference.modules()) {
+        assert_eq!(example.joints(), built_in.joints());
+        assert_eq!(example.end_effector_m(), built_in.end_effector_m());
+    }
+}

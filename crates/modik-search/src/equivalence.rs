@@ -6,21 +6,26 @@ use nalgebra::Vector3;
 
 /// Decides which positions of a configuration may be permuted.
 ///
-/// A *run* is a maximal stretch of at least two consecutive positions whose
-/// modules are all *translational* (prismatic, every axis a signed basis
-/// vector of the module frame) and whose slots after the first position are
-/// pure translations. Permuting the modules of a run leaves unchanged:
+/// A configuration has a *run* when every one of its prismatic modules is
+/// *translational* (every axis a signed basis vector of the module frame),
+/// there are at least two of them, and nothing rotates between the first and
+/// the last of them (no revolute module, no slot with a rotation after the
+/// first): they then occupy consecutive positions. Permuting the modules of
+/// the run leaves unchanged:
 ///
 /// - the forward kinematics as a function of each module's joint values:
-///   inside a run no frame rotates, so the run's transform is the sum of its
-///   slot translations (tied to positions, so their sum is fixed), joint
+///   inside the run no frame rotates, so the run's transform is the sum of
+///   its slot translations (tied to positions, so their sum is fixed), joint
 ///   translations and end-effector offsets, which commute;
-/// - the world direction of every prismatic joint (the rotation entering the
-///   run is common), so the split of each translation among the joints —
-///   which depends only on the set of directions, ranges and current values,
-///   not on the order the joints come in — gives each module the same share.
-///   Basis axes are exactly parallel or orthogonal after any common
-///   rotation, so grouping same-direction joints cannot depend on the order;
+/// - the world direction of every prismatic joint: all of them are columns
+///   (±) of the one rotation entering the run, computed bit for bit alike,
+///   so they are exactly parallel or orthonormal. The split of each
+///   translation among the joints is then a projection on orthonormal
+///   directions shared in proportion to the ranges, which depends on the set
+///   of joints and not on their order. (Prismatic joints separated by a
+///   rotation can be nearly coplanar, where the split's least-squares
+///   solve is ill-conditioned and does depend on the order: such
+///   configurations are never merged.)
 /// - the frames of every joint after the run, hence the rotations;
 /// - every cost term: each joint keeps its module's mass and displacement,
 ///   and the centres of mass of modules after the run do not move. The run's
@@ -32,15 +37,17 @@ use nalgebra::Vector3;
 /// end or middle of the range), which [`Classifier::new`] is told.
 ///
 /// Identical holds in exact arithmetic; in floating point the summation
-/// order inside the split differs, so members agree to round-off.
+/// order inside the split differs, so members agree to round-off, and flags
+/// decided by exact comparisons (a range cut by a round-off amount) may
+/// differ among members: each member reports its representative's.
 #[derive(Debug, Clone)]
 pub(crate) struct Classifier {
-    /// Per catalog module: translational (see above).
+    /// Per catalog module: prismatic.
+    prismatic: Vec<bool>,
+    /// Per catalog module: prismatic with signed basis axes only.
     translational: Vec<bool>,
     /// Per catalog module: zero mass.
     massless: Vec<bool>,
-    /// Per catalog module: has a revolute degree of freedom.
-    revolute: Vec<bool>,
     /// Per configuration position: the slot is a pure translation.
     slot_translational: Vec<bool>,
     enabled: bool,
@@ -51,19 +58,18 @@ impl Classifier {
     /// is its own class.
     pub(crate) fn new(catalog: &Catalog, enabled: bool) -> Self {
         let modules = catalog.modules();
+        let prismatic: Vec<bool> = modules
+            .iter()
+            .map(|m| m.kind() == ModuleKind::Prismatic)
+            .collect();
         Self {
             translational: modules
                 .iter()
-                .map(|m| {
-                    m.kind() == ModuleKind::Prismatic
-                        && m.joints().iter().all(|j| is_signed_basis(&j.axis))
-                })
+                .zip(&prismatic)
+                .map(|(m, &p)| p && m.joints().iter().all(|j| is_signed_basis(&j.axis)))
                 .collect(),
+            prismatic,
             massless: modules.iter().map(|m| m.mass_kg() == 0.0).collect(),
-            revolute: modules
-                .iter()
-                .map(|m| m.kind() != ModuleKind::Prismatic)
-                .collect(),
             slot_translational: (0..modules.len())
                 .map(|position| catalog.slot(position).rotation.angle() == 0.0)
                 .collect(),
@@ -71,67 +77,49 @@ impl Classifier {
         }
     }
 
-    /// The runs of `configuration` as position ranges, in order.
-    fn runs(&self, modules: &[usize]) -> Vec<std::ops::Range<usize>> {
-        let mut runs = Vec::new();
+    /// The run of a configuration's module sequence, as a position range.
+    fn run(&self, modules: &[usize]) -> Option<std::ops::Range<usize>> {
         if !self.enabled {
-            return runs;
+            return None;
         }
-        let mut start = 0;
-        while start < modules.len() {
-            if !self.translational[modules[start]] {
-                start += 1;
-                continue;
-            }
-            let mut end = start + 1;
-            while end < modules.len()
-                && self.translational[modules[end]]
-                && self.slot_translational[end]
-            {
-                end += 1;
-            }
-            let after_revolute = modules[..start].iter().any(|&m| self.revolute[m]);
-            let massless = modules[start..end].iter().all(|&m| self.massless[m]);
-            if end - start >= 2 && (!after_revolute || massless) {
-                runs.push(start..end);
-            }
-            start = end;
-        }
-        runs
+        let first = modules.iter().position(|&m| self.prismatic[m])?;
+        let last = modules.iter().rposition(|&m| self.prismatic[m])?;
+        let run = first..last + 1;
+        let eligible = run.len() >= 2
+            && modules[run.clone()].iter().all(|&m| self.translational[m])
+            && run.clone().skip(1).all(|position| self.slot_translational[position]);
+        // Modules before the run are not prismatic: any of them rotates.
+        let after_revolute = first > 0;
+        let massless = modules[run.clone()].iter().all(|&m| self.massless[m]);
+        (eligible && (!after_revolute || massless)).then_some(run)
     }
 
     /// Whether `configuration` is its class's representative: the member
-    /// whose runs are each in ascending module order, which is also the
-    /// member that comes first in the enumeration.
+    /// whose run is in ascending module order, which is also the member that
+    /// comes first in the enumeration.
     pub(crate) fn is_representative(&self, configuration: &Configuration) -> bool {
         let modules = configuration.indices();
-        self.runs(modules)
-            .into_iter()
-            .all(|run| modules[run].is_sorted())
+        self.run(modules).is_none_or(|run| modules[run].is_sorted())
     }
 
     /// Every member of the class of `representative`, itself first, as
-    /// module index sequences: every ordering of each run.
+    /// module index sequences: every ordering of its run.
     pub(crate) fn members(&self, representative: &Configuration) -> Vec<Vec<usize>> {
         let modules = representative.indices();
-        let mut members = vec![modules.to_vec()];
-        for run in self.runs(modules) {
-            let mut expanded = Vec::new();
-            for member in &members {
-                let mut ordering = member[run.clone()].to_vec();
-                ordering.sort_unstable();
-                loop {
-                    let mut next = member.clone();
-                    next[run.clone()].copy_from_slice(&ordering);
-                    expanded.push(next);
-                    if !next_permutation(&mut ordering) {
-                        break;
-                    }
-                }
+        let Some(run) = self.run(modules) else {
+            return vec![modules.to_vec()];
+        };
+        let mut ordering = modules[run.clone()].to_vec();
+        ordering.sort_unstable();
+        let mut members = Vec::new();
+        loop {
+            let mut member = modules.to_vec();
+            member[run.clone()].copy_from_slice(&ordering);
+            members.push(member);
+            if !next_permutation(&mut ordering) {
+                return members;
             }
-            members = expanded;
         }
-        members
     }
 }
 
@@ -230,9 +218,18 @@ mod tests {
             .collect();
         all.sort();
         assert_eq!(covered, all);
-        // Without 4: the 7 subsets of {1, 2, 3}; with 4: each prismatic
-        // module before or after it, Σ_s C(3, s) 2^s = 27.
-        assert_eq!(representatives, 7 + 27);
+        // Without 4: one class per subset of {1, 2, 3}, 7. With 4 and the
+        // prismatic modules on one side of it: (4) and one class per side
+        // and subset, 1 + 2·7 = 15. With prismatic modules on both sides of
+        // 4: each configuration alone.
+        let split = catalog
+            .configurations()
+            .filter(|c| {
+                let m = c.indices();
+                m.iter().position(|&i| i == 3).is_some_and(|p| p > 0 && p + 1 < m.len())
+            })
+            .count();
+        assert_eq!(representatives, 7 + 15 + split);
     }
 
     #[test]

@@ -26,20 +26,19 @@ pub enum Error {
     },
     /// The path could not be mapped (for example, a non-planar path given to
     /// the planar method).
-    #[error("path: {0}")]
+    #[error(transparent)]
     Path(#[from] modik_path::Error),
     /// The modular crate rejected a setting (e.g. a non-finite rotary
     /// centre).
-    #[error("invalid settings: {0}")]
-    Settings(#[source] modik_modular::Error),
+    #[error(transparent)]
+    Settings(modik_modular::Error),
     /// The modular crate rejected a configuration or its start values.
-    #[error("configuration {label}: {source}")]
+    #[error("configuration {label}: {error}")]
     Configuration {
         /// The configuration's label.
         label: String,
         /// What went wrong.
-        #[source]
-        source: modik_modular::Error,
+        error: modik_modular::Error,
     },
 }
 

@@ -245,9 +245,9 @@ impl<'a> Evaluator<'a> {
     #[track_caller]
     pub fn evaluate(&self, configuration: &Configuration) -> Result<Evaluation> {
         let label = configuration.label(self.catalog, self.settings.label_style);
-        let wrap = |source| Error::Configuration {
+        let wrap = |error| Error::Configuration {
             label: label.clone(),
-            source,
+            error,
         };
         let robot = ModularRobot::new(self.catalog, configuration).map_err(wrap)?;
         let (run, operations_per_step) = match &self.prepared {

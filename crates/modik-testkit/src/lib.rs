@@ -90,6 +90,14 @@ pub mod tol {
     /// Relative agreement of a mean tracking error with the peer benchmarks'
     /// value quoted to three digits (SPEC §6): the issue accepts 10 %.
     pub const PEER_MEAN_ERROR_RELATIVE: f64 = 0.1;
+
+    /// Quantities equal in exact arithmetic but computed with the same terms
+    /// summed or factorised in another order (identical configurations of a
+    /// pool, whose joints reach the translation split in another order):
+    /// each of ≤ 100 steps differs by a few ε relative, and a replay
+    /// accumulates that per step, ≈ 1e-13 relative; compare with
+    /// `|a − b| ≤ REORDERED · (1 + max(|a|, |b|))`, a wide margin.
+    pub const REORDERED: f64 = 1e-10;
 }
 
 /// Where an angle is drawn from.

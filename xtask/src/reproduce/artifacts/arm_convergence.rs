@@ -30,8 +30,11 @@ const REFERENCE_DT: f64 = 1e-3;
 /// `--quick` keeps every 10th sample of `error_vs_t.csv`.
 const QUICK_TABLE_STRIDE: usize = 10;
 
+/// A named constructor of the settings of one mode.
+type ModeSettings = fn() -> MappingConfig;
+
 /// The modes, with the settings SPEC §6 states for each.
-const MODES: [(&str, fn() -> MappingConfig); 3] = [
+const MODES: [(&str, ModeSettings); 3] = [
     ("open_loop", MappingConfig::reference_open_loop),
     ("closed_loop", MappingConfig::reference_closed_loop),
     ("newton", MappingConfig::reference),
@@ -75,7 +78,12 @@ const ERROR_TOLERANCE: Tolerance = Tolerance {
 
 fn run_mode(config: &MappingConfig, dt: f64) -> anyhow::Result<(Path, Trajectory)> {
     let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt })?;
-    let trajectory = track(&paper_arm(), &Task::from_path(&path), &PAPER_ARM_Q_START, config)?;
+    let trajectory = track(
+        &paper_arm(),
+        &Task::from_path(&path),
+        &PAPER_ARM_Q_START,
+        config,
+    )?;
     Ok((path, trajectory))
 }
 
@@ -186,8 +194,15 @@ fn run(context: &Context) -> anyhow::Result<Output> {
     let mut sweep_series = Vec::new();
     let mut orders = Vec::new();
     for (name, mode_means) in &means {
-        let points = sweep.iter().copied().zip(mode_means.iter().copied()).collect();
-        sweep_series.push(Series::new(&format!("{name} mean error"), Shape::Circles(points)));
+        let points = sweep
+            .iter()
+            .copied()
+            .zip(mode_means.iter().copied())
+            .collect();
+        sweep_series.push(Series::new(
+            &format!("{name} mean error"),
+            Shape::Circles(points),
+        ));
         if *name == "newton" {
             continue;
         }

@@ -42,8 +42,8 @@ const PAPER_ORDER: [(usize, &[&str]); 4] = [
     (
         2,
         &[
-            "(41)", "(14)", "(31)", "(13)", "(21)", "(12)", "(34)", "(43)", "(24)", "(42)",
-            "(23)", "(32)",
+            "(41)", "(14)", "(31)", "(13)", "(21)", "(12)", "(34)", "(43)", "(24)", "(42)", "(23)",
+            "(32)",
         ],
     ),
     (1, &["(1)", "(4)", "(3)", "(2)"]),
@@ -60,7 +60,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         evaluated.iter().map(|e| (e.label.as_str(), e)).collect();
     let mut output = Output::default();
     output.parameter("order", "Table 4's listing, numbered 1…64 in sequence");
-    output.parameter("curve", "curved sinusoid at dt = 0.001 (eq 53), as in table4");
+    output.parameter(
+        "curve",
+        "curved sinusoid at dt = 0.001 (eq 53), as in table4",
+    );
 
     let mut table = Table::new(
         "configurations_in_paper_order",

@@ -15,7 +15,15 @@ mod table2;
 mod table4;
 
 /// Every artifact, in report order.
-pub const ALL: &[Artifact] = &[fig1::ARTIFACT, fig4::ARTIFACT, fig6::ARTIFACT, fig7::ARTIFACT, table2::ARTIFACT, table4::ARTIFACT, arm_convergence::ARTIFACT];
+pub const ALL: &[Artifact] = &[
+    fig1::ARTIFACT,
+    fig4::ARTIFACT,
+    fig6::ARTIFACT,
+    fig7::ARTIFACT,
+    table2::ARTIFACT,
+    table4::ARTIFACT,
+    arm_convergence::ARTIFACT,
+];
 
 /// The artifact with this id.
 pub fn find(id: &str) -> Option<&'static Artifact> {

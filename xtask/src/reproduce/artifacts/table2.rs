@@ -23,8 +23,12 @@ pub const ARTIFACT: Artifact = Artifact {
 };
 
 /// Table 2: number of points and the printed 1-norm.
-const PAPER_ONE_NORMS: [(usize, &str); 4] =
-    [(10, "0.8609"), (20, "0.3687"), (40, "0.1268"), (100, "0.0927")];
+const PAPER_ONE_NORMS: [(usize, &str); 4] = [
+    (10, "0.8609"),
+    (20, "0.3687"),
+    (40, "0.1268"),
+    (100, "0.0927"),
+];
 /// The x travel of the sinusoid, from the insertion point on (the paper does
 /// not state it).
 pub(super) const X_RANGE_M: f64 = 1.0;

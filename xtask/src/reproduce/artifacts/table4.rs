@@ -4,8 +4,8 @@
 //! configurations of equal size have equal error (SPEC §4).
 
 use modik_modular::{
-    Catalog, ConfigurationRun, JointStart, LabelStyle, ModularRobot, SimpleIkMap,
-    SimpleIkSettings, StepOperations, count_step_operations, replay_simple, simple_ik,
+    Catalog, ConfigurationRun, JointStart, LabelStyle, ModularRobot, SimpleIkMap, SimpleIkSettings,
+    StepOperations, count_step_operations, replay_simple, simple_ik,
 };
 use modik_path::{CurvedSinusoid, Path, Sampling};
 
@@ -254,9 +254,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     };
     let errors = by_links(&|g| g.mean_error_m);
     let operations = by_links(&|g| g.mean_operations);
-    let paper_errors: Vec<f64> = (1..=4)
-        .map(|links| paper_number(links, |g| g.1))
-        .collect::<anyhow::Result<_>>()?;
+    let paper_errors: Vec<f64> = (1..=4).map(paper_error).collect::<anyhow::Result<_>>()?;
     let error_trend = Trend {
         holds: errors[1] > errors[2] && errors[2] > errors[3],
         description: format!(
@@ -311,8 +309,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     };
     let extremes = match (members().min_by(by_error), members().max_by(by_error)) {
         (Some(lo), Some(hi)) => format!(
-            "; widest in the {spread_links}-link group: {} {:.3e} m to {} {:.3e} m",
-            lo.label, lo.run.step_error.mean_m, hi.label, hi.run.step_error.mean_m
+            "; widest in the {spread_links}-link group, from {} to {}",
+            lo.label, hi.label
         ),
         _ => String::new(),
     };
@@ -346,12 +344,12 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     Ok(output)
 }
 
-fn paper_number(links: usize, pick: impl Fn(&(usize, &str, &str)) -> &str) -> anyhow::Result<f64> {
+fn paper_error(links: usize) -> anyhow::Result<f64> {
     let row = PAPER_GROUPS
         .iter()
         .find(|g| g.0 == links)
         .ok_or_else(|| anyhow::anyhow!("no paper group for {links} links"))?;
-    Ok(pick(row).parse()?)
+    Ok(row.1.parse()?)
 }
 
 fn list(values: &[f64]) -> String {

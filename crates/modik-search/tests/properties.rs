@@ -1,0 +1,166 @@
+//! Laws of the search, one per proptest.
+
+#![allow(clippy::unwrap_used)]
+
+use modik_modular::{Catalog, CatalogDescription, ModuleDescription, SlotDescription};
+use modik_path::nalgebra::Point3;
+use modik_path::{Interval, Path, PlanarSinusoid, Sampling};
+use std::collections::HashMap;
+
+use modik_search::{Evaluation, FollowMethod, SearchSettings, TopK, compare_keys, search};
+use modik_testkit::tol;
+use proptest::prelude::*;
+
+/// One module of a random pool: mostly translational (prismatic along
+/// signed basis axes), sometimes a tilted slide, a revolute joint about a
+/// basis axis or the 2-DOF rotary joint; massless or not.
+fn module_description() -> impl Strategy<Value = ModuleDescription> {
+    let basis = prop_oneof![
+        Just([1.0, 0.0, 0.0]),
+        Just([0.0, 1.0, 0.0]),
+        Just([0.0, 0.0, 1.0]),
+        Just([-1.0, 0.0, 0.0]),
+        Just([0.0, 0.0, -1.0]),
+    ];
+    let kind = prop_oneof![
+        4 => (proptest::collection::vec(basis.clone(), 1..=2))
+            .prop_map(|axes| ("prismatic", Some(axes))),
+        1 => Just(("prismatic", Some(vec![[1.0, 0.0, 1.0]]))),
+        1 => basis.prop_map(|axis| ("revolute", Some(vec![axis]))),
+        1 => Just(("rotary_zx", None)),
+    ];
+    (
+        kind,
+        prop_oneof![Just(0.0), 0.5..20.0f64],
+        proptest::option::of(0.2..1.0f64),
+        (-0.2..0.2f64, -0.2..0.2f64, -0.2..0.2f64),
+        0.0..0.5f64,
+    )
+        .prop_map(|((kind, axes), mass_kg, range, (x, y, z), inertia)| {
+            let dof = axes.as_ref().map_or(2, Vec::len);
+            ModuleDescription {
+                label: String::new(),
+                kind: kind.to_owned(),
+                axes,
+                ranges: range.map(|upper| vec![[-0.1, upper]; dof]),
+                mass_kg,
+                inertia_kg_m2: [[inertia, 0.0, 0.0], [0.0, inertia, 0.0], [0.0, 0.0, inertia]],
+                centre_of_mass_m: [0.5 * x, 0.0, 0.0],
+                end_effector_m: [x, y, z],
+            }
+        })
+}
+
+fn slot() -> impl Strategy<Value = SlotDescription> {
+    (
+        (-0.3..0.3f64, -0.3..0.3f64, -0.3..0.3f64),
+        prop_oneof![3 => Just(0.0), 1 => -1.0..1.0f64],
+    )
+        .prop_map(|((x, y, z), angle)| SlotDescription {
+            translation_m: [x, y, z],
+            rotation_vector_rad: [0.0, angle, 0.0],
+        })
+}
+
+fn pool() -> impl Strategy<Value = Catalog> {
+    (
+        proptest::collection::vec(module_description(), 1..=5),
+        proptest::collection::vec(slot(), 0..=5),
+    )
+        .prop_map(|(modules, slots)| {
+            let modules = modules
+                .into_iter()
+                .enumerate()
+                .map(|(i, m)| ModuleDescription {
+                    label: (i + 1).to_string(),
+                    ..m
+                })
+                .collect();
+            Catalog::from_description(CatalogDescription {
+                name: "random".to_owned(),
+                slots,
+                modules,
+            })
+            .unwrap()
+        })
+}
+
+/// A short planar sinusoid in the x–z plane away from the origin.
+fn path() -> Path {
+    let start = Point3::new(0.3, 0.2, 0.4);
+    let curve = PlanarSinusoid::paper(start, Interval::new(0.3, 0.7));
+    Path::from_curve(&curve, &Sampling::Count { n: 12 }).unwrap()
+}
+
+#[track_caller]
+fn assert_close(a: f64, b: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= tol::REORDERED * (1.0 + a.abs().max(b.abs())),
+        "{what}: {a} vs {b}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn deduplication_equals_brute_force(catalog in pool(), planar in any::<bool>()) {
+        let path = path();
+        let mut settings = SearchSettings::for_catalog(&catalog);
+        settings.evaluation.method = if planar {
+            FollowMethod::Planar(FollowMethod::planar_map())
+        } else {
+            FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper())
+        };
+        let shortcut = search(&catalog, &path, &settings).unwrap();
+        let brute = search(&catalog, &path, &SearchSettings { deduplicate: false, ..settings }).unwrap();
+        prop_assert_eq!(brute.evaluated, brute.configurations);
+        let brute_by_label: HashMap<&str, &Evaluation> = brute
+            .results
+            .iter()
+            .map(|r| (r.evaluation.label.as_str(), &r.evaluation))
+            .collect();
+        prop_assert_eq!(shortcut.results.len(), brute.results.len());
+        for entry in &shortcut.results {
+            let fast = &entry.evaluation;
+            let what = &fast.label;
+            let slow = brute_by_label[fast.label.as_str()];
+            prop_assert_eq!(&fast.configuration, &slow.configuration);
+            prop_assert_eq!((fast.index, fast.modules, fast.dof), (slow.index, slow.modules, slow.dof));
+            // Continuous quantities: the member's own evaluation, to round-off.
+            assert_close(fast.cost, slow.cost, what);
+            assert_close(fast.cost_terms.actuation, slow.cost_terms.actuation, what);
+            assert_close(fast.cost_terms.inertia, slow.cost_terms.inertia, what);
+            assert_close(fast.cost_terms.error, slow.cost_terms.error, what);
+            assert_close(fast.mean_error_m, slow.mean_error_m, what);
+            assert_close(fast.max_error_m, slow.max_error_m, what);
+            assert_close(fast.mean_step_error_m, slow.mean_step_error_m, what);
+            prop_assert_eq!(fast.operations_per_step, slow.operations_per_step);
+            // Flags from exact comparisons (a range cut by 1e-18 m counts as a
+            // cut) follow round-off, so members may differ among themselves by
+            // brute force: the shortcut reports its representative's exactly.
+            let representative = brute_by_label[fast.evaluated_as.as_str()];
+            prop_assert_eq!(fast.reachable, representative.reachable);
+            prop_assert_eq!(fast.limit_steps, representative.limit_steps);
+        }
+    }
+
+    #[test]
+    fn top_k_keeps_the_k_smallest_keys_in_order(
+        keys in proptest::collection::vec(prop_oneof![
+            8 => (0u8..20).prop_map(f64::from),
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+        ], 0..200),
+        k in 0usize..40,
+    ) {
+        let mut top = TopK::new(k);
+        for (index, &key) in keys.iter().enumerate() {
+            top.push(key, index as u64, index);
+        }
+        let mut all: Vec<usize> = (0..keys.len()).collect();
+        all.sort_by(|&a, &b| compare_keys(keys[a], keys[b]).then(a.cmp(&b)));
+        all.truncate(k);
+        prop_assert_eq!(top.into_sorted_vec(), all);
+    }
+}

@@ -1,0 +1,372 @@
+//! Behaviour of the search: coverage, ranking, determinism, the cost's
+//! defining formulas, and every error variant.
+
+#![allow(clippy::unwrap_used)]
+
+use std::collections::HashSet;
+use std::f64::consts::PI;
+
+use modik_modular::{
+    Catalog, CatalogDescription, Configuration, JointStart, ModularRobot, ModuleDescription,
+    PlanarSettings, follow_planar,
+};
+use modik_path::nalgebra::Point3;
+use modik_path::{
+    CurvedSinusoid, Interval, Parametric, Path, PlanarSinusoid, Sampling, map_path,
+};
+use modik_search::{
+    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, SortKey, evaluate,
+    search,
+};
+use modik_testkit::tol;
+
+fn curved(dt: f64) -> Path {
+    Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt }).unwrap()
+}
+
+/// The planar sinusoid of Table 3 from the 1-2-3 home over 1 m of x.
+fn planar(n: usize) -> Path {
+    let start = Point3::new(0.31, 0.3, 1.95);
+    let curve = PlanarSinusoid::paper(start, Interval::new(start.x, start.x + 1.0));
+    Path::from_curve(&curve, &Sampling::Count { n }).unwrap()
+}
+
+fn module(label: &str, kind: &str, axes: Option<Vec<[f64; 3]>>) -> ModuleDescription {
+    ModuleDescription {
+        label: label.to_owned(),
+        kind: kind.to_owned(),
+        axes,
+        ranges: None,
+        mass_kg: 0.0,
+        inertia_kg_m2: [[0.0; 3]; 3],
+        centre_of_mass_m: [0.0; 3],
+        end_effector_m: [0.0; 3],
+    }
+}
+
+fn catalog(modules: Vec<ModuleDescription>) -> Catalog {
+    Catalog::from_description(CatalogDescription {
+        name: "test".to_owned(),
+        slots: Vec::new(),
+        modules,
+    })
+    .unwrap()
+}
+
+/// Six modules (1956 configurations, more than one chunk of the stream).
+fn six_module_pool() -> Catalog {
+    let mut modules = Catalog::simple_robot().description().modules;
+    let mut heavy_x = module("5", "prismatic", Some(vec![[1.0, 0.0, 0.0]]));
+    heavy_x.mass_kg = 3.0;
+    heavy_x.ranges = Some(vec![[0.0, 0.4]]);
+    heavy_x.end_effector_m = [0.05, 0.0, 0.0];
+    let mut tilted = module("6", "prismatic", Some(vec![[1.0, 1.0, 0.0]]));
+    tilted.mass_kg = 1.0;
+    modules.extend([heavy_x, tilted]);
+    catalog(modules)
+}
+
+#[track_caller]
+fn assert_close(a: f64, b: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= tol::REORDERED * (1.0 + a.abs().max(b.abs())),
+        "{what}: {a} vs {b}"
+    );
+}
+
+#[test]
+fn every_configuration_is_ranked_once() {
+    for (catalog, path, settings, count) in [
+        (Catalog::simple_robot(), curved(0.01), SearchSettings::simple_robot(), 64),
+        (Catalog::three_stage_robot(), planar(40), SearchSettings::three_stage_robot(), 15),
+    ] {
+        let ranking = search(&catalog, &path, &settings).unwrap();
+        assert_eq!(ranking.configurations, count);
+        assert_eq!(ranking.results.len() as u64, count);
+        assert!(ranking.evaluated <= count);
+        let indices: HashSet<u64> = ranking.results.iter().map(|r| r.evaluation.index).collect();
+        assert_eq!(indices, (0..count).collect());
+        let labels: HashSet<&str> =
+            ranking.results.iter().map(|r| r.evaluation.label.as_str()).collect();
+        assert_eq!(labels.len() as u64, count);
+        let ranks: Vec<usize> = ranking.results.iter().map(|r| r.rank).collect();
+        assert_eq!(ranks, (1..=count as usize).collect::<Vec<_>>());
+        let costs: Vec<f64> = ranking.results.iter().map(|r| r.evaluation.cost).collect();
+        assert!(costs.is_sorted(), "{costs:?}");
+    }
+}
+
+#[test]
+fn top_k_is_the_head_of_the_full_ranking() {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.01);
+    for sort_by in SortKey::ALL {
+        let all = SearchSettings {
+            sort_by,
+            ..SearchSettings::simple_robot()
+        };
+        let full = search(&catalog, &path, &all).unwrap();
+        let top = search(&catalog, &path, &SearchSettings { top: 10, ..all }).unwrap();
+        assert_eq!(top.results[..], full.results[..10], "{sort_by}");
+        assert_eq!(top.configurations, 64);
+    }
+}
+
+#[test]
+fn ranking_is_identical_on_one_and_two_threads() {
+    let catalog = six_module_pool();
+    let path = curved(0.05);
+    let settings = SearchSettings {
+        top: 100,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let on = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| search(&catalog, &path, &settings).unwrap())
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one.configurations, 1956);
+    assert_eq!(one, two);
+}
+
+#[test]
+fn progress_reaches_the_total_in_order() {
+    let catalog = six_module_pool();
+    let path = curved(0.1);
+    let mut seen = Vec::new();
+    modik_search::search_with_progress(
+        &catalog,
+        &path,
+        &SearchSettings {
+            top: 1,
+            ..SearchSettings::for_catalog(&catalog)
+        },
+        &mut |p| seen.push(p),
+    )
+    .unwrap();
+    assert!(seen.len() >= 2);
+    assert!(seen.windows(2).all(|w| w[0].done <= w[1].done));
+    let last = seen.last().unwrap();
+    assert_eq!((last.done, last.total), (1956, 1956));
+}
+
+#[test]
+fn evaluate_equals_the_search_entry() {
+    let catalog = Catalog::three_stage_robot();
+    let path = planar(30);
+    let settings = SearchSettings::three_stage_robot();
+    let ranking = search(&catalog, &path, &settings).unwrap();
+    for entry in &ranking.results {
+        let direct = evaluate(
+            &catalog,
+            &entry.evaluation.configuration,
+            &path,
+            &settings.evaluation,
+        )
+        .unwrap();
+        if entry.evaluation.evaluated_as == entry.evaluation.label {
+            assert_eq!(direct, entry.evaluation);
+        } else {
+            assert_eq!(direct.label, entry.evaluation.label);
+            assert_close(direct.cost, entry.evaluation.cost, &direct.label);
+        }
+    }
+}
+
+#[test]
+fn cost_is_the_weighted_sum_of_its_terms() {
+    let catalog = Catalog::three_stage_robot();
+    let path = planar(30);
+    let weights = CostWeights {
+        actuation: 0.5,
+        inertia: 3.0,
+        error: 100.0,
+    };
+    let mut settings = EvaluationSettings::three_stage_robot();
+    settings.weights = weights;
+    for configuration in catalog.configurations() {
+        let e = evaluate(&catalog, &configuration, &path, &settings).unwrap();
+        let t = e.cost_terms;
+        let expected = 0.5 * t.actuation + 3.0 * t.inertia + 100.0 * t.error;
+        assert_close(e.cost, expected, &e.label);
+        assert_eq!(e.cost, t.weighted(&weights));
+    }
+}
+
+#[test]
+fn error_term_is_half_the_sum_of_squared_path_errors() {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.01);
+    let n = path.point_count() as f64;
+    for configuration in catalog.configurations() {
+        let e = evaluate(&catalog, &configuration, &path, &EvaluationSettings::simple_robot()).unwrap();
+        assert_close(e.cost_terms.error, 0.5 * n * e.rms_error_m.powi(2), &e.label);
+        assert_eq!(e.reachable, e.max_error_m <= 1e-9, "{}", e.label);
+    }
+}
+
+#[test]
+fn a_massless_pool_costs_only_its_path_error() {
+    let catalog = Catalog::simple_robot();
+    let ranking = search(&catalog, &curved(0.01), &SearchSettings::simple_robot()).unwrap();
+    for entry in &ranking.results {
+        let e = &entry.evaluation;
+        assert_eq!((e.cost_terms.actuation, e.cost_terms.inertia), (0.0, 0.0));
+        assert_eq!(e.cost, e.cost_terms.error);
+    }
+}
+
+#[test]
+fn actuation_of_one_slide_along_a_line_is_half_m_sum_of_squared_travel() {
+    // Points on the x axis through the rotary centre: the full robot's step
+    // is the pure translation q − p, all of which the x slide takes.
+    let (n, length_m, mass_kg) = (11usize, 0.5, 2.5);
+    let mut slide = module("1", "prismatic", Some(vec![[1.0, 0.0, 0.0]]));
+    slide.mass_kg = mass_kg;
+    let catalog = catalog(vec![slide]);
+    let points = (0..n)
+        .map(|k| Point3::new(1.0 + length_m * k as f64 / (n - 1) as f64, 0.0, 0.0))
+        .collect();
+    let path = Path::new(points).unwrap();
+    let configuration = Configuration::parse(&catalog, "(1)").unwrap();
+    let settings = EvaluationSettings::for_catalog(&catalog);
+    let settings = EvaluationSettings {
+        method: FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper()),
+        ..settings
+    };
+    let e = evaluate(&catalog, &configuration, &path, &settings).unwrap();
+    // x̃_k = k h, h = L/(n−1): ½ m h² Σ k² = ½ m h² (n−1) n (2n−1) / 6.
+    let h = length_m / (n - 1) as f64;
+    let sum_k2 = ((n - 1) * n * (2 * n - 1)) as f64 / 6.0;
+    assert_close(e.cost_terms.actuation, 0.5 * mass_kg * h * h * sum_k2, "actuation");
+    assert_eq!(e.cost_terms.inertia, 0.0);
+    assert!(e.max_error_m <= tol::REPLAY, "{}", e.max_error_m);
+}
+
+#[test]
+fn inertia_of_a_mass_swept_about_an_axis_follows_the_parallel_axis_theorem() {
+    // A revolute module about z with an arm of r, then a slide of mass m
+    // along the rotated arm, following an arc of radius r about the axis.
+    let (r_m, mass_kg, own_kg_m2) = (0.4, 3.0, 0.2);
+    let mut revolute = module("1", "revolute", Some(vec![[0.0, 0.0, 1.0]]));
+    revolute.end_effector_m = [r_m, 0.0, 0.0];
+    revolute.mass_kg = 1.0;
+    revolute.inertia_kg_m2 = [[0.7, 0.0, 0.0], [0.0, 0.9, 0.0], [0.0, 0.0, own_kg_m2]];
+    let mut slide = module("2", "prismatic", Some(vec![[1.0, 0.0, 0.0]]));
+    slide.mass_kg = mass_kg;
+    let catalog = catalog(vec![revolute, slide]);
+    let arc = Parametric::new(Interval::new(0.0, PI / 3.0), |t: f64| {
+        Point3::new(r_m * t.cos(), r_m * t.sin(), 0.0)
+    });
+    let path = Path::from_curve(&arc, &Sampling::Count { n: 25 }).unwrap();
+    let configuration = Configuration::parse(&catalog, "(12)").unwrap();
+    let settings = EvaluationSettings::for_catalog(&catalog);
+    let e = evaluate(&catalog, &configuration, &path, &settings).unwrap();
+
+    // The same run, through the modular crate's own API.
+    let robot = ModularRobot::new(&catalog, &configuration).unwrap();
+    let map = map_path(&path, &FollowMethod::planar_map()).unwrap();
+    let run = follow_planar(&robot, &map, &PlanarSettings { start: JointStart::Lower }).unwrap();
+    let trajectory = &run.trajectory;
+    // The slide's centre of mass sits on the rotated arm at r + s from the
+    // axis: I_p = (I_zz + m (r + s)²) θ̃².
+    let expected: f64 = (0..trajectory.sample_count())
+        .map(|k| {
+            let theta = trajectory.displacement(k, 0);
+            let s = trajectory.sample(k)[1];
+            (own_kg_m2 + mass_kg * (r_m + s).powi(2)) * theta * theta
+        })
+        .sum();
+    assert!(expected > 0.1, "the arc must turn the joint: {expected}");
+    assert_close(e.cost_terms.inertia, 0.5 * expected, "inertia");
+}
+
+#[test]
+fn deduplication_evaluates_fewer_and_reports_every_member() {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.02);
+    let ranking = search(&catalog, &path, &SearchSettings::simple_robot()).unwrap();
+    let brute = search(
+        &catalog,
+        &path,
+        &SearchSettings {
+            deduplicate: false,
+            ..SearchSettings::simple_robot()
+        },
+    )
+    .unwrap();
+    assert_eq!((ranking.evaluated, brute.evaluated), (34, 64));
+    let shared = ranking
+        .results
+        .iter()
+        .filter(|r| r.evaluation.evaluated_as != r.evaluation.label)
+        .count();
+    assert_eq!(shared, 30);
+}
+
+#[test]
+fn invalid_weight_names_the_weight_and_value() {
+    let mut settings = SearchSettings::simple_robot();
+    settings.evaluation.weights.inertia = -1.5;
+    let error = search(&Catalog::simple_robot(), &curved(0.1), &settings).unwrap_err();
+    assert!(matches!(error, Error::InvalidWeight { name: "inertia", value } if value == -1.5));
+    let message = error.to_string();
+    assert!(message.contains("`inertia`") && message.contains("-1.5"), "{message}");
+}
+
+#[test]
+fn invalid_reach_tolerance_names_the_value() {
+    let mut settings = SearchSettings::simple_robot();
+    settings.evaluation.reach_tol_m = f64::NAN;
+    let error = search(&Catalog::simple_robot(), &curved(0.1), &settings).unwrap_err();
+    assert!(matches!(error, Error::InvalidReachTolerance { value } if value.is_nan()));
+    assert!(error.to_string().contains("NaN m"), "{error}");
+}
+
+#[test]
+fn a_pool_of_21_modules_is_too_large() {
+    let modules = (0..21)
+        .map(|i| module(&format!("m{i}"), "prismatic", Some(vec![[1.0, 0.0, 0.0]])))
+        .collect();
+    let error = search(&catalog(modules), &curved(0.1), &SearchSettings::simple_robot()).unwrap_err();
+    assert!(matches!(error, Error::PoolTooLarge { modules: 21 }));
+    assert!(error.to_string().contains("21 modules"), "{error}");
+}
+
+#[test]
+fn a_non_planar_path_for_the_planar_method_is_a_path_error() {
+    let error = search(
+        &Catalog::three_stage_robot(),
+        &curved(0.01),
+        &SearchSettings::three_stage_robot(),
+    )
+    .unwrap_err();
+    assert!(matches!(error, Error::Path(modik_path::Error::NonPlanar { .. })));
+    assert!(error.to_string().contains("not planar"), "{error}");
+}
+
+#[test]
+fn a_non_finite_rotary_centre_is_a_settings_error() {
+    let mut settings = SearchSettings::simple_robot();
+    settings.evaluation.method = FollowMethod::SimpleIk(modik_modular::SimpleIkSettings {
+        rotary_centre_m: Point3::new(0.0, f64::INFINITY, 0.0),
+        ..modik_modular::SimpleIkSettings::paper()
+    });
+    let error = search(&Catalog::simple_robot(), &curved(0.1), &settings).unwrap_err();
+    assert!(matches!(error, Error::Settings(_)));
+    assert!(error.to_string().contains("inf"), "{error}");
+}
+
+#[test]
+fn start_values_that_do_not_fit_name_the_configuration() {
+    let mut settings = SearchSettings::simple_robot();
+    settings.evaluation.start = JointStart::Values(vec![0.0; 5]);
+    let error = search(&Catalog::simple_robot(), &curved(0.1), &settings).unwrap_err();
+    // The first configuration in enumeration order fails first.
+    assert!(matches!(&error, Error::Configuration { label, .. } if label == "(1)"));
+    let message = error.to_string();
+    assert!(message.contains("(1)") && message.contains("5 start joint values"), "{message}");
+}
