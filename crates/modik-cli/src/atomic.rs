@@ -81,7 +81,10 @@ mod tests {
         fs::write(&target, "old contents that are longer").unwrap();
         write_atomically(&target, b"new").unwrap();
         assert_eq!(fs::read_to_string(&target).unwrap(), "new");
-        let names: Vec<_> = fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, ["out.json"]);
         fs::remove_dir_all(&dir).unwrap();
     }
@@ -104,7 +107,10 @@ mod tests {
         let target = dir.join("taken");
         fs::create_dir_all(target.join("inside")).unwrap();
         assert!(write_atomically(&target, b"x").is_err());
-        let names: Vec<_> = fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, ["taken"]);
         assert!(target.join("inside").is_dir());
         fs::remove_dir_all(&dir).unwrap();

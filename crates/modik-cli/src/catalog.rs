@@ -42,10 +42,14 @@ fn listing() -> String {
 /// (TOML only: JSON has no comments).
 pub fn file_text(name: BuiltIn, format: FormatName) -> Result<String> {
     match name {
-        BuiltIn::SimpleRobot => render(&Catalog::simple_robot().description(), CATALOG_HELP, format),
-        BuiltIn::ThreeStageRobot => {
-            render(&Catalog::three_stage_robot().description(), CATALOG_HELP, format)
+        BuiltIn::SimpleRobot => {
+            render(&Catalog::simple_robot().description(), CATALOG_HELP, format)
         }
+        BuiltIn::ThreeStageRobot => render(
+            &Catalog::three_stage_robot().description(),
+            CATALOG_HELP,
+            format,
+        ),
         BuiltIn::Arm => render(&paper_arm_description(), ARM_HELP, format),
     }
 }

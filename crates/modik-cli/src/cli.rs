@@ -116,13 +116,28 @@ pub struct RankArgs {
     #[arg(long, value_enum, default_value = "lower")]
     pub start: StartName,
     /// Weight of the actuation term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "W",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub weight_actuation: f64,
     /// Weight of the inertia term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "W",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub weight_inertia: f64,
     /// Weight of the path-error term of the cost.
-    #[arg(long, value_name = "W", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "W",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub weight_error: f64,
     /// Evaluate every configuration, even provably identical ones.
     #[arg(long)]
@@ -146,7 +161,12 @@ pub struct TrackArgs {
     pub mode: ModeName,
     /// Start joint values, comma-separated (rad or m; default: the paper's
     /// start for the built-in arm on its task path, else all zero).
-    #[arg(long, value_name = "Q", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "Q",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub start: Option<Vec<f64>>,
     /// Write the CSV here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
@@ -199,5 +219,6 @@ pub enum FormatName {
 }
 
 fn parse_sort_key(text: &str) -> Result<SortKey, String> {
-    text.parse().map_err(|error: modik_search::UnknownSortKey| error.to_string())
+    text.parse()
+        .map_err(|error: modik_search::UnknownSortKey| error.to_string())
 }

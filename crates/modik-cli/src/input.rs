@@ -66,8 +66,8 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<(Catalog, String)> {
         Format::Toml => Catalog::from_toml_str(&text),
         Format::Json => Catalog::from_json_str(&text),
     };
-    let catalog =
-        parsed.map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
+    let catalog = parsed
+        .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
     Ok((catalog, file.display().to_string()))
 }
 

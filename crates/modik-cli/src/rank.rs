@@ -201,7 +201,10 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
     let evaluated = if ranking.evaluated == ranking.configurations {
         String::new()
     } else {
-        format!(" ({} evaluated, the rest provably identical)", ranking.evaluated)
+        format!(
+            " ({} evaluated, the rest provably identical)",
+            ranking.evaluated
+        )
     };
     // Writing to a String cannot fail.
     let _ = writeln!(
@@ -210,8 +213,17 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
         ranking.configurations, ranking.sort_by
     );
     let header = [
-        "rank", "config", "cost", "actuation", "inertia", "error", "mean err m", "max err m",
-        "ops/step", "reach", "limits",
+        "rank",
+        "config",
+        "cost",
+        "actuation",
+        "inertia",
+        "error",
+        "mean err m",
+        "max err m",
+        "ops/step",
+        "reach",
+        "limits",
     ];
     let rows: Vec<[String; 11]> = ranking
         .results
@@ -227,7 +239,8 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
                 number(e.cost_terms.error),
                 number(e.mean_error_m),
                 number(e.max_error_m),
-                e.operations_per_step.map_or_else(|| "-".to_owned(), |n| n.to_string()),
+                e.operations_per_step
+                    .map_or_else(|| "-".to_owned(), |n| n.to_string()),
                 if e.reachable { "yes" } else { "no" }.to_owned(),
                 e.limit_steps.to_string(),
             ]

@@ -51,18 +51,31 @@ fn assert_success(output: &Output) {
 #[track_caller]
 fn assert_bad_input(dir: &Path, args: &[&str], needles: &[&str]) {
     let output = modik(dir, args);
-    assert_eq!(output.status.code(), Some(1), "{args:?}: {}", stderr(&output));
+    assert_eq!(
+        output.status.code(),
+        Some(1),
+        "{args:?}: {}",
+        stderr(&output)
+    );
     let message = stderr(&output);
-    assert_eq!(message.lines().count(), 1, "{args:?}: not one line: {message}");
+    assert_eq!(
+        message.lines().count(),
+        1,
+        "{args:?}: not one line: {message}"
+    );
     assert!(message.starts_with("error: "), "{message}");
     for needle in needles {
-        assert!(message.contains(needle), "{args:?}: `{needle}` missing from {message}");
+        assert!(
+            message.contains(needle),
+            "{args:?}: `{needle}` missing from {message}"
+        );
     }
 }
 
 #[test]
 fn readme_walkthrough_works_as_written() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let start = readme.find("<!-- walkthrough:start -->").unwrap();
     let end = readme.find("<!-- walkthrough:end -->").unwrap();
     let block = &readme[start..end];
@@ -73,10 +86,9 @@ fn readme_walkthrough_works_as_written() {
         .unwrap();
     let dir = scratch("walkthrough");
     let bin_dir = Path::new(BIN).parent().unwrap();
-    let path_var = std::env::join_paths(
-        std::iter::once(bin_dir.to_path_buf())
-            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
-    )
+    let path_var = std::env::join_paths(std::iter::once(bin_dir.to_path_buf()).chain(
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
+    ))
     .unwrap();
     let output = Command::new("sh")
         .arg("-ec")
@@ -89,7 +101,10 @@ fn readme_walkthrough_works_as_written() {
     let printed = stdout(&output);
     // Step 4: a table of the best 5 of 64 configurations.
     assert!(printed.contains("64 configurations"), "{printed}");
-    assert!(printed.contains("on path.csv (7 points), by cost"), "{printed}");
+    assert!(
+        printed.contains("on path.csv (7 points), by cost"),
+        "{printed}"
+    );
     // Step 5: every configuration, by max error, including the new module.
     let document: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ranking.json")).unwrap()).unwrap();
@@ -112,8 +127,14 @@ fn default_rank_equals_the_library_ranking_and_its_json() {
     let output = modik(&dir, &["rank", "--json", "out.json"]);
     assert_success(&output);
 
-    let path = TaskPath::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
-    let library = search(&Catalog::simple_robot(), &path, &SearchSettings::simple_robot()).unwrap();
+    let path =
+        TaskPath::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
+    let library = search(
+        &Catalog::simple_robot(),
+        &path,
+        &SearchSettings::simple_robot(),
+    )
+    .unwrap();
     assert_eq!(library.results.len(), 64);
 
     let document: Value =
@@ -145,7 +166,17 @@ fn ranking_is_identical_on_one_and_two_threads() {
     let dir = scratch("threads");
     for threads in ["1", "2"] {
         let out = format!("rank-{threads}.json");
-        let args = ["rank", "--curve", "planar-sinusoid", "--method", "simple-ik", "--threads", threads, "--json", &out];
+        let args = [
+            "rank",
+            "--curve",
+            "planar-sinusoid",
+            "--method",
+            "simple-ik",
+            "--threads",
+            threads,
+            "--json",
+            &out,
+        ];
         assert_success(&modik(&dir, &args));
     }
     let one = std::fs::read_to_string(dir.join("rank-1.json")).unwrap();
@@ -157,12 +188,30 @@ fn ranking_is_identical_on_one_and_two_threads() {
 #[test]
 fn csv_output_has_one_row_per_configuration() {
     let dir = scratch("csv");
-    let output = modik(&dir, &["rank", "--top", "7", "--sort-by", "mean-error", "--dt", "0.01", "--csv", "r.csv"]);
+    let output = modik(
+        &dir,
+        &[
+            "rank",
+            "--top",
+            "7",
+            "--sort-by",
+            "mean-error",
+            "--dt",
+            "0.01",
+            "--csv",
+            "r.csv",
+        ],
+    );
     assert_success(&output);
     let text = std::fs::read_to_string(dir.join("r.csv")).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("rank,label,cost,cost_actuation,cost_inertia,cost_error,mean_error_m,max_error_m"), "{header}");
+    assert!(
+        header.starts_with(
+            "rank,label,cost,cost_actuation,cost_inertia,cost_error,mean_error_m,max_error_m"
+        ),
+        "{header}"
+    );
     assert_eq!(lines.count(), 7);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -187,7 +236,8 @@ fn catalog_files_read_back_as_the_built_ins() {
         assert_eq!(Catalog::from_json_str(&stdout(&json)).unwrap(), built_in);
     }
     assert_success(&modik(&dir, &["catalog", "arm", "--out", "arm.toml"]));
-    let arm = modik_mapping::chain_from_toml(&std::fs::read_to_string(dir.join("arm.toml")).unwrap());
+    let arm =
+        modik_mapping::chain_from_toml(&std::fs::read_to_string(dir.join("arm.toml")).unwrap());
     assert_eq!(arm.unwrap(), modik_mapping::paper_arm());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -195,14 +245,45 @@ fn catalog_files_read_back_as_the_built_ins() {
 #[test]
 fn track_writes_the_trajectory_with_diagnostics() {
     let dir = scratch("track");
-    assert_success(&modik(&dir, &["catalog", "arm", "--format", "json", "--out", "arm.json"]));
-    let output = modik(&dir, &["track", "arm.json", "--curve", "arm-sinusoid", "--points", "50", "--out", "q.csv"]);
+    assert_success(&modik(
+        &dir,
+        &["catalog", "arm", "--format", "json", "--out", "arm.json"],
+    ));
+    let output = modik(
+        &dir,
+        &[
+            "track",
+            "arm.json",
+            "--curve",
+            "arm-sinusoid",
+            "--points",
+            "50",
+            "--out",
+            "q.csv",
+        ],
+    );
     assert_success(&output);
     let text = std::fs::read_to_string(dir.join("q.csv")).unwrap();
     let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let header: Vec<String> = reader.headers().unwrap().iter().map(str::to_owned).collect();
-    for column in ["sample", "position_error_m", "condition_number", "t", "target_x_m", "q1_rad", "q6_rad"] {
-        assert!(header.iter().any(|h| h == column), "{column} missing from {header:?}");
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    for column in [
+        "sample",
+        "position_error_m",
+        "condition_number",
+        "t",
+        "target_x_m",
+        "q1_rad",
+        "q6_rad",
+    ] {
+        assert!(
+            header.iter().any(|h| h == column),
+            "{column} missing from {header:?}"
+        );
     }
     let error_column = header.iter().position(|h| h == "position_error_m").unwrap();
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
@@ -221,31 +302,97 @@ fn bad_input_gives_one_line_naming_the_file_and_exit_code_1() {
     write("malformed.toml", "name = \"x\"\nmodules = [\n");
     write("malformed.json", "{\"modules\": [}");
     write("empty.toml", "name = \"empty\"\nmodules = []\n");
-    write("nan.toml", "[[modules]]\nlabel = \"1\"\nkind = \"prismatic\"\naxes = [[1.0, 0.0, 0.0]]\nmass_kg = nan\n");
+    write(
+        "nan.toml",
+        "[[modules]]\nlabel = \"1\"\nkind = \"prismatic\"\naxes = [[1.0, 0.0, 0.0]]\nmass_kg = nan\n",
+    );
     write("one.csv", "x,y,z\n1,2,3\n");
     write("nan.csv", "x,y,z\n1,2,3\n1,nan,3\n");
     write("short.csv", "x,y\n1,2\n");
-    write("arm.toml", "[[elements]]\ntype = \"revolute\"\nname = \"q1\"\naxis = [0.0, 0.0, 0.0]\n");
+    write(
+        "arm.toml",
+        "[[elements]]\ntype = \"revolute\"\nname = \"q1\"\naxis = [0.0, 0.0, 0.0]\n",
+    );
     write("arm.json", "[");
 
-    assert_bad_input(&dir, &["rank", "missing.toml"], &["missing.toml", "cannot read"]);
-    assert_bad_input(&dir, &["rank", "pool.yaml"], &["pool.yaml", "unknown catalog format"]);
-    assert_bad_input(&dir, &["rank", "malformed.toml"], &["malformed.toml", "line 2", "unclosed array"]);
-    assert_bad_input(&dir, &["rank", "malformed.json"], &["malformed.json", "line 1", "expected value"]);
-    assert_bad_input(&dir, &["rank", "empty.toml"], &["empty.toml", "at least one module"]);
-    assert_bad_input(&dir, &["rank", "nan.toml"], &["nan.toml", "mass_kg", "not finite"]);
-    assert_bad_input(&dir, &["rank", "--path", "missing.csv"], &["missing.csv", "cannot read"]);
-    assert_bad_input(&dir, &["rank", "--path", "one.csv"], &["one.csv", "at least 2 points, got 1"]);
-    assert_bad_input(&dir, &["rank", "--path", "nan.csv"], &["nan.csv", "line 3", "\"nan\" is not a finite number"]);
-    assert_bad_input(&dir, &["rank", "--path", "short.csv"], &["short.csv", "expected 3 fields"]);
-    assert_bad_input(&dir, &["rank", "--points", "1"], &["--points", "at least 2 points, got 1"]);
+    assert_bad_input(
+        &dir,
+        &["rank", "missing.toml"],
+        &["missing.toml", "cannot read"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "pool.yaml"],
+        &["pool.yaml", "unknown catalog format"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "malformed.toml"],
+        &["malformed.toml", "line 2", "unclosed array"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "malformed.json"],
+        &["malformed.json", "line 1", "expected value"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "empty.toml"],
+        &["empty.toml", "at least one module"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "nan.toml"],
+        &["nan.toml", "mass_kg", "not finite"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--path", "missing.csv"],
+        &["missing.csv", "cannot read"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--path", "one.csv"],
+        &["one.csv", "at least 2 points, got 1"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--path", "nan.csv"],
+        &["nan.csv", "line 3", "\"nan\" is not a finite number"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--path", "short.csv"],
+        &["short.csv", "expected 3 fields"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--points", "1"],
+        &["--points", "at least 2 points, got 1"],
+    );
     assert_bad_input(&dir, &["rank", "--dt", "-1"], &["--dt", "dt = -1"]);
-    assert_bad_input(&dir, &["rank", "--weight-error", "-2"], &["weight `error`", "-2"]);
-    assert_bad_input(&dir, &["rank", "--method", "planar"], &["curved-sinusoid", "not planar"]);
-    assert_bad_input(&dir, &["rank", "--json", "no/such/dir/out.json"], &["no/such/dir/out.json"]);
+    assert_bad_input(
+        &dir,
+        &["rank", "--weight-error", "-2"],
+        &["weight `error`", "-2"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--method", "planar"],
+        &["curved-sinusoid", "not planar"],
+    );
+    assert_bad_input(
+        &dir,
+        &["rank", "--json", "no/such/dir/out.json"],
+        &["no/such/dir/out.json"],
+    );
     assert_bad_input(&dir, &["track", "arm.toml"], &["arm.toml", "axis"]);
     assert_bad_input(&dir, &["track", "arm.json"], &["arm.json", "json"]);
-    assert_bad_input(&dir, &["track", "--start", "1,2"], &["2 values", "6 joints"]);
+    assert_bad_input(
+        &dir,
+        &["track", "--start", "1,2"],
+        &["2 values", "6 joints"],
+    );
     assert!(!dir.join("no").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

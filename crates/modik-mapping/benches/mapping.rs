@@ -8,7 +8,7 @@
 
 use std::hint::black_box;
 
-use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use modik_mapping::nalgebra::{DMatrix, DVector, Matrix6xX};
 use modik_mapping::{
     MappingConfig, PAPER_ARM_Q_START, RankCutoff, StepConfig, StepSolver, Task, null_space,
@@ -28,20 +28,21 @@ fn joints(rng: &mut SeededRng, n: usize) -> Vec<f64> {
 fn kinematics(c: &mut Criterion) {
     let arm = paper_arm();
     let mut rng = SeededRng::new(1);
+    // A ring of seeded joint vectors, cycled so no iteration allocates.
+    let ring: Vec<Vec<f64>> = (0..64).map(|_| joints(&mut rng, 6)).collect();
     let mut jacobian = Matrix6xX::zeros(6);
+    let mut k = 0;
     c.bench_function("mapping/kinematics/fk_jacobian/paper_arm", |b| {
-        b.iter_batched(
-            || joints(&mut rng, 6),
-            |q| black_box(arm.jacobian_into(&q, &mut jacobian)),
-            BatchSize::SmallInput,
-        )
+        b.iter(|| {
+            k = (k + 1) % ring.len();
+            black_box(arm.jacobian_into(black_box(&ring[k]), &mut jacobian))
+        })
     });
     c.bench_function("mapping/kinematics/fk/paper_arm", |b| {
-        b.iter_batched(
-            || joints(&mut rng, 6),
-            |q| black_box(arm.forward_kinematics(&q)),
-            BatchSize::SmallInput,
-        )
+        b.iter(|| {
+            k = (k + 1) % ring.len();
+            black_box(arm.forward_kinematics(black_box(&ring[k])))
+        })
     });
 }
 

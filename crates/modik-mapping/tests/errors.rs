@@ -374,15 +374,20 @@ fn target_outside_the_reach_sphere_is_unreachable() {
         start_position() + Vector3::x() * 0.001,
         far,
     ]);
-    let (sample, cause, done) = sample_failure(
-        track(
-            &paper_arm(),
-            &task,
-            &PAPER_ARM_Q_START,
-            &MappingConfig::reference(),
-        )
-        .unwrap_err(),
+    let failure = track(
+        &paper_arm(),
+        &task,
+        &PAPER_ARM_Q_START,
+        &MappingConfig::reference(),
+    )
+    .unwrap_err();
+    assert!(
+        failure
+            .to_string()
+            .starts_with("sample 2: target is 2.000000 m"),
+        "{failure}"
     );
+    let (sample, cause, done) = sample_failure(failure);
     assert_eq!((sample, done), (2, 2));
     assert!(matches!(cause, Error::Unreachable { .. }));
 }

@@ -1,1 +1,128 @@
-fn main() {}
+//! Benchmarks of the configuration search (SPEC §8).
+//!
+//! - `search/simple_robot/64x1048/one_thread`: all 64 configurations of the
+//!   simple robot on the curved sinusoid at dt = 0.001 (1048 points).
+//! - `search/pool8/curved_dt0.01/two_threads`: a pool of 8 modules (109 600
+//!   configurations) on the curved sinusoid at dt = 0.01.
+//! - `search/configurations_per_second/pool_N`: throughput against pool size.
+
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use modik_modular::{
+    Catalog, CatalogDescription, ModuleDescription, SimpleIkSettings, configuration_count,
+};
+use modik_path::{CurvedSinusoid, Path, Sampling};
+use modik_search::{FollowMethod, SearchSettings, search};
+use modik_testkit::SeededRng;
+
+fn curved(dt: f64) -> Path {
+    Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt }).unwrap()
+}
+
+/// The simple robot's four modules and four more with seeded masses and
+/// offsets: slides along x, y and z with ranges, and a revolute joint about z.
+fn pool(n: usize) -> Catalog {
+    let mut rng = SeededRng::new(8);
+    let mut modules = Catalog::simple_robot().description().modules;
+    let extra = [
+        ("5", "prismatic", [1.0, 0.0, 0.0]),
+        ("6", "prismatic", [0.0, 1.0, 0.0]),
+        ("7", "revolute", [0.0, 0.0, 1.0]),
+        ("8", "prismatic", [0.0, 0.0, 1.0]),
+    ];
+    for (label, kind, axis) in extra {
+        let offset = rng.vector(0.1);
+        modules.push(ModuleDescription {
+            label: label.to_owned(),
+            kind: kind.to_owned(),
+            axes: Some(vec![axis]),
+            ranges: Some(vec![[-1.0, 1.0]]),
+            mass_kg: 5.0 + 4.0 * rng.uniform(),
+            inertia_kg_m2: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
+            centre_of_mass_m: [0.0; 3],
+            end_effector_m: [offset.x, offset.y, offset.z],
+        });
+    }
+    modules.truncate(n);
+    Catalog::from_description(CatalogDescription {
+        name: format!("bench pool of {n}"),
+        slots: Vec::new(),
+        modules,
+    })
+    .unwrap()
+}
+
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+fn simple_robot(c: &mut Criterion) {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.001);
+    let mut group = c.benchmark_group("search/simple_robot/64x1048");
+    for (name, deduplicate) in [("one_thread", true), ("one_thread_brute_force", false)] {
+        let settings = SearchSettings {
+            deduplicate,
+            ..SearchSettings::simple_robot()
+        };
+        group.bench_function(name, |b| {
+            on_threads(1, || {
+                b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+            });
+        });
+    }
+    group.finish();
+}
+
+fn pool8(c: &mut Criterion) {
+    let catalog = pool(8);
+    let path = curved(0.01);
+    let settings = SearchSettings {
+        top: 20,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let mut group = c.benchmark_group("search/pool8/curved_dt0.01");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(20));
+    group.throughput(Throughput::Elements(configuration_count(8).unwrap()));
+    group.bench_function("two_threads", |b| {
+        on_threads(2, || {
+            b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+        });
+    });
+    group.finish();
+}
+
+fn throughput(c: &mut Criterion) {
+    let path = curved(0.01);
+    let mut group = c.benchmark_group("search/configurations_per_second");
+    group.sample_size(10);
+    for n in 3..=7 {
+        let catalog = pool(n);
+        let mut settings = SearchSettings {
+            top: 20,
+            ..SearchSettings::for_catalog(&catalog)
+        };
+        // Pools of fewer than 4 lack the rotary module; the curved sinusoid
+        // is not planar, so every pool uses the simple robot's IK.
+        settings.evaluation.method = FollowMethod::SimpleIk(SimpleIkSettings::paper());
+        group.throughput(Throughput::Elements(configuration_count(n).unwrap()));
+        group.bench_function(format!("pool_{n}"), |b| {
+            on_threads(1, || {
+                b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, simple_robot, pool8, throughput);
+criterion_main!(benches);

@@ -87,7 +87,10 @@ impl Classifier {
         let run = first..last + 1;
         let eligible = run.len() >= 2
             && modules[run.clone()].iter().all(|&m| self.translational[m])
-            && run.clone().skip(1).all(|position| self.slot_translational[position]);
+            && run
+                .clone()
+                .skip(1)
+                .all(|position| self.slot_translational[position]);
         // Modules before the run are not prismatic: any of them rotates.
         let after_revolute = first > 0;
         let massless = modules[run.clone()].iter().all(|&m| self.massless[m]);
@@ -226,7 +229,9 @@ mod tests {
             .configurations()
             .filter(|c| {
                 let m = c.indices();
-                m.iter().position(|&i| i == 3).is_some_and(|p| p > 0 && p + 1 < m.len())
+                m.iter()
+                    .position(|&i| i == 3)
+                    .is_some_and(|p| p > 0 && p + 1 < m.len())
             })
             .count();
         assert_eq!(representatives, 7 + 15 + split);

@@ -31,14 +31,14 @@ pub enum Error {
     /// The modular crate rejected a setting (e.g. a non-finite rotary
     /// centre).
     #[error(transparent)]
-    Settings(modik_modular::Error),
+    Settings(Box<modik_modular::Error>),
     /// The modular crate rejected a configuration or its start values.
     #[error("configuration {label}: {error}")]
     Configuration {
         /// The configuration's label.
         label: String,
         /// What went wrong.
-        error: modik_modular::Error,
+        error: Box<modik_modular::Error>,
     },
 }
 

@@ -213,9 +213,9 @@ impl<'a> Evaluator<'a> {
             });
         }
         let prepared = match &settings.method {
-            FollowMethod::SimpleIk(ik) => {
-                Prepared::Simple(simple_ik(path, ik).map_err(Error::Settings)?)
-            }
+            FollowMethod::SimpleIk(ik) => Prepared::Simple(
+                simple_ik(path, ik).map_err(|error| Error::Settings(Box::new(error)))?,
+            ),
             FollowMethod::Planar(map) => Prepared::Planar(map_path(path, map)?),
         };
         Ok(Self {
@@ -247,7 +247,7 @@ impl<'a> Evaluator<'a> {
         let label = configuration.label(self.catalog, self.settings.label_style);
         let wrap = |error| Error::Configuration {
             label: label.clone(),
-            error,
+            error: Box::new(error),
         };
         let robot = ModularRobot::new(self.catalog, configuration).map_err(wrap)?;
         let (run, operations_per_step) = match &self.prepared {

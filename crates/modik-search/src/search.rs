@@ -160,10 +160,12 @@ pub fn search_with_progress(
                 top.push(sort_by.value(&member), member.index, member);
             }
         },
-        &mut |_| progress(SearchProgress {
-            done: covered.get(),
-            total,
-        }),
+        &mut |_| {
+            progress(SearchProgress {
+                done: covered.get(),
+                total,
+            })
+        },
     );
     if let Some(error) = failure {
         return Err(error);
@@ -194,8 +196,9 @@ fn relabel(
     indices: Vec<usize>,
     style: LabelStyle,
 ) -> Evaluation {
-    let configuration = Configuration::new(catalog, indices)
-        .expect("a permutation of a valid configuration is valid: the same modules in another order");
+    let configuration = Configuration::new(catalog, indices).expect(
+        "a permutation of a valid configuration is valid: the same modules in another order",
+    );
     Evaluation {
         index: enumeration_index(catalog.len(), configuration.indices()),
         label: configuration.label(catalog, style),

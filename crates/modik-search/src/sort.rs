@@ -77,7 +77,9 @@ impl fmt::Display for SortKey {
 
 /// A name that is not a [`SortKey`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown sort key '{name}' (expected one of cost, actuation, inertia, error, mean-error, max-error, operations)")]
+#[error(
+    "unknown sort key '{name}' (expected one of cost, actuation, inertia, error, mean-error, max-error, operations)"
+)]
 pub struct UnknownSortKey {
     /// The name given.
     pub name: String,

@@ -51,12 +51,9 @@ mod tests {
         let n = 3 * CHUNK + 7;
         let mut seen = Vec::new();
         let mut reports = Vec::new();
-        evaluate_streamed(
-            0..n,
-            |&i| i * 2,
-            |i, r| seen.push((i, r)),
-            &mut |done| reports.push(done),
-        );
+        evaluate_streamed(0..n, |&i| i * 2, |i, r| seen.push((i, r)), &mut |done| {
+            reports.push(done)
+        });
         assert_eq!(seen, (0..n).map(|i| (i, 2 * i)).collect::<Vec<_>>());
         assert_eq!(reports.last().copied(), Some(n as u64));
         assert_eq!(reports.len(), 4);

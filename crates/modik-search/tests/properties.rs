@@ -44,7 +44,11 @@ fn module_description() -> impl Strategy<Value = ModuleDescription> {
                 axes,
                 ranges: range.map(|upper| vec![[-0.1, upper]; dof]),
                 mass_kg,
-                inertia_kg_m2: [[inertia, 0.0, 0.0], [0.0, inertia, 0.0], [0.0, 0.0, inertia]],
+                inertia_kg_m2: [
+                    [inertia, 0.0, 0.0],
+                    [0.0, inertia, 0.0],
+                    [0.0, 0.0, inertia],
+                ],
                 centre_of_mass_m: [0.5 * x, 0.0, 0.0],
                 end_effector_m: [x, y, z],
             }

@@ -11,7 +11,9 @@ mod fig1;
 mod fig4;
 mod fig6;
 mod fig7;
+mod fig8;
 mod table2;
+mod table3;
 mod table4;
 
 /// Every artifact, in report order.
@@ -20,7 +22,9 @@ pub const ALL: &[Artifact] = &[
     fig4::ARTIFACT,
     fig6::ARTIFACT,
     fig7::ARTIFACT,
+    fig8::ARTIFACT,
     table2::ARTIFACT,
+    table3::ARTIFACT,
     table4::ARTIFACT,
     arm_convergence::ARTIFACT,
 ];

@@ -1,0 +1,213 @@
+//! Fig. 8: the original path, the 6-DOF arm's path, `p − ε_6` and
+//! `p − ε_simple`, with the error transported from the simple robot to the
+//! arm by eqs 37–40 (SPEC §7).
+
+use modik_geometry::Pose;
+use modik_geometry::nalgebra::{Point3, Vector3};
+use modik_mapping::{
+    MappingConfig, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
+};
+use modik_modular::{
+    Catalog, Configuration, JointStart, ModularRobot, SimpleIkSettings, replay_simple, simple_ik,
+};
+use modik_path::{Path, Sampling};
+use modik_transport::{RobotAlongPath, measured_error, transported_error};
+
+use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
+use crate::reproduce::table::{Table, Tolerance};
+use crate::reproduce::verdict::SummaryRow;
+use crate::reproduce::{Artifact, Context, Output};
+
+/// Registry entry.
+pub const ARTIFACT: Artifact = Artifact {
+    id: "fig8",
+    title: "path following of the simple robot and the 6-DOF arm, with error transported \
+            between them",
+    paper_item: "Fig. 8, eqs 37–40",
+    run,
+};
+
+/// SPEC §6: the arm's task path at dt = 0.001 (1048 samples).
+const DT_S: f64 = 1e-3;
+/// The simple robot with all four modules (the paper's Fig. 8 case).
+const SIMPLE_CONFIGURATION: &str = "(1234)";
+/// SPEC §7 / issue: the transported error equals the measured one to 1e-12 m.
+const TRANSPORT_IDENTITY_BOUND_M: f64 = 1e-12;
+/// `--check` tolerance of position and error columns: Newton residuals and
+/// transport differences are round-off (≤ 1e-11 m) without stable digits.
+const POSITION_TOLERANCE: Tolerance = Tolerance {
+    abs: 1e-11,
+    ..Tolerance::DEFAULT
+};
+
+/// The simple robot's forward kinematics along the path: the pose that its
+/// per-step replay applies, `C_{k+1} = T(Δq_k) C_k`, with the tool point at
+/// the path's start, re-expressed so the tool point is the frame origin
+/// (`C_k · T(p_0)`), as for the arm.
+fn simple_robot_poses(
+    robot: &ModularRobot,
+    samples: impl Fn(usize) -> Vec<f64>,
+    n: usize,
+    start: &Point3<f64>,
+) -> Vec<Pose> {
+    let chain = robot.chain();
+    let mut cumulative = Pose::identity();
+    let tool = modik_geometry::translation(start.coords);
+    let mut poses = Vec::with_capacity(n);
+    poses.push(tool);
+    for k in 1..n {
+        let (previous, current) = (samples(k - 1), samples(k));
+        let increment: Vec<f64> = current.iter().zip(&previous).map(|(c, p)| c - p).collect();
+        cumulative = chain.forward_kinematics(&increment) * cumulative;
+        poses.push(cumulative * tool);
+    }
+    poses
+}
+
+fn run(_context: &Context) -> anyhow::Result<Output> {
+    let mut output = Output::default();
+    output.parameter(
+        "curve",
+        "C + S (cos t, sin t, sin 15t), S = 0.25 m, C = (0.6, -0.25, 0.3) m (SPEC §6)",
+    );
+    output.parameter("dt_s", DT_S);
+    output.parameter("simple_configuration", SIMPLE_CONFIGURATION);
+    output.parameter(
+        "arm_mode",
+        "min-norm Newton to 1e-9 m per sample (MappingConfig::reference)",
+    );
+    output.parameter("q_start_rad", PAPER_ARM_Q_START);
+
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: DT_S })?;
+    let points: Vec<Vector3<f64>> = path.points().iter().map(|p| p.coords).collect();
+    let n = points.len();
+
+    // The simple robot: subproblem-2 increments, replayed through (1234).
+    let catalog = Catalog::simple_robot();
+    let configuration = Configuration::parse(&catalog, SIMPLE_CONFIGURATION)?;
+    let robot = ModularRobot::new(&catalog, &configuration)?;
+    let map = simple_ik(&path, &SimpleIkSettings::paper())?;
+    let simple_run = replay_simple(&robot, &map, &JointStart::Lower)?;
+    let simple_poses = simple_robot_poses(
+        &robot,
+        |k| simple_run.trajectory.sample(k).to_vec(),
+        n,
+        &path.points()[0],
+    );
+    let pose_replay_gap_m = simple_poses
+        .iter()
+        .zip(&simple_run.generated)
+        .map(|(pose, generated)| (pose.translation.vector - generated.coords).norm())
+        .fold(0.0, f64::max);
+    let simple = RobotAlongPath::new(simple_poses, Point3::origin())?;
+
+    // The arm: Newton per sample from q_start.
+    let arm_chain = paper_arm();
+    let trajectory = track(
+        &arm_chain,
+        &Task::from_path(&path),
+        &PAPER_ARM_Q_START,
+        &MappingConfig::reference(),
+    )?;
+    let arm_poses: Vec<Pose> = trajectory
+        .joint_rows()
+        .map(|q| arm_chain.forward_kinematics(q))
+        .collect();
+    let arm = RobotAlongPath::new(arm_poses.clone(), Point3::origin())?;
+
+    let eps_simple = measured_error(&points, &simple)?;
+    let eps_arm = measured_error(&points, &arm)?;
+    let eps_transported = transported_error(&points, &simple, &eps_simple, &arm)?;
+    let identity_gap_m = eps_transported
+        .iter()
+        .zip(&eps_arm)
+        .flat_map(|(a, b)| (a - b).iter().map(|x| x.abs()).collect::<Vec<_>>())
+        .fold(0.0, f64::max);
+
+    let mut table = Table::new("paths", &["series", "k", "t_s", "x_m", "y_m", "z_m"]);
+    for column in ["x_m", "y_m", "z_m"] {
+        table = table.with_tolerance(column, POSITION_TOLERANCE);
+    }
+    let times = path.times().unwrap_or_default();
+    let series: [(&str, Vec<Vector3<f64>>); 4] = [
+        ("original", points.clone()),
+        (
+            "arm",
+            arm_poses.iter().map(|p| p.translation.vector).collect(),
+        ),
+        (
+            "p_minus_eps_arm",
+            points
+                .iter()
+                .zip(&eps_transported)
+                .map(|(p, e)| p - e)
+                .collect(),
+        ),
+        (
+            "p_minus_eps_simple",
+            points.iter().zip(&eps_simple).map(|(p, e)| p - e).collect(),
+        ),
+    ];
+    let mut plot_series = Vec::new();
+    for (name, values) in &series {
+        for (k, v) in values.iter().enumerate() {
+            table.push(vec![
+                (*name).into(),
+                k.into(),
+                times[k].into(),
+                v.x.into(),
+                v.y.into(),
+                v.z.into(),
+            ]);
+        }
+        let xz = values.iter().map(|v| (v.x, v.z)).collect();
+        plot_series.push(Series::new(name, Shape::Line(xz)));
+    }
+    output.tables.push(table);
+    output.plots.push(Plot {
+        name: "paths_xz".to_owned(),
+        title: "Fig. 8: path following, x–z projection".to_owned(),
+        x: Axis::linear("x (m)"),
+        y: Axis::linear("z (m)"),
+        series: plot_series,
+        equal_aspect: false,
+        legend: LegendPosition::MiddleRight,
+    });
+
+    let mean_norm = |errors: &[Vector3<f64>]| {
+        errors.iter().map(|e| e.norm()).sum::<f64>() / errors.len() as f64
+    };
+    output.summary.push(SummaryRow::against_spec(
+        "transport_identity_max_abs",
+        "m",
+        identity_gap_m,
+        0.0,
+        TRANSPORT_IDENTITY_BOUND_M,
+        "SPEC §7: the transported error equals the directly measured 6-DOF error to round-off",
+    ));
+    output.summary.push(SummaryRow::against_spec(
+        "simple_pose_replay_max_abs",
+        "m",
+        pose_replay_gap_m,
+        0.0,
+        TRANSPORT_IDENTITY_BOUND_M,
+        "the simple robot's poses C_k p_0 reproduce its replayed path",
+    ));
+    output.summary.push(SummaryRow::against_spec(
+        "arm_mean_error",
+        "m",
+        mean_norm(&eps_arm),
+        0.0,
+        1e-9,
+        "SPEC §6: Newton to 1e-9 m per sample; the paper's Fig. 8 shows no visible difference",
+    ));
+    output.summary.push(SummaryRow::against_spec(
+        "simple_mean_error",
+        "m",
+        mean_norm(&eps_simple),
+        0.0,
+        1e-12,
+        "SPEC §4: with all four modules the simple robot reproduces the path",
+    ));
+    Ok(output)
+}
