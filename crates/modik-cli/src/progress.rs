@@ -27,7 +27,7 @@ impl Progress {
     pub fn new(total: u64, what: &str) -> Self {
         let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
         if let Ok(style) =
-            ProgressStyle::with_template("{msg} {wide_bar} {pos}/{len} ({per_sec}, eta {eta})")
+            ProgressStyle::with_template("{msg} {wide_bar} {human_pos}/{human_len} (eta {eta})")
         {
             bar.set_style(style);
         }

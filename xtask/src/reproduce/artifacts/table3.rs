@@ -206,7 +206,11 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             .map(|e| {
                 format!(
                     "{} = {:.4} (actuation {:.4}, inertia {:.4}, error {:.4})",
-                    e.label, e.cost, e.cost_terms.actuation, e.cost_terms.inertia, e.cost_terms.error
+                    e.label,
+                    e.cost,
+                    e.cost_terms.actuation,
+                    e.cost_terms.inertia,
+                    e.cost_terms.error
                 )
             })
             .collect::<Vec<_>>()
@@ -231,8 +235,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     }
 
     // The cluster ratio the table implies, per configuration.
-    let paper_of = |e: &Evaluation| paper_cost(&group_of(e, &catalog)).map_or(f64::NAN, |p| p.value());
-    let paper_ratio = mean(with.iter().map(|e| paper_of(e))) / mean(without.iter().map(|e| paper_of(e)));
+    let paper_of =
+        |e: &Evaluation| paper_cost(&group_of(e, &catalog)).map_or(f64::NAN, |p| p.value());
+    let paper_ratio =
+        mean(with.iter().map(|e| paper_of(e))) / mean(without.iter().map(|e| paper_of(e)));
     let ours_ratio = mean(with.iter().map(|e| e.cost)) / mean(without.iter().map(|e| e.cost));
     output.summary.push(SummaryRow::against_paper(
         "cluster_mean_ratio",
