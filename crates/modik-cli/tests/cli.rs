@@ -75,7 +75,7 @@ fn assert_bad_input(dir: &Path, args: &[&str], needles: &[&str]) {
 #[test]
 fn readme_walkthrough_works_as_written() {
     let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     let start = readme.find("<!-- walkthrough:start -->").unwrap();
     let end = readme.find("<!-- walkthrough:end -->").unwrap();
     let block = &readme[start..end];

@@ -9,33 +9,7 @@ use modik_mapping::{
     paper_arm_task_curve, track,
 };
 use modik_path::{Curve, LogLogFit, Path, Sampling};
-use modik_testkit::tol;
-
-/// Joint values after sample 1 of min-norm Newton (SPEC §6).
-const PEER_Q_SAMPLE_1: [f64; 6] = [
-    -0.15938084326773172,
-    -0.835376179841858,
-    1.404408120697522,
-    0.4747951784968069,
-    -0.3055860829860112,
-    0.27946196586210587,
-];
-
-/// Joint values at sample 1047 of min-norm Newton (SPEC §6).
-const PEER_Q_SAMPLE_1047: [f64; 6] = [
-    -0.3640723518874929,
-    -1.1373032477248881,
-    1.9083405793247858,
-    0.8145544357249074,
-    -0.20734778143662483,
-    0.3697004273962242,
-];
-
-/// Mean error of one damped closed-loop step per sample at dt = 0.001 (SPEC §6), m.
-const PEER_CLOSED_LOOP_MEAN_M: f64 = 6.57e-6;
-
-/// Mean error of one damped open-loop step per sample at dt = 0.001 (SPEC §6), m.
-const PEER_OPEN_LOOP_MEAN_M: f64 = 3.23e-3;
+use modik_testkit::{peer, tol};
 
 fn task(dt: f64) -> Task {
     Task::from_path(&Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt }).unwrap())
@@ -71,7 +45,7 @@ fn min_norm_newton_reaches_the_peer_joints_after_sample_1_in_two_steps() {
     for solver in [StepSolver::Svd, StepSolver::NormalEquations] {
         let trajectory = run(&MappingConfig::reference().with_solver(solver), 1e-3);
         assert_eq!(trajectory.steps()[1].iterations, 2, "{solver:?}");
-        let gap = max_gap(trajectory.joints(1), &PEER_Q_SAMPLE_1);
+        let gap = max_gap(trajectory.joints(1), &peer::NEWTON_Q_SAMPLE_1);
         assert!(gap <= tol::PEER_JOINTS_FIRST_SAMPLE, "{solver:?}: {gap:e}");
     }
 }
@@ -80,7 +54,7 @@ fn min_norm_newton_reaches_the_peer_joints_after_sample_1_in_two_steps() {
 fn min_norm_newton_reaches_the_peer_joints_at_sample_1047() {
     for solver in [StepSolver::Svd, StepSolver::NormalEquations] {
         let trajectory = run(&MappingConfig::reference().with_solver(solver), 1e-3);
-        let gap = max_gap(trajectory.joints(1047), &PEER_Q_SAMPLE_1047);
+        let gap = max_gap(trajectory.joints(1047), &peer::NEWTON_Q_SAMPLE_1047);
         assert!(gap <= tol::PEER_JOINTS_LAST_SAMPLE, "{solver:?}: {gap:e}");
         let summary = trajectory.summary();
         assert!(summary.max_error_m < MappingConfig::reference().newton.position_tol_m);
@@ -94,7 +68,7 @@ fn closed_loop_mean_error_matches_the_peer() {
         .summary()
         .mean_error_m;
     assert!(
-        relative(mean, PEER_CLOSED_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
+        relative(mean, peer::CLOSED_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
         "closed loop mean {mean:e} m"
     );
 }
@@ -105,7 +79,7 @@ fn open_loop_mean_error_matches_the_peer() {
         .summary()
         .mean_error_m;
     assert!(
-        relative(mean, PEER_OPEN_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
+        relative(mean, peer::OPEN_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
         "open loop mean {mean:e} m"
     );
 }

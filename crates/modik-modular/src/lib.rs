@@ -18,7 +18,7 @@ pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
 pub use ops::{OpCount, StepOperations, count_step_operations};
 pub use planar::{PlanarSettings, follow_planar};
 pub use robot::ModularRobot;
-pub use run::{ConfigurationRun, JointStart, JointTrajectory, StepErrors};
+pub use run::{ConfigurationRun, JointStart, JointTrajectory};
 pub use simple::{
     Branch, BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, ik_step, replay_simple,
     simple_ik,

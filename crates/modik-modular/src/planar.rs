@@ -4,12 +4,12 @@
 //! generated forward kinematics (SPEC §5, Table 2).
 
 use modik_geometry::{JointKind, Pose};
-use modik_path::{ErrorStats, PathMap};
+use modik_path::PathMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, JointTrajectory, StepErrors};
+use crate::run::{ConfigurationRun, JointStart, JointTrajectory};
 use crate::split::{PARALLEL_AXIS_SINE, Splitter};
 
 /// Settings of [`follow_planar`].
@@ -120,13 +120,12 @@ pub fn follow_planar(
             clamped_steps.push(k);
         }
     }
-    let error = ErrorStats::between(points, &generated);
-    Ok(ConfigurationRun {
-        joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+    Ok(ConfigurationRun::new(
+        joints,
         trajectory,
-        step_error: StepErrors::from_per_sample(per_sample),
+        per_sample,
+        points,
         generated,
-        error,
         clamped_steps,
-    })
+    ))
 }

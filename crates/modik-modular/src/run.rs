@@ -115,43 +115,6 @@ impl JointTrajectory {
     }
 }
 
-/// Per-sample error of a run, with `per_sample_m[0] = 0` and
-/// `per_sample_m[k + 1]` the error of step k; the mean is over all samples
-/// including k = 0, as in Eq. (10).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StepErrors {
-    /// Error after each step, m.
-    pub per_sample_m: Vec<f64>,
-    /// Mean over the samples, m.
-    pub mean_m: f64,
-    /// Largest error, m.
-    pub max_m: f64,
-    /// Sample index of the largest error (the first, on ties).
-    pub max_index: usize,
-}
-
-impl StepErrors {
-    pub(crate) fn from_per_sample(per_sample_m: Vec<f64>) -> Self {
-        let count = per_sample_m.len().max(1) as f64;
-        let mean_m = per_sample_m.iter().sum::<f64>() / count;
-        let (max_index, max_m) =
-            per_sample_m
-                .iter()
-                .copied()
-                .enumerate()
-                .fold(
-                    (0, 0.0),
-                    |best, (k, e)| if e > best.1 { (k, e) } else { best },
-                );
-        Self {
-            per_sample_m,
-            mean_m,
-            max_m,
-            max_index,
-        }
-    }
-}
-
 /// The result of running one configuration along a path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConfigurationRun {
@@ -161,7 +124,7 @@ pub struct ConfigurationRun {
     pub trajectory: JointTrajectory,
     /// Per-step error of the configuration (what its modules could not do in
     /// each step), m.
-    pub step_error: StepErrors,
+    pub step_error: ErrorStats,
     /// The generated path, one point per path point, m.
     pub generated: Vec<Point3<f64>>,
     /// The generated path's error against the desired path after
@@ -169,4 +132,28 @@ pub struct ConfigurationRun {
     pub error: ErrorStats,
     /// Steps in which a joint range cut an increment.
     pub clamped_steps: Vec<usize>,
+}
+
+impl ConfigurationRun {
+    /// A run from what a follower recorded: the chain's joints, the joint
+    /// trajectory, the per-sample step errors, the generated path (one point
+    /// per path point) and the steps a range cut; the error statistics of the
+    /// generated path against `desired` are computed here.
+    pub(crate) fn new(
+        joints: &[modik_geometry::Joint],
+        trajectory: JointTrajectory,
+        step_error_m: Vec<f64>,
+        desired: &[Point3<f64>],
+        generated: Vec<Point3<f64>>,
+        clamped_steps: Vec<usize>,
+    ) -> Self {
+        Self {
+            joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+            trajectory,
+            step_error: ErrorStats::from_per_sample(step_error_m),
+            error: ErrorStats::between(desired, &generated),
+            generated,
+            clamped_steps,
+        }
+    }
 }

@@ -3,14 +3,14 @@
 //! forward kinematics.
 
 use modik_geometry::{JointKind, Pose, Subproblem2, Subproblem2Kind, rot_x, rot_z, subproblem2};
-use modik_path::{ErrorStats, Path};
+use modik_path::Path;
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::module::ModuleKind;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, JointTrajectory, StepErrors};
+use crate::run::{ConfigurationRun, JointStart, JointTrajectory};
 use crate::split::{Splitter, clamp_increment};
 
 /// Which of subproblem 2's two solutions a step takes.
@@ -364,13 +364,12 @@ pub fn replay_simple(
             clamped_steps.push(k);
         }
     }
-    let error = ErrorStats::between(points, &generated);
-    Ok(ConfigurationRun {
-        joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+    Ok(ConfigurationRun::new(
+        joints,
         trajectory,
-        step_error: StepErrors::from_per_sample(per_sample),
+        per_sample,
+        points,
         generated,
-        error,
         clamped_steps,
-    })
+    ))
 }

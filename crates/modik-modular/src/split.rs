@@ -21,6 +21,14 @@ const PARALLEL_AXIS_SINE_SQUARED: f64 = PARALLEL_AXIS_SINE * PARALLEL_AXIS_SINE;
 /// largest singular value is at least 1).
 const DIRECTION_RANK_TOL: f64 = 1e-12;
 
+/// Smallest Gram determinant (the squared volume spanned by the unit
+/// directions, in [0, 1]) for which the normal equations are solved by
+/// Cholesky. Above it the smallest singular value of the directions is at
+/// least √(1e-12 / 9) ≈ 3e-7, far above [`DIRECTION_RANK_TOL`], so both
+/// solvers give the same least-squares components; below it the SVD decides
+/// the rank.
+const GRAM_DETERMINANT_TOL: f64 = 1e-12;
+
 #[derive(Debug, Clone, Copy)]
 struct Member {
     joint: usize,
@@ -157,7 +165,13 @@ impl Splitter {
                 self.coefficients.extend(rhs.iter().take(g));
                 return;
             }
-            if let Some(cholesky) = gram.cholesky() {
+            // Cholesky only for well-separated directions: directions that
+            // are coplanar in exact arithmetic (prismatic joints on either
+            // side of a rotation) leave a Gram determinant of round-off size,
+            // on which Cholesky succeeds with meaningless components.
+            if gram.determinant() > GRAM_DETERMINANT_TOL
+                && let Some(cholesky) = gram.cholesky()
+            {
                 let c = cholesky.solve(&rhs);
                 self.coefficients.extend(c.iter().take(g));
                 return;
@@ -264,6 +278,46 @@ mod tests {
         assert!((out[0] - 0.2).abs() <= tol::COMPOSE);
         assert!((out[1] - 0.03).abs() <= tol::COMPOSE);
         assert!((out[2] - 0.01).abs() <= tol::COMPOSE);
+    }
+
+    /// Three directions coplanar in exact arithmetic, as in the three-stage
+    /// robot's (1-3-2): a slide along x, then a rotation about y, then slides
+    /// along the rotated x and z. Every joint order gives the same motion, the
+    /// in-plane part of the target, with minimum-norm components — at every
+    /// angle, including those where round-off leaves a tiny positive Gram
+    /// determinant on which Cholesky would succeed with meaningless values.
+    #[test]
+    fn coplanar_directions_give_the_same_motion_in_every_order() {
+        let target = Vector3::new(0.3, 0.2, 0.1);
+        for step in 1..60 {
+            let turn = nalgebra::UnitQuaternion::from_axis_angle(
+                &Vector3::y_axis(),
+                0.05 * f64::from(step),
+            );
+            let directions = [Vector3::x(), turn * Vector3::x(), turn * Vector3::z()];
+            for order in [[0, 1, 2], [2, 0, 1], [1, 2, 0]] {
+                let mut s = Splitter::default();
+                for (joint, &d) in order.iter().enumerate() {
+                    s.push(joint, directions[d], None, 0.0);
+                }
+                let mut out = [0.0; 3];
+                s.split_vector(&target, &mut out);
+                let motion: Vector3<f64> = order
+                    .iter()
+                    .zip(&out)
+                    .map(|(&d, &c)| directions[d] * c)
+                    .sum();
+                assert!(
+                    (motion - Vector3::new(0.3, 0.0, 0.1)).norm() <= tol::COMPOSE,
+                    "step {step}, order {order:?}: {motion}"
+                );
+                let norm = out.iter().map(|c| c * c).sum::<f64>().sqrt();
+                assert!(
+                    norm < 1.0,
+                    "step {step}: components {out:?} are not the minimum-norm ones"
+                );
+            }
+        }
     }
 
     #[test]

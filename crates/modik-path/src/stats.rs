@@ -52,6 +52,20 @@ impl ErrorStats {
             .zip(reconstructed)
             .map(|(p, q)| ((p - p0) - (q - q0)).norm())
             .collect();
+        Self::from_per_sample(per_sample_m)
+    }
+
+    /// The statistics of per-sample error magnitudes `|ε_k|` computed
+    /// elsewhere (e.g. the per-step error of a configuration).
+    ///
+    /// # Panics
+    /// If `per_sample_m` is empty.
+    #[track_caller]
+    pub fn from_per_sample(per_sample_m: Vec<f64>) -> Self {
+        assert!(
+            !per_sample_m.is_empty(),
+            "error statistics of an empty path"
+        );
         let count = per_sample_m.len() as f64;
         let one_norm_m: f64 = per_sample_m.iter().sum();
         let sum_sq: f64 = per_sample_m.iter().map(|e| e * e).sum();

@@ -7,6 +7,7 @@ use modik_mapping::{
     MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, paper_arm, paper_arm_task_curve, track,
 };
 use modik_path::{LogLogFit, Path, Sampling};
+use modik_testkit::peer;
 
 use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
@@ -42,32 +43,12 @@ const MODES: [(&str, ModeSettings); 3] = [
 
 /// SPEC §6: the peer benchmarks' mean errors at dt = 0.001 and the issue's
 /// acceptance (10 %).
-const PEER_OPEN_LOOP_MEAN_M: f64 = 3.23e-3;
-const PEER_CLOSED_LOOP_MEAN_M: f64 = 6.57e-6;
 /// SPEC §6: closed loop at dt = 1e-4.
 const PEER_CLOSED_LOOP_MEAN_FINE_M: f64 = 6.6e-8;
 const FINE_DT: f64 = 1e-4;
 const PEER_RELATIVE_TOLERANCE: f64 = 0.1;
 /// Fitted orders: 1 (open) and 2 (closed), within 0.1.
 const ORDER_TOLERANCE: f64 = 0.1;
-/// SPEC §6: min-norm Newton's joints after sample 1 (2 steps) and at sample
-/// 1047, with the acceptance per joint.
-const PEER_Q_SAMPLE_1: [f64; 6] = [
-    -0.15938084326773172,
-    -0.835376179841858,
-    1.404408120697522,
-    0.4747951784968069,
-    -0.3055860829860112,
-    0.27946196586210587,
-];
-const PEER_Q_SAMPLE_1047: [f64; 6] = [
-    -0.3640723518874929,
-    -1.1373032477248881,
-    1.9083405793247858,
-    0.8145544357249074,
-    -0.20734778143662483,
-    0.3697004273962242,
-];
 const JOINT_GAP_TOLERANCES_RAD: [(usize, f64); 2] = [(1, 1e-9), (1047, 1e-6)];
 /// `--check` tolerance of error columns: Newton's residuals (≈ 1e-11 m) are
 /// round-off without stable digits; every other error is above 1e-8 m.
@@ -234,17 +215,17 @@ fn run(context: &Context) -> anyhow::Result<Output> {
         Some(mode_means[index])
     };
     let missing = |what: &str| anyhow::anyhow!("{what} missing from the sweep");
-    for (mode, peer) in [
-        ("open_loop", PEER_OPEN_LOOP_MEAN_M),
-        ("closed_loop", PEER_CLOSED_LOOP_MEAN_M),
+    for (mode, reference) in [
+        ("open_loop", peer::OPEN_LOOP_MEAN_M),
+        ("closed_loop", peer::CLOSED_LOOP_MEAN_M),
     ] {
         let mean = mean_at(mode, REFERENCE_DT).ok_or_else(|| missing(mode))?;
         output.summary.push(SummaryRow::against_spec(
             &format!("{mode}_mean_error_dt_{REFERENCE_DT}"),
             "m",
             mean,
-            peer,
-            PEER_RELATIVE_TOLERANCE * peer,
+            reference,
+            PEER_RELATIVE_TOLERANCE * reference,
             "SPEC §6, peer benchmarks, one damped step per sample, λ = 1e-4 m",
         ));
     }
@@ -297,12 +278,12 @@ fn run(context: &Context) -> anyhow::Result<Output> {
         "newton_reference_joints",
         &["sample", "joint", "q_rad", "peer_q_rad", "gap_rad"],
     );
-    for ((sample, tolerance), peer) in JOINT_GAP_TOLERANCES_RAD
+    for ((sample, tolerance), reference) in JOINT_GAP_TOLERANCES_RAD
         .into_iter()
-        .zip([PEER_Q_SAMPLE_1, PEER_Q_SAMPLE_1047])
+        .zip([peer::NEWTON_Q_SAMPLE_1, peer::NEWTON_Q_SAMPLE_1047])
     {
         let q = newton.joints(sample);
-        for (joint, (&ours, &theirs)) in q.iter().zip(&peer).enumerate() {
+        for (joint, (&ours, &theirs)) in q.iter().zip(&reference).enumerate() {
             joints_table.push(vec![
                 sample.into(),
                 joint.into(),
@@ -314,7 +295,7 @@ fn run(context: &Context) -> anyhow::Result<Output> {
         output.summary.push(SummaryRow::against_spec(
             &format!("newton_joint_gap_sample_{sample}"),
             "rad",
-            max_gap(q, &peer),
+            max_gap(q, &reference),
             0.0,
             tolerance,
             "SPEC §6: largest joint difference from the peer's min-norm Newton",
