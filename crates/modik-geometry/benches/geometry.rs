@@ -45,6 +45,23 @@ fn bench(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    // Floors: the libm calls the kernels above cannot avoid (subproblem 2
+    // needs four atan2, the path map one per point, a revolute joint one
+    // sin_cos), measured so docs/performance.md can compare against them.
+    group.bench_function("floor/atan2", |b| {
+        b.iter_batched(
+            || (rng.uniform(), rng.uniform()),
+            |(y, x)| black_box(y).atan2(black_box(x)),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("floor/sin_cos", |b| {
+        b.iter_batched(
+            || rng.uniform() * 3.0,
+            |a| black_box(a).sin_cos(),
+            BatchSize::SmallInput,
+        )
+    });
     group.finish();
 }
 
