@@ -3,8 +3,7 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use modik_geometry::nalgebra::{Point3, Vector3};
-use modik_geometry::subproblem2;
+use modik_geometry::nalgebra::Point3;
 use modik_modular::{
     Catalog, Configuration, JointStart, ModularRobot, SimpleIkSettings, ik_step, replay_simple,
     simple_ik,
@@ -38,24 +37,6 @@ fn bench(c: &mut Criterion) {
                 (p, p + rng.vector(0.01))
             },
             |(p, q)| ik_step(black_box(&p), black_box(&q), None, &settings),
-            BatchSize::SmallInput,
-        )
-    });
-    // The geometry crate's subproblem 2 alone, the bulk of an IK step.
-    group.bench_function("ik/subproblem2", |b| {
-        b.iter_batched(
-            || {
-                let p = rng.vector(1.0);
-                (p, p + rng.vector(0.01))
-            },
-            |(p, q)| {
-                subproblem2(
-                    &Vector3::z_axis(),
-                    &Vector3::x_axis(),
-                    black_box(&p),
-                    black_box(&q),
-                )
-            },
             BatchSize::SmallInput,
         )
     });
