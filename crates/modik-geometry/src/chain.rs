@@ -87,9 +87,33 @@ impl Joint {
 pub struct Chain {
     joints: Vec<Joint>,
     last_from_tool: Pose,
-    /// `parent_from_joint[i] == identity`, precomputed so the walk skips
-    /// those products (slots of stacked modules are often identities).
-    identity_parents: Vec<bool>,
+    /// The shape of each `parent_from_joint`, precomputed so the walk does
+    /// only the work it needs (module slots are often identities, arm links
+    /// pure translations).
+    offsets: Vec<Offset>,
+}
+
+/// What a fixed offset does, for the specialised walk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Offset {
+    /// The identity: nothing to do.
+    Identity,
+    /// A pure translation: move the frame, no rotation product.
+    Translation(Vector3<f64>),
+    /// Anything else: a full isometry product.
+    General,
+}
+
+impl Offset {
+    fn of(pose: &Pose) -> Self {
+        if pose.rotation != UnitQuaternion::identity() {
+            Self::General
+        } else if pose.translation.vector == Vector3::zeros() {
+            Self::Identity
+        } else {
+            Self::Translation(pose.translation.vector)
+        }
+    }
 }
 
 impl Chain {
@@ -115,14 +139,14 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
-        let identity_parents = joints
+        let offsets = joints
             .iter()
-            .map(|j| j.parent_from_joint == Pose::identity())
+            .map(|j| Offset::of(&j.parent_from_joint))
             .collect();
         Ok(Self {
             joints,
             last_from_tool,
-            identity_parents,
+            offsets,
         })
     }
 
@@ -152,8 +176,12 @@ impl Chain {
         );
         let mut base_from_frame = Pose::identity();
         for (i, (joint, &value)) in self.joints.iter().zip(q).enumerate() {
-            if !self.identity_parents[i] {
-                base_from_frame *= joint.parent_from_joint;
+            match self.offsets[i] {
+                Offset::Identity => {}
+                Offset::Translation(t) => {
+                    base_from_frame.translation.vector += base_from_frame.rotation * t;
+                }
+                Offset::General => base_from_frame *= joint.parent_from_joint,
             }
             // The joint's motion, specialised: a rotation only turns the
             // frame, a translation only moves it (the same as composing

@@ -159,15 +159,23 @@ proptest! {
     }
 }
 
-/// Alternating revolute and prismatic joints behind random fixed offsets and a
-/// tilted tool.
+/// Alternating revolute and prismatic joints behind random fixed offsets (a
+/// general offset, a pure translation at joint 1 and none at joint 3, so
+/// every offset shape of the walk is exercised) and a tilted tool.
 fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain {
     let mut elements = Vec::new();
     for (i, (offset, axis)) in offsets.iter().zip(axes).enumerate() {
-        elements.push(ChainElement::Fixed {
-            translation_m: [offset.x, offset.y, offset.z],
-            rotation_vector_rad: [0.3 * i as f64, -0.2, 0.1],
-        });
+        if i != 3 {
+            let rotation_vector_rad = if i == 1 {
+                [0.0; 3]
+            } else {
+                [0.3 * i as f64, -0.2, 0.1]
+            };
+            elements.push(ChainElement::Fixed {
+                translation_m: [offset.x, offset.y, offset.z],
+                rotation_vector_rad,
+            });
+        }
         let axis = [axis.x, axis.y, axis.z];
         let name = format!("j{i}");
         elements.push(if i % 2 == 0 {
