@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, JointTrajectory};
+use crate::run::{ConfigurationRun, JointStart, RunRecorder};
 use crate::split::{PARALLEL_AXIS_SINE, Splitter};
 
 /// Settings of [`follow_planar`].
@@ -70,13 +70,7 @@ pub fn follow_planar(
     let start_tool = chain.forward_kinematics(&current).translation.vector;
     let offset = start_tool - points[0].coords;
 
-    let mut trajectory = JointTrajectory::with_capacity(dof, n);
-    trajectory.push(&current);
-    let mut per_sample = Vec::with_capacity(n);
-    per_sample.push(0.0);
-    let mut generated = Vec::with_capacity(n);
-    generated.push(start_tool.into());
-    let mut clamped_steps = Vec::new();
+    let mut recorder = RunRecorder::start(&current, start_tool.into(), n);
     let mut increments = vec![0.0; dof];
     let mut splitter = Splitter::default();
 
@@ -113,19 +107,7 @@ pub fn follow_planar(
         }
 
         let tool = chain.forward_kinematics(&current).translation.vector;
-        per_sample.push((target - tool).norm());
-        generated.push(tool.into());
-        trajectory.push(&current);
-        if clamped {
-            clamped_steps.push(k);
-        }
+        recorder.record(k, &current, (target - tool).norm(), tool.into(), clamped);
     }
-    Ok(ConfigurationRun::new(
-        joints,
-        trajectory,
-        per_sample,
-        points,
-        generated,
-        clamped_steps,
-    ))
+    Ok(recorder.finish(joints, points))
 }

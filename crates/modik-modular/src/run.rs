@@ -134,26 +134,66 @@ pub struct ConfigurationRun {
     pub clamped_steps: Vec<usize>,
 }
 
-impl ConfigurationRun {
-    /// A run from what a follower recorded: the chain's joints, the joint
-    /// trajectory, the per-sample step errors, the generated path (one point
-    /// per path point) and the steps a range cut; the error statistics of the
-    /// generated path against `desired` are computed here.
-    pub(crate) fn new(
-        joints: &[modik_geometry::Joint],
-        trajectory: JointTrajectory,
-        step_error_m: Vec<f64>,
-        desired: &[Point3<f64>],
-        generated: Vec<Point3<f64>>,
-        clamped_steps: Vec<usize>,
-    ) -> Self {
+/// What a follower records step by step, turned into a [`ConfigurationRun`]
+/// at the end.
+#[derive(Debug)]
+pub(crate) struct RunRecorder {
+    trajectory: JointTrajectory,
+    step_error_m: Vec<f64>,
+    generated: Vec<Point3<f64>>,
+    clamped_steps: Vec<usize>,
+}
+
+impl RunRecorder {
+    /// A recorder for `samples` samples, starting at joint values `q` with
+    /// the tool at `point` (step error 0).
+    pub(crate) fn start(q: &[f64], point: Point3<f64>, samples: usize) -> Self {
+        let mut trajectory = JointTrajectory::with_capacity(q.len(), samples);
+        trajectory.push(q);
+        let mut step_error_m = Vec::with_capacity(samples);
+        step_error_m.push(0.0);
+        let mut generated = Vec::with_capacity(samples);
+        generated.push(point);
         Self {
-            joint_names: joints.iter().map(|j| j.name.clone()).collect(),
             trajectory,
-            step_error: ErrorStats::from_per_sample(step_error_m),
-            error: ErrorStats::between(desired, &generated),
+            step_error_m,
             generated,
-            clamped_steps,
+            clamped_steps: Vec::new(),
+        }
+    }
+
+    /// Records step `k`: the joint values after it, its error, the generated
+    /// point, and whether a range cut it.
+    pub(crate) fn record(
+        &mut self,
+        k: usize,
+        q: &[f64],
+        error_m: f64,
+        point: Point3<f64>,
+        clamped: bool,
+    ) {
+        self.trajectory.push(q);
+        self.step_error_m.push(error_m);
+        self.generated.push(point);
+        if clamped {
+            self.clamped_steps.push(k);
+        }
+    }
+
+    /// The run, with the error statistics of the generated path against
+    /// `desired` computed here.
+    pub(crate) fn finish(
+        self,
+        joints: &[modik_geometry::Joint],
+        desired: &[Point3<f64>],
+    ) -> ConfigurationRun {
+        ConfigurationRun {
+            joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+            trajectory: self.trajectory,
+            step_error: ErrorStats::from_per_sample(self.step_error_m),
+            error: ErrorStats::between(desired, &self.generated),
+            generated: self.generated,
+            clamped_steps: self.clamped_steps,
         }
     }
 }

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::module::ModuleKind;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, JointTrajectory};
+use crate::run::{ConfigurationRun, JointStart, RunRecorder};
 use crate::split::{Splitter, clamp_increment};
 
 /// Which of subproblem 2's two solutions a step takes.
@@ -312,13 +312,7 @@ pub fn replay_simple(
         .collect();
 
     let mut current = start.resolve(robot)?;
-    let mut trajectory = JointTrajectory::with_capacity(dof, n);
-    trajectory.push(&current);
-    let mut per_sample = Vec::with_capacity(n);
-    per_sample.push(0.0);
-    let mut generated = Vec::with_capacity(n);
-    generated.push(points[0]);
-    let mut clamped_steps = Vec::new();
+    let mut recorder = RunRecorder::start(&current, points[0], n);
 
     let mut increments = vec![0.0; dof];
     let mut frames = vec![Pose::identity(); dof];
@@ -353,23 +347,12 @@ pub fn replay_simple(
             .map(|(&j, w)| w * increments[j])
             .sum();
         let motion = Translation3::from(shift) * unshifted;
-        per_sample.push((w[1] - motion * w[0]).norm());
+        let step_error_m = (w[1] - motion * w[0]).norm();
         replayed = motion * replayed;
-        generated.push(replayed);
         for (value, inc) in current.iter_mut().zip(&increments) {
             *value += inc;
         }
-        trajectory.push(&current);
-        if clamped {
-            clamped_steps.push(k);
-        }
+        recorder.record(k, &current, step_error_m, replayed, clamped);
     }
-    Ok(ConfigurationRun::new(
-        joints,
-        trajectory,
-        per_sample,
-        points,
-        generated,
-        clamped_steps,
-    ))
+    Ok(recorder.finish(joints, points))
 }
