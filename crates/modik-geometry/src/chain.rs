@@ -3,7 +3,7 @@
 //! configuration of modules, the 6-DOF arm, anything the search verifies) is
 //! one of these.
 
-use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6xX, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -87,10 +87,12 @@ impl Joint {
 pub struct Chain {
     joints: Vec<Joint>,
     last_from_tool: Pose,
-    /// The shape of each `parent_from_joint`, precomputed so the walk does
-    /// only the work it needs (module slots are often identities, arm links
-    /// pure translations).
-    offsets: Vec<Offset>,
+    /// The shape of each joint's offset and axis, precomputed so the walk
+    /// does only the work it needs (module slots are often identities, arm
+    /// links pure translations, axes coordinate axes).
+    shapes: Vec<JointShape>,
+    /// The shape of `last_from_tool`.
+    tool: Offset,
 }
 
 /// What a fixed offset does, for the specialised walk.
@@ -114,6 +116,104 @@ impl Offset {
             Self::Translation(pose.translation.vector)
         }
     }
+
+    /// `frame · pose`, doing only the work this shape needs.
+    #[inline(always)]
+    fn apply(self, frame: &mut Pose, pose: &Pose) {
+        match self {
+            Offset::Identity => {}
+            Offset::Translation(t) => frame.translation.vector += frame.rotation * t,
+            Offset::General => *frame *= pose,
+        }
+    }
+}
+
+/// A joint axis, for the specialised walk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum AxisShape {
+    /// `sign · e_index`, a coordinate axis: rotations about it and the
+    /// rotated axis take a fraction of the general products.
+    Coordinate { index: usize, sign: f64 },
+    /// Any other unit axis.
+    General(Vector3<f64>),
+}
+
+impl AxisShape {
+    fn of(axis: &Unit<Vector3<f64>>) -> Self {
+        (0..3)
+            .find_map(|index| {
+                let mut e = Vector3::zeros();
+                e[index] = 1.0;
+                [1.0, -1.0]
+                    .into_iter()
+                    .find(|&sign| axis.into_inner() == e * sign)
+                    .map(|sign| Self::Coordinate { index, sign })
+            })
+            .unwrap_or(Self::General(axis.into_inner()))
+    }
+
+    /// `rotation · axis`.
+    #[inline(always)]
+    fn rotated(self, rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            // Column `index` of the rotation matrix of a unit quaternion.
+            AxisShape::Coordinate { index, sign } => {
+                let (w, v) = (rotation.w, rotation.imag());
+                let (x, y, z) = (v.x, v.y, v.z);
+                let column = match index {
+                    0 => Vector3::new(
+                        1.0 - 2.0 * (y * y + z * z),
+                        2.0 * (x * y + w * z),
+                        2.0 * (x * z - w * y),
+                    ),
+                    1 => Vector3::new(
+                        2.0 * (x * y - w * z),
+                        1.0 - 2.0 * (x * x + z * z),
+                        2.0 * (y * z + w * x),
+                    ),
+                    _ => Vector3::new(
+                        2.0 * (x * z + w * y),
+                        2.0 * (y * z - w * x),
+                        1.0 - 2.0 * (x * x + y * y),
+                    ),
+                };
+                column * sign
+            }
+            AxisShape::General(axis) => rotation * axis,
+        }
+    }
+
+    /// `rotation · R(axis, angle)`, with the half-angle sine and cosine from
+    /// libm's `sincos` (the same quaternion as
+    /// [`UnitQuaternion::from_axis_angle`], to rounding).
+    #[inline(always)]
+    fn turn(self, rotation: &mut UnitQuaternion<f64>, angle: f64) {
+        let (s, c) = libm::sincos(0.5 * angle);
+        match self {
+            // (w, v) · (c, s e_k) = (w c − s v_k, c v + s (w e_k + v × e_k)).
+            AxisShape::Coordinate { index, sign } => {
+                let s = s * sign;
+                let (w, v) = (rotation.w, rotation.imag());
+                let (x, y, z) = (v.x, v.y, v.z);
+                let (w, x, y, z) = match index {
+                    0 => (w * c - x * s, c * x + w * s, c * y + z * s, c * z - y * s),
+                    1 => (w * c - y * s, c * x - z * s, c * y + w * s, c * z + x * s),
+                    _ => (w * c - z * s, c * x + y * s, c * y - x * s, c * z + w * s),
+                };
+                *rotation = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z));
+            }
+            AxisShape::General(axis) => {
+                *rotation *= UnitQuaternion::new_unchecked(Quaternion::from_parts(c, axis * s));
+            }
+        }
+    }
+}
+
+/// The precomputed shape of one joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct JointShape {
+    offset: Offset,
+    axis: AxisShape,
 }
 
 impl Chain {
@@ -139,14 +239,18 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
-        let offsets = joints
+        let shapes = joints
             .iter()
-            .map(|j| Offset::of(&j.parent_from_joint))
+            .map(|j| JointShape {
+                offset: Offset::of(&j.parent_from_joint),
+                axis: AxisShape::of(&j.axis),
+            })
             .collect();
         Ok(Self {
             joints,
+            tool: Offset::of(&last_from_tool),
             last_from_tool,
-            offsets,
+            shapes,
         })
     }
 
@@ -175,29 +279,39 @@ impl Chain {
             "joint vector length must equal the chain's dof"
         );
         let mut base_from_frame = Pose::identity();
-        for (i, (joint, &value)) in self.joints.iter().zip(q).enumerate() {
-            match self.offsets[i] {
-                Offset::Identity => {}
-                Offset::Translation(t) => {
-                    base_from_frame.translation.vector += base_from_frame.rotation * t;
-                }
-                Offset::General => base_from_frame *= joint.parent_from_joint,
-            }
+        for (i, ((joint, shape), &value)) in self.joints.iter().zip(&self.shapes).zip(q).enumerate()
+        {
+            shape
+                .offset
+                .apply(&mut base_from_frame, &joint.parent_from_joint);
             // The joint's motion, specialised: a rotation only turns the
-            // frame, a translation only moves it (the same as composing
-            // `joint.motion(value)`, at a fraction of the cost).
-            match joint.kind {
-                JointKind::Revolute => {
-                    base_from_frame.rotation *= UnitQuaternion::from_axis_angle(&joint.axis, value);
-                }
-                JointKind::Prismatic => {
-                    base_from_frame.translation.vector +=
-                        base_from_frame.rotation * (joint.axis.into_inner() * value);
+            // frame, a translation only moves it, a zero value does nothing
+            // (the same as composing `joint.motion(value)`, at a fraction of
+            // the cost).
+            if value != 0.0 {
+                match joint.kind {
+                    JointKind::Revolute => shape.axis.turn(&mut base_from_frame.rotation, value),
+                    JointKind::Prismatic => {
+                        base_from_frame.translation.vector +=
+                            shape.axis.rotated(&base_from_frame.rotation) * value;
+                    }
                 }
             }
             visit(i, &base_from_frame);
         }
-        base_from_frame * self.last_from_tool
+        self.tool.apply(&mut base_from_frame, &self.last_from_tool);
+        base_from_frame
+    }
+
+    /// The unit axis of joint `i` in the base frame, given the joint's frame
+    /// `base_from_joint_i` (as passed to [`Chain::joint_frames_into`]).
+    ///
+    /// # Panics
+    /// If `i ≥ self.dof()`.
+    #[inline]
+    #[track_caller]
+    pub fn world_axis(&self, i: usize, base_from_joint: &Pose) -> Vector3<f64> {
+        self.shapes[i].axis.rotated(&base_from_joint.rotation)
     }
 
     /// Forward kinematics `base_from_tool = T(q)`.
@@ -246,7 +360,7 @@ impl Chain {
         );
         // First pass: rows 0–2 get the world axis w_i, rows 3–5 the joint origin o_i.
         let tool = self.walk(q, |i, frame| {
-            let w = frame.rotation * self.joints[i].axis.into_inner();
+            let w = self.shapes[i].axis.rotated(&frame.rotation);
             let mut column = jacobian.column_mut(i);
             column.fixed_rows_mut::<3>(0).copy_from(&w);
             column

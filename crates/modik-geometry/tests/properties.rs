@@ -125,9 +125,9 @@ proptest! {
 
     #[test]
     fn chain_jacobian_equals_finite_differences(
-        q in proptest::collection::vec(-3.0..3.0f64, 5),
+        q in proptest::collection::vec(joint_value(), 5),
         offsets in proptest::collection::vec(vector(0.5), 5),
-        axes in proptest::collection::vec(modik_testkit::unit_vector(), 5),
+        axes in proptest::collection::vec(joint_axis(), 5),
     ) {
         let chain = random_chain(&offsets, &axes);
         let jacobian = chain.jacobian(&q);
@@ -157,6 +157,25 @@ proptest! {
         let back: Chain = serde_json::from_str(&json).unwrap();
         assert_pose_eq(&back.forward_kinematics(&q), &chain.forward_kinematics(&q), tol::COMPOSE);
     }
+}
+
+/// A joint axis of every shape the walk specialises: a coordinate axis of
+/// either sign, or a general unit vector.
+fn joint_axis() -> impl Strategy<Value = Unit<Vector3<f64>>> {
+    prop_oneof![
+        (0..3usize, proptest::bool::ANY).prop_map(|(index, negative)| {
+            let mut e = Vector3::zeros();
+            e[index] = if negative { -1.0 } else { 1.0 };
+            Unit::new_unchecked(e)
+        }),
+        modik_testkit::unit_vector(),
+    ]
+}
+
+/// A joint value, exactly zero one time in four (the walk skips a joint at
+/// zero).
+fn joint_value() -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 3 => -3.0..3.0f64]
 }
 
 /// Alternating revolute and prismatic joints behind random fixed offsets (a
@@ -216,9 +235,9 @@ proptest! {
     /// `Π (parent_from_joint_i · J_i(q_i)) · last_from_tool`.
     #[test]
     fn forward_kinematics_is_the_product_of_joint_motions(
-        q in proptest::collection::vec(-3.0..3.0f64, 5),
+        q in proptest::collection::vec(joint_value(), 5),
         offsets in proptest::collection::vec(vector(0.5), 5),
-        axes in proptest::collection::vec(modik_testkit::unit_vector(), 5),
+        axes in proptest::collection::vec(joint_axis(), 5),
     ) {
         let chain = random_chain(&offsets, &axes);
         let product = chain

@@ -29,6 +29,20 @@ fn bench(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    let qs: Vec<[f64; 5]> = (0..1000)
+        .map(|_| {
+            let v = rng.vector(0.01);
+            let w = rng.vector(0.01);
+            [v.x, v.y, v.z, w.x, w.y]
+        })
+        .collect();
+    group.bench_function("fk/4_modules_x1000", |b| {
+        b.iter(|| {
+            qs.iter()
+                .map(|q| robot.chain().forward_kinematics(black_box(q)).translation.x)
+                .sum::<f64>()
+        })
+    });
     let settings = SimpleIkSettings::paper();
     group.bench_function("ik/step", |b| {
         b.iter_batched(
