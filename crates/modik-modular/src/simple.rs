@@ -333,7 +333,7 @@ pub fn replay_simple(
         let unshifted = chain.joint_frames_into(&increments, &mut frames);
         splitter.clear();
         for (&j, w) in prismatic.iter().zip(directions.iter_mut()) {
-            *w = frames[j].rotation * joints[j].axis.into_inner();
+            *w = chain.world_axis(j, &frames[j]);
             splitter.push(j, *w, joints[j].limits, current[j]);
         }
         let needed = target.translation.vector - unshifted.translation.vector;

@@ -21,6 +21,13 @@ const PARALLEL_AXIS_SINE_SQUARED: f64 = PARALLEL_AXIS_SINE * PARALLEL_AXIS_SINE;
 /// largest singular value is at least 1).
 const DIRECTION_RANK_TOL: f64 = 1e-12;
 
+/// Largest |⟨u_a, u_b⟩| of two distinct unit directions that still counts as
+/// orthogonal: a few ulps, what rotating orthogonal axes by the same rotation
+/// leaves. Treating such directions as orthonormal changes a component by at
+/// most this times the target's size (≈ 1e-15 relative), far below any
+/// tolerance on a path.
+const ORTHOGONAL_DOT: f64 = 8.0 * f64::EPSILON;
+
 /// Smallest Gram determinant (the squared volume spanned by the unit
 /// directions, in [0, 1]) for which the normal equations are solved by
 /// Cholesky. Above it the smallest singular value of the directions is at
@@ -28,6 +35,17 @@ const DIRECTION_RANK_TOL: f64 = 1e-12;
 /// solvers give the same least-squares components; below it the SVD decides
 /// the rank.
 const GRAM_DETERMINANT_TOL: f64 = 1e-12;
+
+/// A joint as pushed: where it moves and how far it may.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    joint: usize,
+    /// Unit world direction.
+    direction: Vector3<f64>,
+    /// Room for the increment s: `value + s` must stay within the range.
+    lo: f64,
+    hi: f64,
+}
 
 #[derive(Debug, Clone, Copy)]
 struct Member {
@@ -46,6 +64,7 @@ struct Member {
 /// the first steps.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Splitter {
+    entries: Vec<Entry>,
     members: Vec<Member>,
     groups: Vec<Vector3<f64>>,
     coefficients: Vec<f64>,
@@ -53,8 +72,7 @@ pub(crate) struct Splitter {
 
 impl Splitter {
     pub(crate) fn clear(&mut self) {
-        self.members.clear();
-        self.groups.clear();
+        self.entries.clear();
     }
 
     /// Adds chain joint `joint`, currently at `value`, moving along (or
@@ -66,37 +84,56 @@ impl Splitter {
         limits: Option<JointLimits>,
         value: f64,
     ) {
-        let found = self
-            .groups
-            .iter()
-            .position(|g| g.cross(&direction).norm_squared() <= PARALLEL_AXIS_SINE_SQUARED);
-        let group = found.unwrap_or_else(|| {
-            self.groups.push(direction);
-            self.groups.len() - 1
-        });
-        let sign = if self.groups[group].dot(&direction) >= 0.0 {
-            1.0
-        } else {
-            -1.0
-        };
-        // Room for the increment s: value + s must stay within the range.
-        let (s_lo, s_hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| {
+        let (lo, hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| {
             (l.lower - value, l.upper - value)
         });
-        let (lo, hi) = if sign > 0.0 {
-            (s_lo, s_hi)
-        } else {
-            (-s_hi, -s_lo)
-        };
-        self.members.push(Member {
+        self.entries.push(Entry {
             joint,
-            group,
-            sign,
+            direction,
             lo,
             hi,
-            contribution: 0.0,
-            active: true,
         });
+    }
+
+    /// Sorts the pushed joints into groups of parallel directions (one
+    /// shared component each) with each joint's sense in its group.
+    fn group(&mut self) {
+        self.members.clear();
+        self.groups.clear();
+        for e in &self.entries {
+            // The direction's group and its sense in it, from the one pass
+            // over the groups (a new direction starts its own group, sense +1).
+            let found = self.groups.iter().enumerate().find_map(|(g, d)| {
+                (d.cross(&e.direction).norm_squared() <= PARALLEL_AXIS_SINE_SQUARED).then(|| {
+                    (
+                        g,
+                        if d.dot(&e.direction) >= 0.0 {
+                            1.0
+                        } else {
+                            -1.0
+                        },
+                    )
+                })
+            });
+            let (group, sign) = found.unwrap_or_else(|| {
+                self.groups.push(e.direction);
+                (self.groups.len() - 1, 1.0)
+            });
+            let (lo, hi) = if sign > 0.0 {
+                (e.lo, e.hi)
+            } else {
+                (-e.hi, -e.lo)
+            };
+            self.members.push(Member {
+                joint: e.joint,
+                group,
+                sign,
+                lo,
+                hi,
+                contribution: 0.0,
+                active: true,
+            });
+        }
     }
 
     /// Divides `target` among the pushed joints: least-squares components
@@ -104,9 +141,28 @@ impl Splitter {
     /// Writes each joint's increment into `out[joint]`; returns whether a
     /// range cut an increment.
     pub(crate) fn split_vector(&mut self, target: &Vector3<f64>, out: &mut [f64]) -> bool {
-        if self.groups.is_empty() {
+        if self.entries.is_empty() {
             return false;
         }
+        // Up to three independent directions (the common case): every joint
+        // is its own group, so its share is its component, clamped. This is
+        // what the grouping below computes, without building the groups.
+        if self.entries.len() <= 3 {
+            let mut directions = [Vector3::zeros(); 3];
+            for (d, e) in directions.iter_mut().zip(&self.entries) {
+                *d = e.direction;
+            }
+            if let Some(c) = independent_components(&directions[..self.entries.len()], target) {
+                let mut clamped = false;
+                for (e, &c) in self.entries.iter().zip(&c) {
+                    let granted = c.clamp(e.lo, e.hi);
+                    clamped |= granted != c;
+                    out[e.joint] = granted;
+                }
+                return clamped;
+            }
+        }
+        self.group();
         self.solve_components(target);
         let mut clamped = false;
         for group in 0..self.groups.len() {
@@ -124,6 +180,7 @@ impl Splitter {
         amount: f64,
         out: &mut [f64],
     ) -> bool {
+        self.group();
         let Some(first) = self.groups.first() else {
             return false;
         };
@@ -144,36 +201,30 @@ impl Splitter {
         }
     }
 
-    /// Least-squares `c` with `Σ_g c_g u_g ≈ target`: normal equations by
-    /// Cholesky for up to three independent directions, the SVD's
-    /// minimum-norm solution otherwise.
+    /// Least-squares `c` with `Σ_g c_g u_g ≈ target` along the groups'
+    /// directions, minimum-norm when they do not span space:
+    /// [`independent_components`] for up to three independent directions,
+    /// `c = Uᵀ (U Uᵀ)⁻¹ t` (the pseudo-inverse of a full-rank `U`) for more
+    /// that span space, the SVD's minimum-norm solution otherwise.
     fn solve_components(&mut self, target: &Vector3<f64>) {
         let g = self.groups.len();
         self.coefficients.clear();
         if g <= 3 {
-            let mut gram = Matrix3::identity();
-            let mut rhs = Vector3::zeros();
-            for a in 0..g {
-                rhs[a] = self.groups[a].dot(target);
-                for b in 0..g {
-                    gram[(a, b)] = self.groups[a].dot(&self.groups[b]);
-                }
-            }
-            // Orthonormal directions (every prismatic joint before any
-            // rotation, the common case): the components are the projections.
-            if gram == Matrix3::identity() {
-                self.coefficients.extend(rhs.iter().take(g));
+            if let Some(c) = independent_components(&self.groups, target) {
+                self.coefficients.extend(c.iter().take(g));
                 return;
             }
-            // Cholesky only for well-separated directions: directions that
-            // are coplanar in exact arithmetic (prismatic joints on either
-            // side of a rotation) leave a Gram determinant of round-off size,
-            // on which Cholesky succeeds with meaningless components.
-            if gram.determinant() > GRAM_DETERMINANT_TOL
-                && let Some(cholesky) = gram.cholesky()
+        } else {
+            // More directions than dimensions. When they span space (the
+            // determinant bound gives σ_min(U) ≥ 1e-6 / g, far above
+            // DIRECTION_RANK_TOL) the SVD's solution is U^T (U U^T)^-1 t.
+            let outer: Matrix3<f64> = self.groups.iter().map(|u| u * u.transpose()).sum();
+            if outer.determinant() > GRAM_DETERMINANT_TOL
+                && let Some(cholesky) = outer.cholesky()
             {
-                let c = cholesky.solve(&rhs);
-                self.coefficients.extend(c.iter().take(g));
+                let y = cholesky.solve(target);
+                self.coefficients
+                    .extend(self.groups.iter().map(|u| u.dot(&y)));
                 return;
             }
         }
@@ -238,6 +289,44 @@ impl Splitter {
         }
         clamped
     }
+}
+
+/// Least-squares components `c` with `Σ_a c_a u_a ≈ target` along up to
+/// three unit directions, when they are independent: the projections for
+/// orthonormal directions (prismatic joints that are turned together, or
+/// none turned), the normal equations by Cholesky for others whose Gram
+/// determinant exceeds [`GRAM_DETERMINANT_TOL`]. `None` for directions that
+/// are parallel or coplanar to rounding, which need the grouping and the SVD.
+fn independent_components(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Option<[f64; 3]> {
+    let g = directions.len();
+    debug_assert!(g <= 3, "at most three directions");
+    let mut gram = Matrix3::identity();
+    let mut rhs = Vector3::zeros();
+    for (a, u) in directions.iter().enumerate() {
+        rhs[a] = u.dot(target);
+        for (b, v) in directions.iter().enumerate().skip(a + 1) {
+            let d = u.dot(v);
+            gram[(a, b)] = d;
+            gram[(b, a)] = d;
+        }
+    }
+    // Unit directions are unit to rounding, so the diagonal is 1 and only
+    // the off-diagonal dot products decide orthonormality.
+    if (0..g).all(|a| (a + 1..g).all(|b| gram[(a, b)].abs() <= ORTHOGONAL_DOT)) {
+        return Some(rhs.into());
+    }
+    for (a, u) in directions.iter().enumerate() {
+        gram[(a, a)] = u.norm_squared();
+    }
+    // Cholesky only for well-separated directions: directions that are
+    // coplanar in exact arithmetic (prismatic joints on either side of a
+    // rotation) leave a Gram determinant of round-off size, on which Cholesky
+    // succeeds with meaningless components.
+    if gram.determinant() > GRAM_DETERMINANT_TOL {
+        let c = gram.cholesky()?.solve(&rhs);
+        return Some(c.into());
+    }
+    None
 }
 
 /// `value` clamped so that `current + value` stays within `limits`, and
@@ -351,22 +440,75 @@ mod tests {
         assert!((out[1] + 0.1).abs() <= tol::COMPOSE);
     }
 
+    /// The SVD's minimum-norm least-squares components of `target` along
+    /// `directions`, the reference the fast paths must equal.
+    fn svd_components(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Vec<f64> {
+        Matrix3xX::from_columns(directions)
+            .svd(true, true)
+            .solve(target, DIRECTION_RANK_TOL)
+            .unwrap()
+            .iter()
+            .copied()
+            .collect()
+    }
+
+    fn split_unlimited(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Vec<f64> {
+        let mut s = Splitter::default();
+        for (j, d) in directions.iter().enumerate() {
+            s.push(j, *d, None, 0.0);
+        }
+        let mut out = vec![0.0; directions.len()];
+        s.split_vector(target, &mut out);
+        out
+    }
+
     #[test]
     fn more_than_three_directions_take_the_minimum_norm_solution() {
-        let mut s = Splitter::default();
-        let d = Vector3::new(1.0, 1.0, 0.0).normalize();
-        for (j, axis) in [Vector3::x(), Vector3::y(), Vector3::z(), d]
-            .iter()
-            .enumerate()
-        {
-            s.push(j, *axis, None, 0.0);
-        }
-        let mut out = [0.0; 4];
+        let turn = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.2, 0.7);
         let target = Vector3::new(0.3, -0.2, 0.1);
-        s.split_vector(&target, &mut out);
-        let achieved =
-            Vector3::x() * out[0] + Vector3::y() * out[1] + Vector3::z() * out[2] + d * out[3];
-        assert!((achieved - target).norm() <= tol::COMPOSE);
+        let spanning = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+            turn * Vector3::z(),
+        ];
+        // Four directions in the plane z = 0: rank 2, the SVD fallback.
+        let planar = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+            Vector3::new(1.0, -2.0, 0.0).normalize(),
+        ];
+        for directions in [&spanning[..4], &spanning[..], &planar[..]] {
+            let out = split_unlimited(directions, &target);
+            let reference = svd_components(directions, &target);
+            for (c, r) in out.iter().zip(&reference) {
+                assert!((c - r).abs() <= tol::COMPOSE, "{out:?} vs {reference:?}");
+            }
+        }
+    }
+
+    /// Orthonormal directions turned together take the projections; others
+    /// take the normal equations: both equal the SVD's components.
+    #[test]
+    fn up_to_three_directions_take_the_least_squares_solution() {
+        let turn = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.2, 0.7);
+        let target = Vector3::new(0.3, -0.2, 0.1);
+        let turned = [
+            turn * Vector3::x(),
+            turn * Vector3::y(),
+            turn * Vector3::z(),
+        ];
+        let mixed = [Vector3::x(), turn * Vector3::y(), turn * Vector3::z()];
+        let two = [Vector3::x(), turn * Vector3::y()];
+        for directions in [&turned[..], &mixed[..], &two[..]] {
+            let out = split_unlimited(directions, &target);
+            let reference = svd_components(directions, &target);
+            for (c, r) in out.iter().zip(&reference) {
+                assert!((c - r).abs() <= tol::COMPOSE, "{out:?} vs {reference:?}");
+            }
+        }
     }
 
     #[test]
