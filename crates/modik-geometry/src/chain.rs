@@ -183,12 +183,11 @@ impl AxisShape {
         }
     }
 
-    /// `rotation · R(axis, angle)`, with the half-angle sine and cosine from
-    /// libm's `sincos` (the same quaternion as
-    /// [`UnitQuaternion::from_axis_angle`], to rounding).
+    /// `rotation · R(axis, angle)` from the angle's [`HalfAngle`] (the same
+    /// quaternion as [`UnitQuaternion::from_axis_angle`], to rounding).
     #[inline(always)]
-    fn turn(self, rotation: &mut UnitQuaternion<f64>, angle: f64) {
-        let (s, c) = libm::sincos(0.5 * angle);
+    fn turn(self, rotation: &mut UnitQuaternion<f64>, half: HalfAngle) {
+        let (s, c) = (half.sin, half.cos);
         match self {
             // (w, v) · (c, s e_k) = (w c − s v_k, c v + s (w e_k + v × e_k)).
             AxisShape::Coordinate { index, sign } => {
@@ -206,6 +205,35 @@ impl AxisShape {
                 *rotation *= UnitQuaternion::new_unchecked(Quaternion::from_parts(c, axis * s));
             }
         }
+    }
+}
+
+/// The sine and cosine of half a revolute joint's angle: what a rotation
+/// quaternion is made of, `R(a, θ) = (cos θ/2, sin θ/2 · a)`. A caller that
+/// turns many chains by the same angle computes it once and passes it to
+/// [`Chain::for_each_frame_with`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HalfAngle {
+    /// `sin(θ/2)`.
+    pub sin: f64,
+    /// `cos(θ/2)`.
+    pub cos: f64,
+}
+
+impl HalfAngle {
+    /// The half angle of `angle` (rad), by libm's `sincos`.
+    #[inline]
+    pub fn of(angle: f64) -> Self {
+        let (sin, cos) = libm::sincos(0.5 * angle);
+        Self { sin, cos }
+    }
+
+    /// The rotation by the angle about a unit `axis`.
+    pub fn rotation(&self, axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
+        UnitQuaternion::new_unchecked(Quaternion::from_parts(
+            self.cos,
+            axis.into_inner() * self.sin,
+        ))
     }
 }
 
@@ -269,10 +297,31 @@ impl Chain {
         &self.last_from_tool
     }
 
-    /// Walks the chain, calling `visit(i, base_from_joint_i)` with each joint
-    /// frame after its motion, and returns `base_from_tool`.
+    /// Walks the chain at `q`, calling `visit(i, base_from_joint_i)` with
+    /// each joint frame after its motion, and returns `base_from_tool`.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
     #[track_caller]
-    fn walk(&self, q: &[f64], mut visit: impl FnMut(usize, &Pose)) -> Pose {
+    pub fn for_each_frame(&self, q: &[f64], visit: impl FnMut(usize, &Pose)) -> Pose {
+        self.for_each_frame_with(q, |_, value| HalfAngle::of(value), visit)
+    }
+
+    /// [`Chain::for_each_frame`] with revolute joint i turned by
+    /// `half_angle(i, q_i)`, which must be [`HalfAngle::of`]`(q_i)` to
+    /// rounding: a caller that turns many chains by the same angles passes
+    /// the half angles it already has instead of recomputing them. Called
+    /// only for revolute joints with `q_i ≠ 0`.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    #[track_caller]
+    pub fn for_each_frame_with(
+        &self,
+        q: &[f64],
+        half_angle: impl Fn(usize, f64) -> HalfAngle,
+        mut visit: impl FnMut(usize, &Pose),
+    ) -> Pose {
         assert_eq!(
             q.len(),
             self.joints.len(),
@@ -290,7 +339,9 @@ impl Chain {
             // the cost).
             if value != 0.0 {
                 match joint.kind {
-                    JointKind::Revolute => shape.axis.turn(&mut base_from_frame.rotation, value),
+                    JointKind::Revolute => shape
+                        .axis
+                        .turn(&mut base_from_frame.rotation, half_angle(i, value)),
                     JointKind::Prismatic => {
                         base_from_frame.translation.vector +=
                             shape.axis.rotated(&base_from_frame.rotation) * value;
@@ -304,7 +355,7 @@ impl Chain {
     }
 
     /// The unit axis of joint `i` in the base frame, given the joint's frame
-    /// `base_from_joint_i` (as passed to [`Chain::joint_frames_into`]).
+    /// `base_from_joint_i` (as [`Chain::for_each_frame`] visits it).
     ///
     /// # Panics
     /// If `i ≥ self.dof()`.
@@ -322,7 +373,7 @@ impl Chain {
     /// If `q.len() != self.dof()`.
     #[track_caller]
     pub fn forward_kinematics(&self, q: &[f64]) -> Pose {
-        self.walk(q, |_, _| {})
+        self.for_each_frame(q, |_, _| {})
     }
 
     /// Forward kinematics and every joint frame: `frames[i]` receives
@@ -337,7 +388,7 @@ impl Chain {
             self.joints.len(),
             "frames length must equal the chain's dof"
         );
-        self.walk(q, |i, frame| frames[i] = *frame)
+        self.for_each_frame(q, |i, frame| frames[i] = *frame)
     }
 
     /// The geometric Jacobian of the tool frame's origin at `q`, written into
@@ -359,7 +410,7 @@ impl Chain {
             "jacobian must have dof columns"
         );
         // First pass: rows 0–2 get the world axis w_i, rows 3–5 the joint origin o_i.
-        let tool = self.walk(q, |i, frame| {
+        let tool = self.for_each_frame(q, |i, frame| {
             let w = self.shapes[i].axis.rotated(&frame.rotation);
             let mut column = jacobian.column_mut(i);
             column.fixed_rows_mut::<3>(0).copy_from(&w);

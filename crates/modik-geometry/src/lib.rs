@@ -8,7 +8,7 @@ mod so3;
 mod subproblem;
 
 pub use angle::{angle_between, signed_angle};
-pub use chain::{Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits};
+pub use chain::{Chain, ChainDescription, ChainElement, HalfAngle, Joint, JointKind, JointLimits};
 pub use error::{Error, Result};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,

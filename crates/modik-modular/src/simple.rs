@@ -2,7 +2,7 @@
 //! §4) and the replay of its increments through a configuration's generated
 //! forward kinematics.
 
-use modik_geometry::{JointKind, Pose, Subproblem2, Subproblem2Kind, rot_x, rot_z, subproblem2};
+use modik_geometry::{HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Kind, subproblem2};
 use modik_path::Path;
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -92,6 +92,11 @@ pub struct IkStep {
     pub translation: Vector3<f64>,
     /// `R = R_z(θ_z) R_x(θ_x)`.
     pub rotation: UnitQuaternion<f64>,
+    /// Sine and cosine of `θ_z / 2`: `R_z(θ_z)`, kept so that replays turn
+    /// every configuration's rotary joint without recomputing them.
+    pub half_angle_z: HalfAngle,
+    /// Sine and cosine of `θ_x / 2`.
+    pub half_angle_x: HalfAngle,
     /// The solution taken (`Plus` when both coincide).
     pub branch: Branch,
     /// How the rotation was found.
@@ -124,12 +129,16 @@ pub fn ik_step(
     match subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &pr, &qr) {
         Ok(solution) => {
             let (pair, branch) = choose(&solution, previous, settings.branch_rule);
-            let rotation = rot_z(pair.theta_1) * rot_x(pair.theta_2);
+            let (half_z, half_x) = (HalfAngle::of(pair.theta_1), HalfAngle::of(pair.theta_2));
+            let rotation =
+                half_z.rotation(&Vector3::z_axis()) * half_x.rotation(&Vector3::x_axis());
             IkStep {
                 theta_z: pair.theta_1,
                 theta_x: pair.theta_2,
                 translation: qr - rotation * pr,
                 rotation,
+                half_angle_z: half_z,
+                half_angle_x: half_x,
                 branch,
                 status: match solution.kind {
                     Subproblem2Kind::TwoSolutions => StepStatus::TwoSolutions,
@@ -145,6 +154,8 @@ pub fn ik_step(
             theta_x: 0.0,
             translation: q - p,
             rotation: UnitQuaternion::identity(),
+            half_angle_z: HalfAngle::of(0.0),
+            half_angle_x: HalfAngle::of(0.0),
             branch: Branch::Plus,
             status: StepStatus::Degenerate {
                 reason: reason.to_string(),
@@ -315,37 +326,53 @@ pub fn replay_simple(
     let mut recorder = RunRecorder::start(&current, points[0], n);
 
     let mut increments = vec![0.0; dof];
-    let mut frames = vec![Pose::identity(); dof];
-    let mut directions = vec![Vector3::zeros(); prismatic.len()];
     let mut splitter = Splitter::default();
     let mut replayed = points[0];
     for (k, (step, w)) in map.steps.iter().zip(points.windows(2)).enumerate() {
         let target = step.motion(&map.settings.rotary_centre_m);
-        increments.iter_mut().for_each(|v| *v = 0.0);
         let mut clamped = false;
+        // The step's half angles, unless a range cut the angle.
+        let mut half_angles = [None; 2];
         if let Some(jz) = rotary {
-            for (j, angle) in [(jz, step.theta_z), (jz + 1, step.theta_x)] {
+            for (side, (angle, half)) in [
+                (step.theta_z, step.half_angle_z),
+                (step.theta_x, step.half_angle_x),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let j = jz + side;
                 let (granted, cut) = clamp_increment(angle, joints[j].limits, current[j]);
                 increments[j] = granted;
+                half_angles[side] = (!cut).then_some(half);
                 clamped |= cut;
             }
         }
-        let unshifted = chain.joint_frames_into(&increments, &mut frames);
-        splitter.clear();
-        for (&j, w) in prismatic.iter().zip(directions.iter_mut()) {
-            *w = chain.world_axis(j, &frames[j]);
-            splitter.push(j, *w, joints[j].limits, current[j]);
+        // Prismatic increments are 0 for the walk; the split writes them.
+        for &j in &prismatic {
+            increments[j] = 0.0;
         }
+        splitter.clear();
+        let unshifted = chain.for_each_frame_with(
+            &increments,
+            |j, value| {
+                rotary
+                    .and_then(|jz| j.checked_sub(jz))
+                    .and_then(|side| half_angles.get(side).copied().flatten())
+                    .unwrap_or_else(|| HalfAngle::of(value))
+            },
+            |j, frame| {
+                if joints[j].kind == JointKind::Prismatic {
+                    splitter.push(j, chain.world_axis(j, frame), joints[j].limits, current[j]);
+                }
+            },
+        );
         let needed = target.translation.vector - unshifted.translation.vector;
         clamped |= splitter.split_vector(&needed, &mut increments);
         // A prismatic joint translates everything after it along its world
         // direction and rotates nothing, so T(Δq) = Trans(Σ s_j w_j) · T₀:
         // the chain's forward kinematics at Δq from the one walk above.
-        let shift: Vector3<f64> = prismatic
-            .iter()
-            .zip(&directions)
-            .map(|(&j, w)| w * increments[j])
-            .sum();
+        let shift = splitter.shift(&increments);
         let motion = Translation3::from(shift) * unshifted;
         let step_error_m = (w[1] - motion * w[0]).norm();
         replayed = motion * replayed;

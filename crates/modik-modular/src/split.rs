@@ -29,8 +29,8 @@ const DIRECTION_RANK_TOL: f64 = 1e-12;
 const ORTHOGONAL_DOT: f64 = 8.0 * f64::EPSILON;
 
 /// Smallest Gram determinant (the squared volume spanned by the unit
-/// directions, in [0, 1]) for which the normal equations are solved by
-/// Cholesky. Above it the smallest singular value of the directions is at
+/// directions, in [0, 1]) for which the normal equations are solved.
+/// Above it the smallest singular value of the directions is at
 /// least √(1e-12 / 9) ≈ 3e-7, far above [`DIRECTION_RANK_TOL`], so both
 /// solvers give the same least-squares components; below it the SVD decides
 /// the rank.
@@ -93,6 +93,15 @@ impl Splitter {
             lo,
             hi,
         });
+    }
+
+    /// `Σ_j s_j w_j` over the pushed joints, with increments `s_j` from
+    /// `increments` (indexed by joint), m.
+    pub(crate) fn shift(&self, increments: &[f64]) -> Vector3<f64> {
+        self.entries
+            .iter()
+            .map(|e| e.direction * increments[e.joint])
+            .sum()
     }
 
     /// Sorts the pushed joints into groups of parallel directions (one
@@ -294,37 +303,44 @@ impl Splitter {
 /// Least-squares components `c` with `Σ_a c_a u_a ≈ target` along up to
 /// three unit directions, when they are independent: the projections for
 /// orthonormal directions (prismatic joints that are turned together, or
-/// none turned), the normal equations by Cholesky for others whose Gram
+/// none turned), the normal equations for others whose Gram
 /// determinant exceeds [`GRAM_DETERMINANT_TOL`]. `None` for directions that
 /// are parallel or coplanar to rounding, which need the grouping and the SVD.
 fn independent_components(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Option<[f64; 3]> {
     let g = directions.len();
     debug_assert!(g <= 3, "at most three directions");
-    let mut gram = Matrix3::identity();
-    let mut rhs = Vector3::zeros();
-    for (a, u) in directions.iter().enumerate() {
-        rhs[a] = u.dot(target);
-        for (b, v) in directions.iter().enumerate().skip(a + 1) {
-            let d = u.dot(v);
-            gram[(a, b)] = d;
-            gram[(b, a)] = d;
-        }
-    }
-    // Unit directions are unit to rounding, so the diagonal is 1 and only
-    // the off-diagonal dot products decide orthonormality.
-    if (0..g).all(|a| (a + 1..g).all(|b| gram[(a, b)].abs() <= ORTHOGONAL_DOT)) {
+    let direction = |a: usize| directions.get(a).copied().unwrap_or_else(Vector3::zeros);
+    let (u0, u1, u2) = (direction(0), direction(1), direction(2));
+    let rhs = Vector3::new(u0.dot(target), u1.dot(target), u2.dot(target));
+    // Off-diagonal Gram entries (0 for missing directions). Unit directions
+    // are unit to rounding, so the diagonal is 1 and only these decide
+    // orthonormality.
+    let (d01, d02, d12) = (u0.dot(&u1), u0.dot(&u2), u1.dot(&u2));
+    if d01.abs() <= ORTHOGONAL_DOT && d02.abs() <= ORTHOGONAL_DOT && d12.abs() <= ORTHOGONAL_DOT {
         return Some(rhs.into());
     }
-    for (a, u) in directions.iter().enumerate() {
-        gram[(a, a)] = u.norm_squared();
-    }
-    // Cholesky only for well-separated directions: directions that are
-    // coplanar in exact arithmetic (prismatic joints on either side of a
-    // rotation) leave a Gram determinant of round-off size, on which Cholesky
-    // succeeds with meaningless components.
+    // Missing directions get a unit diagonal, so the padded Gram matrix has
+    // the determinant of the g × g one.
+    let diagonal = |a: usize, u: &Vector3<f64>| if a < g { u.norm_squared() } else { 1.0 };
+    let gram = Matrix3::new(
+        diagonal(0, &u0),
+        d01,
+        d02,
+        d01,
+        diagonal(1, &u1),
+        d12,
+        d02,
+        d12,
+        diagonal(2, &u2),
+    );
+    // Only well-separated directions: directions that are coplanar in exact
+    // arithmetic (prismatic joints on either side of a rotation) leave a
+    // Gram determinant of round-off size, on which the normal equations
+    // give meaningless components. Above the bound nalgebra's closed-form
+    // 3 × 3 inverse has the same κ(G)·ε error bound as a Cholesky solve, at
+    // a fraction of the cost.
     if gram.determinant() > GRAM_DETERMINANT_TOL {
-        let c = gram.cholesky()?.solve(&rhs);
-        return Some(c.into());
+        return gram.try_inverse().map(|inverse| (inverse * rhs).into());
     }
     None
 }
