@@ -1,6 +1,8 @@
-//! Angles between vectors, always by `atan2` (never `arccos` of a ratio).
+//! Angles between vectors, always by `atan2` (never `arccos` of a ratio), and
+//! the half angles rotations are made of.
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// Unsigned angle in `[0, π]` between `a` and `b`: `atan2(|a×b|, ⟨a,b⟩)`.
 ///
@@ -21,4 +23,57 @@ pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 /// Paper: Eq. (8), with the sign kept (SPEC §2).
 pub fn signed_angle(a: &Vector3<f64>, b: &Vector3<f64>, axis: &Unit<Vector3<f64>>) -> f64 {
     axis.dot(&a.cross(b)).atan2(a.dot(b))
+}
+
+/// The sine and cosine of half a revolute joint's angle: what a rotation
+/// quaternion is made of, `R(a, θ) = (cos θ/2, sin θ/2 · a)`. A caller that
+/// turns many chains by the same angle computes it once and passes it to
+/// [`Chain::for_each_frame_with`](crate::Chain::for_each_frame_with).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HalfAngle {
+    /// `sin(θ/2)`.
+    pub sin: f64,
+    /// `cos(θ/2)`.
+    pub cos: f64,
+}
+
+impl HalfAngle {
+    /// The half angle of `angle` (rad), by libm's `sincos`.
+    #[inline]
+    pub fn of(angle: f64) -> Self {
+        let (sin, cos) = libm::sincos(0.5 * angle);
+        Self { sin, cos }
+    }
+
+    /// The half angle of `θ = atan2(y, x)` for `(x, y) ≠ (0, 0)`, from `x`
+    /// and `y` without computing θ (so it need not wait for the `atan2`):
+    /// with `r = |(x, y)|`, `cos(θ/2) = √((r + x) / 2r)` and
+    /// `sin(θ/2) = y / (2 r cos(θ/2))` when `x ≥ 0`, the roles swapped
+    /// (`sin(θ/2) = ±√((r − x) / 2r)` with the sign of `y`, as `atan2`
+    /// takes it) when `x < 0`, so no square root cancels. Both zero gives NaN.
+    #[inline]
+    pub fn of_atan2(y: f64, x: f64) -> Self {
+        let r = (x * x + y * y).sqrt();
+        if x >= 0.0 {
+            let cos = ((r + x) / (2.0 * r)).sqrt();
+            Self {
+                sin: y / (2.0 * r * cos),
+                cos,
+            }
+        } else {
+            let sin = ((r - x) / (2.0 * r)).sqrt().copysign(y);
+            Self {
+                sin,
+                cos: y / (2.0 * r * sin),
+            }
+        }
+    }
+
+    /// The rotation by the angle about a unit `axis`.
+    pub fn rotation(&self, axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
+        UnitQuaternion::new_unchecked(Quaternion::from_parts(
+            self.cos,
+            axis.into_inner() * self.sin,
+        ))
+    }
 }

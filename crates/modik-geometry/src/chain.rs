@@ -6,6 +6,7 @@
 use nalgebra::{Isometry3, Matrix6xX, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::angle::HalfAngle;
 use crate::error::{Error, Result};
 use crate::se3::Pose;
 use crate::so3::exp_so3;
@@ -119,11 +120,11 @@ impl Offset {
 
     /// `frame · pose`, doing only the work this shape needs.
     #[inline(always)]
-    fn apply(self, frame: &mut Pose, pose: &Pose) {
+    fn apply<'a>(self, frame: &mut Pose, pose: impl FnOnce() -> &'a Pose) {
         match self {
             Offset::Identity => {}
             Offset::Translation(t) => frame.translation.vector += frame.rotation * t,
-            Offset::General => *frame *= pose,
+            Offset::General => *frame *= pose(),
         }
     }
 }
@@ -208,38 +209,10 @@ impl AxisShape {
     }
 }
 
-/// The sine and cosine of half a revolute joint's angle: what a rotation
-/// quaternion is made of, `R(a, θ) = (cos θ/2, sin θ/2 · a)`. A caller that
-/// turns many chains by the same angle computes it once and passes it to
-/// [`Chain::for_each_frame_with`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct HalfAngle {
-    /// `sin(θ/2)`.
-    pub sin: f64,
-    /// `cos(θ/2)`.
-    pub cos: f64,
-}
-
-impl HalfAngle {
-    /// The half angle of `angle` (rad), by libm's `sincos`.
-    #[inline]
-    pub fn of(angle: f64) -> Self {
-        let (sin, cos) = libm::sincos(0.5 * angle);
-        Self { sin, cos }
-    }
-
-    /// The rotation by the angle about a unit `axis`.
-    pub fn rotation(&self, axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
-        UnitQuaternion::new_unchecked(Quaternion::from_parts(
-            self.cos,
-            axis.into_inner() * self.sin,
-        ))
-    }
-}
-
 /// The precomputed shape of one joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct JointShape {
+    kind: JointKind,
     offset: Offset,
     axis: AxisShape,
 }
@@ -270,6 +243,7 @@ impl Chain {
         let shapes = joints
             .iter()
             .map(|j| JointShape {
+                kind: j.kind,
                 offset: Offset::of(&j.parent_from_joint),
                 axis: AxisShape::of(&j.axis),
             })
@@ -328,17 +302,18 @@ impl Chain {
             "joint vector length must equal the chain's dof"
         );
         let mut base_from_frame = Pose::identity();
-        for (i, ((joint, shape), &value)) in self.joints.iter().zip(&self.shapes).zip(q).enumerate()
-        {
+        // The walk reads the compact shapes; the joints' fixed offsets only
+        // when they are general.
+        for (i, (shape, &value)) in self.shapes.iter().zip(q).enumerate() {
             shape
                 .offset
-                .apply(&mut base_from_frame, &joint.parent_from_joint);
+                .apply(&mut base_from_frame, || &self.joints[i].parent_from_joint);
             // The joint's motion, specialised: a rotation only turns the
             // frame, a translation only moves it, a zero value does nothing
             // (the same as composing `joint.motion(value)`, at a fraction of
             // the cost).
             if value != 0.0 {
-                match joint.kind {
+                match shape.kind {
                     JointKind::Revolute => shape
                         .axis
                         .turn(&mut base_from_frame.rotation, half_angle(i, value)),
@@ -350,7 +325,8 @@ impl Chain {
             }
             visit(i, &base_from_frame);
         }
-        self.tool.apply(&mut base_from_frame, &self.last_from_tool);
+        self.tool
+            .apply(&mut base_from_frame, || &self.last_from_tool);
         base_from_frame
     }
 

@@ -1,7 +1,10 @@
 //! Paden–Kahan subproblems 1 and 2 ([MLS94] §3.2).
 
+use std::cmp::Ordering;
+
 use nalgebra::{Unit, Vector3};
 
+use crate::angle::HalfAngle;
 use crate::error::{Error, Result};
 
 /// Relative size below which a projected vector or an axis cross product is
@@ -26,6 +29,16 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
 /// axis and any angle serves).
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
+    subproblem1_arguments(axis, u, v).map(|(y, x)| y.atan2(x))
+}
+
+/// The `atan2` arguments `(⟨ω, u'×v'⟩, ⟨u', v'⟩)` of [`subproblem1`], after
+/// its degeneracy checks.
+fn subproblem1_arguments(
+    axis: &Unit<Vector3<f64>>,
+    u: &Vector3<f64>,
+    v: &Vector3<f64>,
+) -> Result<(f64, f64)> {
     let up = u - axis.into_inner() * axis.dot(u);
     let vp = v - axis.into_inner() * axis.dot(v);
     for (original, projected) in [(u, &up), (v, &vp)] {
@@ -40,7 +53,7 @@ pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>
             });
         }
     }
-    Ok(axis.dot(&up.cross(&vp)).atan2(up.dot(&vp)))
+    Ok((axis.dot(&up.cross(&vp)), up.dot(&vp)))
 }
 
 /// One solution `(θ₁, θ₂)` of subproblem 2: `R(a₁, θ₁) R(a₂, θ₂) p = q`.
@@ -129,45 +142,206 @@ pub fn subproblem2(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2> {
-    let a3 = a1.cross(a2);
-    let a3_sq = a3.norm_squared();
-    if a3_sq.is_nan() || a3_sq.sqrt() <= DEGENERACY_RELATIVE_TOL {
-        return Err(Error::ParallelAxes {
-            first: array(a1),
-            second: array(a2),
-            cross_norm: a3_sq.sqrt(),
-        });
-    }
-    let c12 = a1.dot(a2);
-    let denominator = c12 * c12 - 1.0;
-    let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
-    let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
-    let gamma_squared =
-        (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) / a3_sq;
-    let scale = p
-        .norm_squared()
-        .max(q.norm_squared())
-        .max(f64::MIN_POSITIVE);
-    let (gamma, kind) = if gamma_squared > DEGENERACY_RELATIVE_TOL * scale {
-        (gamma_squared.sqrt(), Subproblem2Kind::TwoSolutions)
-    } else if gamma_squared >= -DEGENERACY_RELATIVE_TOL * scale {
-        (0.0, Subproblem2Kind::OneSolution)
-    } else {
-        (0.0, Subproblem2Kind::LeastSquares { gamma_squared })
-    };
-    let base = a1.into_inner() * alpha + a2.into_inner() * beta;
-    let solve = |c: Vector3<f64>| -> Result<AnglePair> {
-        Ok(AnglePair {
-            theta_2: subproblem1(a2, p, &c)?,
-            theta_1: subproblem1(a1, &c, q)?,
-        })
-    };
-    let plus = solve(base + a3 * gamma)?;
+    let meet = Intersection::of(a1, a2, p, q)?;
+    let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?.angles();
     // With γ = 0 both branches are the same point c: solve it once.
-    let minus = if gamma == 0.0 {
+    let minus = if meet.offset == Vector3::zeros() {
         plus
     } else {
-        solve(base - a3 * gamma)?
+        BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?.angles()
     };
-    Ok(Subproblem2 { plus, minus, kind })
+    Ok(Subproblem2 {
+        plus,
+        minus,
+        kind: meet.kind,
+    })
+}
+
+/// Which of subproblem 2's solutions [`subproblem2_smallest`] took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Subproblem2Branch {
+    /// `c = α a1 + β a2 + γ a3` (also the only one when `γ = 0`).
+    Plus,
+    /// `c = α a1 + β a2 − γ a3`.
+    Minus,
+}
+
+/// The solution of subproblem 2 with the smaller `|θ₁| + |θ₂|`, with the
+/// half angles of its rotations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Subproblem2Smallest {
+    /// The angles.
+    pub angles: AnglePair,
+    /// Half angles of `θ₁` and `θ₂`: the rotations `R(a₁, θ₁)`, `R(a₂, θ₂)`
+    /// without a `sin`/`cos`.
+    pub half_angles: [HalfAngle; 2],
+    /// The branch taken.
+    pub branch: Subproblem2Branch,
+    /// Exact (one or two solutions) or least squares.
+    pub kind: Subproblem2Kind,
+}
+
+/// [`subproblem2`]'s smaller solution ([`Subproblem2::smallest`]) with two
+/// `atan2` instead of four: the branches are compared by
+/// `|θ₁| + |θ₂| = arg((x₁ + i|y₁|)(x₂ + i|y₂|)) ∈ [0, 2π]` (θ = atan2(y, x)),
+/// decided by the half plane and the sign of a cross product, and only the
+/// smaller one's angles are computed. Branches whose magnitudes agree to
+/// rounding may be ordered differently from the `atan2` sums (either is
+/// then the smaller one); an exact tie takes the `+γ` branch.
+///
+/// Paper: Eqs. (11)–(19); [MLS94] §3.2.
+///
+/// # Errors
+/// Those of [`subproblem2`].
+pub fn subproblem2_smallest(
+    a1: &Unit<Vector3<f64>>,
+    a2: &Unit<Vector3<f64>>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+) -> Result<Subproblem2Smallest> {
+    let meet = Intersection::of(a1, a2, p, q)?;
+    let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?;
+    let (chosen, branch) = if meet.offset == Vector3::zeros() {
+        (plus, Subproblem2Branch::Plus)
+    } else {
+        let minus = BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?;
+        if minus.magnitude().is_less_than(&plus.magnitude()) {
+            (minus, Subproblem2Branch::Minus)
+        } else {
+            (plus, Subproblem2Branch::Plus)
+        }
+    };
+    Ok(Subproblem2Smallest {
+        angles: chosen.angles(),
+        half_angles: [
+            HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
+            HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
+        ],
+        branch,
+        kind: meet.kind,
+    })
+}
+
+/// The points `c = base ± offset` where the circles of subproblem 2 meet
+/// (`offset = γ a3`, zero when they touch or miss).
+struct Intersection {
+    base: Vector3<f64>,
+    offset: Vector3<f64>,
+    kind: Subproblem2Kind,
+}
+
+impl Intersection {
+    fn of(
+        a1: &Unit<Vector3<f64>>,
+        a2: &Unit<Vector3<f64>>,
+        p: &Vector3<f64>,
+        q: &Vector3<f64>,
+    ) -> Result<Self> {
+        let a3 = a1.cross(a2);
+        let a3_sq = a3.norm_squared();
+        if a3_sq.is_nan() || a3_sq.sqrt() <= DEGENERACY_RELATIVE_TOL {
+            return Err(Error::ParallelAxes {
+                first: array(a1),
+                second: array(a2),
+                cross_norm: a3_sq.sqrt(),
+            });
+        }
+        let c12 = a1.dot(a2);
+        let denominator = c12 * c12 - 1.0;
+        let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
+        let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
+        let gamma_squared =
+            (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) / a3_sq;
+        let scale = p
+            .norm_squared()
+            .max(q.norm_squared())
+            .max(f64::MIN_POSITIVE);
+        let (gamma, kind) = if gamma_squared > DEGENERACY_RELATIVE_TOL * scale {
+            (gamma_squared.sqrt(), Subproblem2Kind::TwoSolutions)
+        } else if gamma_squared >= -DEGENERACY_RELATIVE_TOL * scale {
+            (0.0, Subproblem2Kind::OneSolution)
+        } else {
+            (0.0, Subproblem2Kind::LeastSquares { gamma_squared })
+        };
+        Ok(Self {
+            base: a1.into_inner() * alpha + a2.into_inner() * beta,
+            offset: a3 * gamma,
+            kind,
+        })
+    }
+}
+
+/// One branch of subproblem 2 through `c`: the `atan2` arguments `(y, x)`
+/// of `θ₁ = SP1(a1, c → q)` and `θ₂ = SP1(a2, p → c)`.
+#[derive(Debug, Clone, Copy)]
+struct BranchArguments {
+    theta_1: (f64, f64),
+    theta_2: (f64, f64),
+}
+
+impl BranchArguments {
+    fn of(
+        a1: &Unit<Vector3<f64>>,
+        a2: &Unit<Vector3<f64>>,
+        p: &Vector3<f64>,
+        q: &Vector3<f64>,
+        c: &Vector3<f64>,
+    ) -> Result<Self> {
+        Ok(Self {
+            theta_2: subproblem1_arguments(a2, p, c)?,
+            theta_1: subproblem1_arguments(a1, c, q)?,
+        })
+    }
+
+    fn angles(&self) -> AnglePair {
+        AnglePair {
+            theta_1: self.theta_1.0.atan2(self.theta_1.1),
+            theta_2: self.theta_2.0.atan2(self.theta_2.1),
+        }
+    }
+
+    /// `|θ₁| + |θ₂|` as `arg` of the product `(x₁ + i|y₁|)(x₂ + i|y₂|)`.
+    fn magnitude(&self) -> Magnitude {
+        let ((y1, x1), (y2, x2)) = (self.theta_1, self.theta_2);
+        let (y1, y2) = (y1.abs(), y2.abs());
+        let half_turn = |y: f64, x: f64| y == 0.0 && x < 0.0;
+        Magnitude {
+            re: x1 * x2 - y1 * y2,
+            im: x1 * y2 + x2 * y1,
+            full_turn: half_turn(y1, x1) && half_turn(y2, x2),
+        }
+    }
+}
+
+/// An angle in `[0, 2π]` as the point `(re, im)` at that argument, with
+/// `2π` itself (both angles exactly π) flagged since its point is that of 0.
+#[derive(Debug, Clone, Copy)]
+struct Magnitude {
+    re: f64,
+    im: f64,
+    full_turn: bool,
+}
+
+impl Magnitude {
+    /// 0 for `[0, π)`, 1 for `[π, 2π)`, 2 for `2π`.
+    fn half(&self) -> u8 {
+        if self.full_turn {
+            2
+        } else if self.im > 0.0 || (self.im == 0.0 && self.re > 0.0) {
+            0
+        } else {
+            1
+        }
+    }
+
+    /// Whether this angle is smaller than `other`: by half, then (within a
+    /// half, where the two differ by less than π) by the sign of the cross
+    /// product.
+    fn is_less_than(&self, other: &Self) -> bool {
+        match self.half().cmp(&other.half()) {
+            Ordering::Less => true,
+            Ordering::Greater => false,
+            Ordering::Equal => self.half() != 2 && self.re * other.im - self.im * other.re > 0.0,
+        }
+    }
 }

@@ -3,8 +3,9 @@
 
 use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, Twist, act, adjoint, compose, exp, exp_so3, hat_se3,
-    inverse, log, log_so3, subproblem1, subproblem2, vee_se3,
+    Chain, ChainDescription, ChainElement, HalfAngle, Subproblem2Branch, Subproblem2Kind, Twist,
+    act, adjoint, compose, exp, exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2,
+    subproblem2_smallest, vee_se3,
 };
 use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
 use proptest::prelude::*;
@@ -123,6 +124,62 @@ proptest! {
         }
     }
 
+    /// The two-atan2 smallest solution is the smaller of both branches:
+    /// the same angles bit for bit (they come from the same `atan2`
+    /// arguments) unless the branches' magnitudes agree to rounding, where
+    /// either is the smallest; its half angles are those of its angles.
+    #[test]
+    fn subproblem2_smallest_is_the_smaller_branch(
+        a1 in modik_testkit::unit_vector(),
+        a2 in modik_testkit::unit_vector(),
+        p in vector(5.0),
+        q in vector(5.0),
+    ) {
+        prop_assume!(a1.cross(&a2).norm() > 0.1);
+        let (Ok(both), Ok(smallest)) =
+            (subproblem2(&a1, &a2, &p, &q), subproblem2_smallest(&a1, &a2, &p, &q))
+        else {
+            return Err(TestCaseError::reject("degenerate"));
+        };
+        prop_assert_eq!(smallest.kind, both.kind);
+        let near_tie = (both.plus.magnitude() - both.minus.magnitude()).abs() <= tol::COMPOSE;
+        if near_tie {
+            prop_assert!(both.branches().contains(&smallest.angles));
+        } else {
+            prop_assert_eq!(smallest.angles, both.smallest());
+            let took_minus = both.kind == Subproblem2Kind::TwoSolutions
+                && both.minus.magnitude() < both.plus.magnitude();
+            let expected = if took_minus {
+                Subproblem2Branch::Minus
+            } else {
+                Subproblem2Branch::Plus
+            };
+            prop_assert_eq!(smallest.branch, expected);
+        }
+        for (half, angle) in smallest.half_angles.iter().zip([smallest.angles.theta_1, smallest.angles.theta_2]) {
+            let reference = HalfAngle::of(angle);
+            prop_assert!((half.sin - reference.sin).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+            prop_assert!((half.cos - reference.cos).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+        }
+    }
+
+    /// Half angles from `atan2`'s arguments in every quadrant and on the
+    /// axes, signed zeros included.
+    #[test]
+    fn half_angle_of_atan2_arguments(
+        angle in prop_oneof![
+            -std::f64::consts::PI..std::f64::consts::PI,
+            Just(0.0), Just(std::f64::consts::FRAC_PI_2), Just(-std::f64::consts::FRAC_PI_2),
+        ],
+        radius in 1e-3..1e3f64,
+    ) {
+        let (y, x) = (radius * angle.sin(), radius * angle.cos());
+        let half = HalfAngle::of_atan2(y, x);
+        let reference = HalfAngle::of(y.atan2(x));
+        prop_assert!((half.sin - reference.sin).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+        prop_assert!((half.cos - reference.cos).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+    }
+
     #[test]
     fn chain_jacobian_equals_finite_differences(
         q in proptest::collection::vec(joint_value(), 5),
@@ -216,6 +273,16 @@ fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain 
         rotation_vector_rad: [0.4, 0.0, 0.0],
     });
     Chain::try_from(ChainDescription { elements }).unwrap()
+}
+
+/// On the negative x axis atan2 gives ±π by the sign of the zero: so do the
+/// half angles.
+#[test]
+fn half_angle_of_a_half_turn_follows_the_sign_of_zero() {
+    for (y, sin) in [(0.0, 1.0), (-0.0, -1.0)] {
+        let half = HalfAngle::of_atan2(y, -2.0);
+        assert_eq!((half.sin, half.cos), (sin, 0.0));
+    }
 }
 
 #[test]

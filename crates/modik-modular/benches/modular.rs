@@ -54,6 +54,20 @@ fn bench(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    let pairs: Vec<(Point3<f64>, Point3<f64>)> = (0..1000)
+        .map(|_| {
+            let p = Point3::from(rng.vector(1.0));
+            (p, p + rng.vector(0.01))
+        })
+        .collect();
+    group.bench_function("ik/step_x1000", |b| {
+        b.iter(|| {
+            pairs
+                .iter()
+                .map(|(p, q)| ik_step(black_box(p), black_box(q), None, &settings).theta_z)
+                .sum::<f64>()
+        })
+    });
     let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
     let robots: Vec<ModularRobot> = catalog
         .configurations()

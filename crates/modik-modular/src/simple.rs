@@ -2,9 +2,12 @@
 //! §4) and the replay of its increments through a configuration's generated
 //! forward kinematics.
 
-use modik_geometry::{HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Kind, subproblem2};
+use modik_geometry::{
+    AnglePair, HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
+    Subproblem2Smallest, subproblem2, subproblem2_smallest,
+};
 use modik_path::Path;
-use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -107,10 +110,13 @@ impl IkStep {
     /// The full simple robot's step motion `x ↦ R x + (d + r − R r)`.
     pub fn motion(&self, rotary_centre_m: &Point3<f64>) -> Pose {
         let r = rotary_centre_m.coords;
-        Pose::from_parts(
-            (self.translation + r - self.rotation * r).into(),
-            self.rotation,
-        )
+        // About the origin (the paper's centre) the rotation moves no centre.
+        let translation = if r == Vector3::zeros() {
+            self.translation
+        } else {
+            self.translation + r - self.rotation * r
+        };
+        Pose::from_parts(translation.into(), self.rotation)
     }
 }
 
@@ -126,20 +132,29 @@ pub fn ik_step(
 ) -> IkStep {
     let r = settings.rotary_centre_m;
     let (pr, qr) = (p - r, q - r);
-    match subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &pr, &qr) {
+    let (z, x) = (Vector3::z_axis(), Vector3::x_axis());
+    let solved = match (settings.branch_rule, previous) {
+        (BranchRule::ClosestToPrevious, Some(prev)) => {
+            subproblem2(&z, &x, &pr, &qr).map(|solution| closest_to(&solution, prev))
+        }
+        _ => subproblem2_smallest(&z, &x, &pr, &qr),
+    };
+    match solved {
         Ok(solution) => {
-            let (pair, branch) = choose(&solution, previous, settings.branch_rule);
-            let (half_z, half_x) = (HalfAngle::of(pair.theta_1), HalfAngle::of(pair.theta_2));
-            let rotation =
-                half_z.rotation(&Vector3::z_axis()) * half_x.rotation(&Vector3::x_axis());
+            let AnglePair { theta_1, theta_2 } = solution.angles;
+            let [half_z, half_x] = solution.half_angles;
+            let rotation = half_z.rotation(&z) * half_x.rotation(&x);
             IkStep {
-                theta_z: pair.theta_1,
-                theta_x: pair.theta_2,
+                theta_z: theta_1,
+                theta_x: theta_2,
                 translation: qr - rotation * pr,
                 rotation,
                 half_angle_z: half_z,
                 half_angle_x: half_x,
-                branch,
+                branch: match solution.branch {
+                    Subproblem2Branch::Plus => Branch::Plus,
+                    Subproblem2Branch::Minus => Branch::Minus,
+                },
                 status: match solution.kind {
                     Subproblem2Kind::TwoSolutions => StepStatus::TwoSolutions,
                     Subproblem2Kind::OneSolution => StepStatus::OneSolution,
@@ -164,27 +179,23 @@ pub fn ik_step(
     }
 }
 
-fn choose(
-    solution: &Subproblem2,
-    previous: Option<&IkStep>,
-    rule: BranchRule,
-) -> (modik_geometry::AnglePair, Branch) {
-    if solution.kind != Subproblem2Kind::TwoSolutions {
-        return (solution.plus, Branch::Plus);
-    }
-    let take_minus = match (rule, previous) {
-        (BranchRule::ClosestToPrevious, Some(prev)) => {
-            let distance = |a: &modik_geometry::AnglePair| {
-                (a.theta_1 - prev.theta_z).abs() + (a.theta_2 - prev.theta_x).abs()
-            };
-            distance(&solution.minus) < distance(&solution.plus)
-        }
-        _ => solution.minus.magnitude() < solution.plus.magnitude(),
-    };
-    if take_minus {
-        (solution.minus, Branch::Minus)
+/// The solution of `solution` closest (in `|Δθ_z| + |Δθ_x|`) to the previous
+/// step's increments, in the form [`subproblem2_smallest`] gives.
+fn closest_to(solution: &Subproblem2, previous: &IkStep) -> Subproblem2Smallest {
+    let distance =
+        |a: &AnglePair| (a.theta_1 - previous.theta_z).abs() + (a.theta_2 - previous.theta_x).abs();
+    let take_minus = solution.kind == Subproblem2Kind::TwoSolutions
+        && distance(&solution.minus) < distance(&solution.plus);
+    let (angles, branch) = if take_minus {
+        (solution.minus, Subproblem2Branch::Minus)
     } else {
-        (solution.plus, Branch::Plus)
+        (solution.plus, Subproblem2Branch::Plus)
+    };
+    Subproblem2Smallest {
+        angles,
+        half_angles: [HalfAngle::of(angles.theta_1), HalfAngle::of(angles.theta_2)],
+        branch,
+        kind: solution.kind,
     }
 }
 
@@ -373,9 +384,11 @@ pub fn replay_simple(
         // direction and rotates nothing, so T(Δq) = Trans(Σ s_j w_j) · T₀:
         // the chain's forward kinematics at Δq from the one walk above.
         let shift = splitter.shift(&increments);
-        let motion = Translation3::from(shift) * unshifted;
-        let step_error_m = (w[1] - motion * w[0]).norm();
-        replayed = motion * replayed;
+        // T_k = (R₀, t₀ + shift), applied to two points through one matrix.
+        let rotation = unshifted.rotation.to_rotation_matrix();
+        let translation = unshifted.translation.vector + shift;
+        let step_error_m = (w[1] - (rotation * w[0] + translation)).norm();
+        replayed = rotation * replayed + translation;
         for (value, inc) in current.iter_mut().zip(&increments) {
             *value += inc;
         }

@@ -17,6 +17,12 @@ pub mod tol {
     /// stays below 1e-12.
     pub const COMPOSE: f64 = 1e-12;
 
+    /// A half angle's sine and cosine computed two ways (libm's `sincos` of
+    /// θ/2, ≤ 1 ulp, against the half-angle formulas from `atan2`'s
+    /// arguments: a norm, two square roots and two divisions, ≈ 0.5 ulp
+    /// each): a few ulps of values ≤ 1.
+    pub const HALF_ANGLE: f64 = 8.0 * f64::EPSILON;
+
     /// `exp`/`log` round trips: closed forms lose about ε/θ² near the series
     /// switch (θ ≈ 0.011), i.e. ≈ 2e-12, plus composition round-off.
     pub const EXP_LOG: f64 = 1e-11;
