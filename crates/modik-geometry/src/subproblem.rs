@@ -29,31 +29,50 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
 /// axis and any angle serves).
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
-    subproblem1_arguments(axis, u, v).map(|(y, x)| y.atan2(x))
+    subproblem1_arguments(AnyAxis(axis), u, v).map(|(y, x)| y.atan2(x))
 }
 
 /// The `atan2` arguments `(⟨ω, u'×v'⟩, ⟨u', v'⟩)` of [`subproblem1`], after
 /// its degeneracy checks.
+#[inline]
 fn subproblem1_arguments(
-    axis: &Unit<Vector3<f64>>,
+    axis: impl Axis,
     u: &Vector3<f64>,
     v: &Vector3<f64>,
 ) -> Result<(f64, f64)> {
-    let up = u - axis.into_inner() * axis.dot(u);
-    let vp = v - axis.into_inner() * axis.dot(v);
-    for (original, projected) in [(u, &up), (v, &vp)] {
-        // Squared norms: no square root on the hot path.
-        let norm_sq = projected.norm_squared();
-        let floor_sq = DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
-        if norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE) {
-            return Err(Error::ZeroProjection {
-                axis: array(axis),
-                vector: array(original),
-                projected_norm: norm_sq.sqrt(),
-            });
-        }
+    let (up, vp) = (axis.reject(u), axis.reject(v));
+    if projection_vanishes(u, &up) || projection_vanishes(v, &vp) {
+        return Err(zero_projection(axis, u, v));
     }
-    Ok((axis.dot(&up.cross(&vp)), up.dot(&vp)))
+    Ok((axis.triple(&up, &vp), up.dot(&vp)))
+}
+
+/// Whether `projected`, the part of `original` normal to an axis, is zero
+/// to rounding (or not a number). Squared norms: no square root on the hot
+/// path.
+#[inline]
+fn projection_vanishes(original: &Vector3<f64>, projected: &Vector3<f64>) -> bool {
+    let norm_sq = projected.norm_squared();
+    let floor_sq = DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
+    norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE)
+}
+
+/// The error of a subproblem 1 whose `u` or `v` lies on the axis, built out
+/// of the hot path.
+#[cold]
+#[inline(never)]
+fn zero_projection(axis: impl Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Error {
+    let up = axis.reject(u);
+    let (original, projected) = if projection_vanishes(u, &up) {
+        (u, up)
+    } else {
+        (v, axis.reject(v))
+    };
+    Error::ZeroProjection {
+        axis: array(&axis.unit()),
+        vector: array(original),
+        projected_norm: projected.norm(),
+    }
 }
 
 /// One solution `(θ₁, θ₂)` of subproblem 2: `R(a₁, θ₁) R(a₂, θ₂) p = q`.
@@ -142,19 +161,34 @@ pub fn subproblem2(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2> {
-    let meet = Intersection::of(a1, a2, p, q)?;
-    let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?.angles();
-    // With γ = 0 both branches are the same point c: solve it once.
-    let minus = if meet.offset == Vector3::zeros() {
-        plus
-    } else {
-        BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?.angles()
-    };
-    Ok(Subproblem2 {
-        plus,
-        minus,
-        kind: meet.kind,
-    })
+    on_axes(a1, a2, BothBranches { p, q })
+}
+
+/// [`subproblem2`] on axes of any shape.
+struct BothBranches<'a> {
+    p: &'a Vector3<f64>,
+    q: &'a Vector3<f64>,
+}
+
+impl OnAxes for BothBranches<'_> {
+    type Output = Result<Subproblem2>;
+
+    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output {
+        let Self { p, q } = self;
+        let meet = Intersection::of(a1, a2, p, q)?;
+        let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?.angles();
+        // With γ = 0 both branches are the same point c: solve it once.
+        let minus = if meet.offset == Vector3::zeros() {
+            plus
+        } else {
+            BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?.angles()
+        };
+        Ok(Subproblem2 {
+            plus,
+            minus,
+            kind: meet.kind,
+        })
+    }
 }
 
 /// Which of subproblem 2's solutions [`subproblem2_smallest`] took.
@@ -199,27 +233,42 @@ pub fn subproblem2_smallest(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2Smallest> {
-    let meet = Intersection::of(a1, a2, p, q)?;
-    let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?;
-    let (chosen, branch) = if meet.offset == Vector3::zeros() {
-        (plus, Subproblem2Branch::Plus)
-    } else {
-        let minus = BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?;
-        if minus.magnitude().is_less_than(&plus.magnitude()) {
-            (minus, Subproblem2Branch::Minus)
-        } else {
+    on_axes(a1, a2, SmallestBranch { p, q })
+}
+
+/// [`subproblem2_smallest`] on axes of any shape.
+struct SmallestBranch<'a> {
+    p: &'a Vector3<f64>,
+    q: &'a Vector3<f64>,
+}
+
+impl OnAxes for SmallestBranch<'_> {
+    type Output = Result<Subproblem2Smallest>;
+
+    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output {
+        let Self { p, q } = self;
+        let meet = Intersection::of(a1, a2, p, q)?;
+        let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?;
+        let (chosen, branch) = if meet.offset == Vector3::zeros() {
             (plus, Subproblem2Branch::Plus)
-        }
-    };
-    Ok(Subproblem2Smallest {
-        angles: chosen.angles(),
-        half_angles: [
-            HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
-            HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
-        ],
-        branch,
-        kind: meet.kind,
-    })
+        } else {
+            let minus = BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?;
+            if minus.magnitude().is_less_than(&plus.magnitude()) {
+                (minus, Subproblem2Branch::Minus)
+            } else {
+                (plus, Subproblem2Branch::Plus)
+            }
+        };
+        Ok(Subproblem2Smallest {
+            angles: chosen.angles(),
+            half_angles: [
+                HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
+                HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
+            ],
+            branch,
+            kind: meet.kind,
+        })
+    }
 }
 
 /// The points `c = base ± offset` where the circles of subproblem 2 meet
@@ -231,22 +280,18 @@ struct Intersection {
 }
 
 impl Intersection {
-    fn of(
-        a1: &Unit<Vector3<f64>>,
-        a2: &Unit<Vector3<f64>>,
-        p: &Vector3<f64>,
-        q: &Vector3<f64>,
-    ) -> Result<Self> {
-        let a3 = a1.cross(a2);
+    fn of(a1: impl Axis, a2: impl Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<Self> {
+        let (u1, u2) = (a1.unit(), a2.unit());
+        let a3 = u1.cross(&u2);
         let a3_sq = a3.norm_squared();
         if a3_sq.is_nan() || a3_sq.sqrt() <= DEGENERACY_RELATIVE_TOL {
             return Err(Error::ParallelAxes {
-                first: array(a1),
-                second: array(a2),
+                first: array(&u1),
+                second: array(&u2),
                 cross_norm: a3_sq.sqrt(),
             });
         }
-        let c12 = a1.dot(a2);
+        let c12 = a1.dot(&u2);
         let denominator = c12 * c12 - 1.0;
         let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
         let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
@@ -264,7 +309,7 @@ impl Intersection {
             (0.0, Subproblem2Kind::LeastSquares { gamma_squared })
         };
         Ok(Self {
-            base: a1.into_inner() * alpha + a2.into_inner() * beta,
+            base: u1 * alpha + u2 * beta,
             offset: a3 * gamma,
             kind,
         })
@@ -281,8 +326,8 @@ struct BranchArguments {
 
 impl BranchArguments {
     fn of(
-        a1: &Unit<Vector3<f64>>,
-        a2: &Unit<Vector3<f64>>,
+        a1: impl Axis,
+        a2: impl Axis,
         p: &Vector3<f64>,
         q: &Vector3<f64>,
         c: &Vector3<f64>,
@@ -342,6 +387,129 @@ impl Magnitude {
             Ordering::Less => true,
             Ordering::Greater => false,
             Ordering::Equal => self.half() != 2 && self.re * other.im - self.im * other.re > 0.0,
+        }
+    }
+}
+
+/// A rotation axis through the origin, as the subproblems use it: any unit
+/// vector, or a coordinate axis whose products skip the zero components. The
+/// skipped terms are exact zeros, so both give the same values (to the sign
+/// of a zero).
+trait Axis: Copy {
+    /// The unit vector.
+    fn unit(self) -> Vector3<f64>;
+    /// `⟨a, v⟩`.
+    fn dot(self, v: &Vector3<f64>) -> f64;
+    /// `v − a⟨a, v⟩`, the part of `v` normal to the axis.
+    fn reject(self, v: &Vector3<f64>) -> Vector3<f64>;
+    /// `⟨a, u × v⟩`.
+    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64;
+}
+
+/// Any unit axis.
+#[derive(Clone, Copy)]
+struct AnyAxis<'a>(&'a Unit<Vector3<f64>>);
+
+impl Axis for AnyAxis<'_> {
+    fn unit(self) -> Vector3<f64> {
+        self.0.into_inner()
+    }
+
+    fn dot(self, v: &Vector3<f64>) -> f64 {
+        self.0.dot(v)
+    }
+
+    fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
+        v - self.0.into_inner() * self.0.dot(v)
+    }
+
+    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
+        self.0.dot(&u.cross(v))
+    }
+}
+
+/// The coordinate axis `e_K`.
+#[derive(Clone, Copy)]
+struct Basis<const K: usize>;
+
+impl<const K: usize> Axis for Basis<K> {
+    fn unit(self) -> Vector3<f64> {
+        let mut e = Vector3::zeros();
+        e[K] = 1.0;
+        e
+    }
+
+    fn dot(self, v: &Vector3<f64>) -> f64 {
+        v[K]
+    }
+
+    fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
+        let mut r = *v;
+        r[K] = 0.0;
+        r
+    }
+
+    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        u[i] * v[j] - u[j] * v[i]
+    }
+}
+
+/// Work on a pair of axes, monomorphised for pairs of coordinate axes.
+trait OnAxes {
+    type Output;
+    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output;
+}
+
+/// Runs `task` on `a1`, `a2`: as coordinate axes when both are distinct
+/// `+e_k` (the simple robot's z and x), as general axes otherwise.
+fn on_axes<T: OnAxes>(a1: &Unit<Vector3<f64>>, a2: &Unit<Vector3<f64>>, task: T) -> T::Output {
+    let basis_index = |a: &Unit<Vector3<f64>>| {
+        (0..3).find(|&k| {
+            let mut e = Vector3::zeros();
+            e[k] = 1.0;
+            a.into_inner() == e
+        })
+    };
+    match (basis_index(a1), basis_index(a2)) {
+        (Some(0), Some(1)) => task.run(Basis::<0>, Basis::<1>),
+        (Some(0), Some(2)) => task.run(Basis::<0>, Basis::<2>),
+        (Some(1), Some(0)) => task.run(Basis::<1>, Basis::<0>),
+        (Some(1), Some(2)) => task.run(Basis::<1>, Basis::<2>),
+        (Some(2), Some(0)) => task.run(Basis::<2>, Basis::<0>),
+        (Some(2), Some(1)) => task.run(Basis::<2>, Basis::<1>),
+        _ => task.run(AnyAxis(a1), AnyAxis(a2)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use modik_testkit::SeededRng;
+
+    /// The coordinate-axis path gives the general path's values: the terms
+    /// it skips are exact zeros.
+    #[test]
+    fn coordinate_axes_give_the_general_values() {
+        let mut rng = SeededRng::new(2);
+        let e = |k: usize| {
+            let mut v = Vector3::zeros();
+            v[k] = 1.0;
+            Unit::new_unchecked(v)
+        };
+        let (x, y, z) = (e(0), e(1), e(2));
+        for _ in 0..200 {
+            let (p, q) = (rng.vector(2.0), rng.vector(2.0));
+            let pairs = [
+                (BothBranches { p: &p, q: &q }.run(Basis::<2>, Basis::<0>), (&z, &x)),
+                (BothBranches { p: &p, q: &q }.run(Basis::<0>, Basis::<1>), (&x, &y)),
+                (BothBranches { p: &p, q: &q }.run(Basis::<1>, Basis::<2>), (&y, &z)),
+            ];
+            for (special, (a1, a2)) in pairs {
+                let general = BothBranches { p: &p, q: &q }.run(AnyAxis(a1), AnyAxis(a2));
+                assert_eq!(special.unwrap(), general.unwrap());
+            }
         }
     }
 }

@@ -105,8 +105,8 @@ proptest! {
 
     #[test]
     fn subproblem2_both_branches_solve(
-        a1 in modik_testkit::unit_vector(),
-        a2 in modik_testkit::unit_vector(),
+        a1 in joint_axis(),
+        a2 in joint_axis(),
         p in vector(5.0),
         t1 in -3.1..3.1f64,
         t2 in -3.1..3.1f64,
@@ -130,8 +130,8 @@ proptest! {
     /// either is the smallest; its half angles are those of its angles.
     #[test]
     fn subproblem2_smallest_is_the_smaller_branch(
-        a1 in modik_testkit::unit_vector(),
-        a2 in modik_testkit::unit_vector(),
+        a1 in joint_axis(),
+        a2 in joint_axis(),
         p in vector(5.0),
         q in vector(5.0),
     ) {
@@ -216,8 +216,8 @@ proptest! {
     }
 }
 
-/// A joint axis of every shape the walk specialises: a coordinate axis of
-/// either sign, or a general unit vector.
+/// A joint axis of every shape the walk and the subproblems specialise: a
+/// coordinate axis of either sign, or a general unit vector.
 fn joint_axis() -> impl Strategy<Value = Unit<Vector3<f64>>> {
     prop_oneof![
         (0..3usize, proptest::bool::ANY).prop_map(|(index, negative)| {

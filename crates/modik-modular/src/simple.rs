@@ -3,7 +3,7 @@
 //! forward kinematics.
 
 use modik_geometry::{
-    AnglePair, HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
+    AnglePair, HalfAngle, JointKind, JointLimits, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
     Subproblem2Smallest, subproblem2, subproblem2_smallest,
 };
 use modik_path::Path;
@@ -333,6 +333,11 @@ pub fn replay_simple(
         .filter(|&j| joints[j].kind == JointKind::Prismatic)
         .collect();
 
+    // Per joint: the limits of a prismatic joint, None for a revolute one.
+    let prismatic_limits: Vec<Option<Option<JointLimits>>> = joints
+        .iter()
+        .map(|j| (j.kind == JointKind::Prismatic).then_some(j.limits))
+        .collect();
     let mut current = start.resolve(robot)?;
     let mut recorder = RunRecorder::start(&current, points[0], n);
 
@@ -373,8 +378,8 @@ pub fn replay_simple(
                     .unwrap_or_else(|| HalfAngle::of(value))
             },
             |j, frame| {
-                if joints[j].kind == JointKind::Prismatic {
-                    splitter.push(j, chain.world_axis(j, frame), joints[j].limits, current[j]);
+                if let Some(limits) = prismatic_limits[j] {
+                    splitter.push(j, chain.world_axis(j, frame), limits, current[j]);
                 }
             },
         );
