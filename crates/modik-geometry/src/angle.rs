@@ -47,24 +47,24 @@ impl HalfAngle {
 
     /// The half angle of `θ = atan2(y, x)` for `(x, y) ≠ (0, 0)`, from `x`
     /// and `y` without computing θ (so it need not wait for the `atan2`):
-    /// with `r = |(x, y)|`, `cos(θ/2) = √((r + x) / 2r)` and
-    /// `sin(θ/2) = y / (2 r cos(θ/2))` when `x ≥ 0`, the roles swapped
-    /// (`sin(θ/2) = ±√((r − x) / 2r)` with the sign of `y`, as `atan2`
-    /// takes it) when `x < 0`, so no square root cancels. Both zero gives NaN.
+    /// with `r = |(x, y)|` and `k = √(2r(r + |x|))`, `cos(θ/2) = k / 2r` and
+    /// `sin(θ/2) = y / k` when `x ≥ 0`; the roles swap when `x < 0`
+    /// (`sin(θ/2) = ±k / 2r` with the sign of `y`, as `atan2` takes it, and
+    /// `cos(θ/2) = |y| / k`), so no square root cancels. Both zero gives NaN.
     #[inline]
     pub fn of_atan2(y: f64, x: f64) -> Self {
         let r = (x * x + y * y).sqrt();
+        let k = (2.0 * r * (r + x.abs())).sqrt();
+        let (major, minor) = (k / (2.0 * r), y.abs() / k);
         if x >= 0.0 {
-            let cos = ((r + x) / (2.0 * r)).sqrt();
             Self {
-                sin: y / (2.0 * r * cos),
-                cos,
+                sin: minor.copysign(y),
+                cos: major,
             }
         } else {
-            let sin = ((r - x) / (2.0 * r)).sqrt().copysign(y);
             Self {
-                sin,
-                cos: y / (2.0 * r * sin),
+                sin: major.copysign(y),
+                cos: minor,
             }
         }
     }

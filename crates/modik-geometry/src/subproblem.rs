@@ -34,7 +34,7 @@ pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>
 
 /// The `atan2` arguments `(⟨ω, u'×v'⟩, ⟨u', v'⟩)` of [`subproblem1`], after
 /// its degeneracy checks.
-#[inline]
+#[inline(always)]
 fn subproblem1_arguments(
     axis: impl Axis,
     u: &Vector3<f64>,
@@ -280,11 +280,12 @@ struct Intersection {
 }
 
 impl Intersection {
+    #[inline(always)]
     fn of(a1: impl Axis, a2: impl Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<Self> {
         let (u1, u2) = (a1.unit(), a2.unit());
         let a3 = u1.cross(&u2);
         let a3_sq = a3.norm_squared();
-        if a3_sq.is_nan() || a3_sq.sqrt() <= DEGENERACY_RELATIVE_TOL {
+        if a3_sq.is_nan() || a3_sq <= DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL {
             return Err(Error::ParallelAxes {
                 first: array(&u1),
                 second: array(&u2),
@@ -325,6 +326,7 @@ struct BranchArguments {
 }
 
 impl BranchArguments {
+    #[inline(always)]
     fn of(
         a1: impl Axis,
         a2: impl Axis,
@@ -502,9 +504,18 @@ mod tests {
         for _ in 0..200 {
             let (p, q) = (rng.vector(2.0), rng.vector(2.0));
             let pairs = [
-                (BothBranches { p: &p, q: &q }.run(Basis::<2>, Basis::<0>), (&z, &x)),
-                (BothBranches { p: &p, q: &q }.run(Basis::<0>, Basis::<1>), (&x, &y)),
-                (BothBranches { p: &p, q: &q }.run(Basis::<1>, Basis::<2>), (&y, &z)),
+                (
+                    BothBranches { p: &p, q: &q }.run(Basis::<2>, Basis::<0>),
+                    (&z, &x),
+                ),
+                (
+                    BothBranches { p: &p, q: &q }.run(Basis::<0>, Basis::<1>),
+                    (&x, &y),
+                ),
+                (
+                    BothBranches { p: &p, q: &q }.run(Basis::<1>, Basis::<2>),
+                    (&y, &z),
+                ),
             ];
             for (special, (a1, a2)) in pairs {
                 let general = BothBranches { p: &p, q: &q }.run(AnyAxis(a1), AnyAxis(a2));

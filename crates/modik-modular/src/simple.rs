@@ -3,11 +3,11 @@
 //! forward kinematics.
 
 use modik_geometry::{
-    AnglePair, HalfAngle, JointKind, JointLimits, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
-    Subproblem2Smallest, subproblem2, subproblem2_smallest,
+    AnglePair, HalfAngle, JointKind, JointLimits, Pose, Subproblem2, Subproblem2Branch,
+    Subproblem2Kind, Subproblem2Smallest, subproblem2, subproblem2_smallest,
 };
 use modik_path::Path;
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -143,7 +143,14 @@ pub fn ik_step(
         Ok(solution) => {
             let AnglePair { theta_1, theta_2 } = solution.angles;
             let [half_z, half_x] = solution.half_angles;
-            let rotation = half_z.rotation(&z) * half_x.rotation(&x);
+            // R_z(θ_z) R_x(θ_x) = (c_z, s_z e_z)(c_x, s_x e_x)
+            //                  = (c_z c_x, c_z s_x, s_z s_x, s_z c_x).
+            let rotation = UnitQuaternion::new_unchecked(Quaternion::new(
+                half_z.cos * half_x.cos,
+                half_z.cos * half_x.sin,
+                half_z.sin * half_x.sin,
+                half_z.sin * half_x.cos,
+            ));
             IkStep {
                 theta_z: theta_1,
                 theta_x: theta_2,
