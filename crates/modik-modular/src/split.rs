@@ -97,11 +97,13 @@ impl Splitter {
 
     /// `Σ_j s_j w_j` over the pushed joints, with increments `s_j` from
     /// `increments` (indexed by joint), m.
+    #[inline]
     pub(crate) fn shift(&self, increments: &[f64]) -> Vector3<f64> {
-        self.entries
-            .iter()
-            .map(|e| e.direction * increments[e.joint])
-            .sum()
+        let mut shift = Vector3::zeros();
+        for e in &self.entries {
+            shift += e.direction * increments[e.joint];
+        }
+        shift
     }
 
     /// Sorts the pushed joints into groups of parallel directions (one
