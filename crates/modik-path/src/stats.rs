@@ -67,17 +67,15 @@ impl ErrorStats {
             "error statistics of an empty path"
         );
         let count = per_sample_m.len() as f64;
-        let one_norm_m: f64 = per_sample_m.iter().sum();
-        let sum_sq: f64 = per_sample_m.iter().map(|e| e * e).sum();
-        let (max_index, max_m) =
-            per_sample_m
-                .iter()
-                .copied()
-                .enumerate()
-                .fold(
-                    (0, 0.0),
-                    |best, (k, e)| if e > best.1 { (k, e) } else { best },
-                );
+        // One pass: the sum, the sum of squares and the first largest value.
+        let (mut one_norm_m, mut sum_sq, mut max_index, mut max_m) = (0.0, 0.0, 0, 0.0);
+        for (k, &e) in per_sample_m.iter().enumerate() {
+            one_norm_m += e;
+            sum_sq += e * e;
+            if e > max_m {
+                (max_index, max_m) = (k, e);
+            }
+        }
         Self {
             mean_m: one_norm_m / count,
             max_m,
