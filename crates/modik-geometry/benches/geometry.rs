@@ -1,4 +1,5 @@
-//! Geometry benches: compose, exp, log, subproblem 2 (seeded inputs).
+//! Geometry benches: compose, exp, log, subproblem 2 (seeded inputs; the
+//! `_x1000` variants loop over 1000 seeded inputs per iteration).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};

@@ -466,12 +466,11 @@ trait OnAxes {
 /// Runs `task` on `a1`, `a2`: as coordinate axes when both are distinct
 /// `+e_k` (the simple robot's z and x), as general axes otherwise.
 fn on_axes<T: OnAxes>(a1: &Unit<Vector3<f64>>, a2: &Unit<Vector3<f64>>, task: T) -> T::Output {
-    let basis_index = |a: &Unit<Vector3<f64>>| {
-        (0..3).find(|&k| {
-            let mut e = Vector3::zeros();
-            e[k] = 1.0;
-            a.into_inner() == e
-        })
+    let basis_index = |a: &Unit<Vector3<f64>>| match (a.x, a.y, a.z) {
+        (1.0, 0.0, 0.0) => Some(0),
+        (0.0, 1.0, 0.0) => Some(1),
+        (0.0, 0.0, 1.0) => Some(2),
+        _ => None,
     };
     match (basis_index(a1), basis_index(a2)) {
         (Some(0), Some(1)) => task.run(Basis::<0>, Basis::<1>),

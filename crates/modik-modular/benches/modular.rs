@@ -1,5 +1,10 @@
 //! Modular benches: generated forward kinematics, one IK step, and all 64
 //! configurations of the simple robot on the curved sinusoid (seeded inputs).
+//!
+//! `fk/4_modules` and `ik/step` time one call through criterion's
+//! `iter_batched` (which also moves each result into criterion's buffer);
+//! the `_x1000` variants time a loop over 1000 seeded inputs, whose time per
+//! input is the cost of one call without that harness overhead.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
