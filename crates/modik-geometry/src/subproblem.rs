@@ -161,34 +161,14 @@ pub fn subproblem2(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2> {
-    on_axes(a1, a2, BothBranches { p, q })
-}
-
-/// [`subproblem2`] on axes of any shape.
-struct BothBranches<'a> {
-    p: &'a Vector3<f64>,
-    q: &'a Vector3<f64>,
-}
-
-impl OnAxes for BothBranches<'_> {
-    type Output = Result<Subproblem2>;
-
-    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output {
-        let Self { p, q } = self;
-        let meet = Intersection::of(a1, a2, p, q)?;
-        let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?.angles();
-        // With γ = 0 both branches are the same point c: solve it once.
-        let minus = if meet.offset == Vector3::zeros() {
-            plus
-        } else {
-            BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?.angles()
-        };
-        Ok(Subproblem2 {
-            plus,
-            minus,
-            kind: meet.kind,
-        })
-    }
+    let branches = Branches::on(a1, a2, p, q)?;
+    let plus = branches.plus.angles();
+    let minus = branches.minus.map_or(plus, |minus| minus.angles());
+    Ok(Subproblem2 {
+        plus,
+        minus,
+        kind: branches.kind,
+    })
 }
 
 /// Which of subproblem 2's solutions [`subproblem2_smallest`] took.
@@ -233,39 +213,78 @@ pub fn subproblem2_smallest(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2Smallest> {
-    on_axes(a1, a2, SmallestBranch { p, q })
+    let branches = Branches::on(a1, a2, p, q)?;
+    let (chosen, branch) = match branches.minus {
+        Some(minus) if minus.magnitude().is_less_than(&branches.plus.magnitude()) => {
+            (minus, Subproblem2Branch::Minus)
+        }
+        _ => (branches.plus, Subproblem2Branch::Plus),
+    };
+    Ok(Subproblem2Smallest {
+        angles: chosen.angles(),
+        half_angles: [
+            HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
+            HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
+        ],
+        branch,
+        kind: branches.kind,
+    })
 }
 
-/// [`subproblem2_smallest`] on axes of any shape.
-struct SmallestBranch<'a> {
-    p: &'a Vector3<f64>,
-    q: &'a Vector3<f64>,
+/// Both solutions of subproblem 2 as `atan2` arguments: the `−γ` one is
+/// `None` when `γ = 0` (both are the same point c, solved once).
+struct Branches {
+    plus: BranchArguments,
+    minus: Option<BranchArguments>,
+    kind: Subproblem2Kind,
 }
 
-impl OnAxes for SmallestBranch<'_> {
-    type Output = Result<Subproblem2Smallest>;
+impl Branches {
+    /// The branches for `a1`, `a2`: through a coordinate-axis path when both
+    /// are distinct `+e_k` (the simple robot's z and x), the general one
+    /// otherwise.
+    #[inline(always)]
+    fn on(
+        a1: &Unit<Vector3<f64>>,
+        a2: &Unit<Vector3<f64>>,
+        p: &Vector3<f64>,
+        q: &Vector3<f64>,
+    ) -> Result<Self> {
+        let basis_index = |a: &Unit<Vector3<f64>>| match (a.x, a.y, a.z) {
+            (1.0, 0.0, 0.0) => Some(0),
+            (0.0, 1.0, 0.0) => Some(1),
+            (0.0, 0.0, 1.0) => Some(2),
+            _ => None,
+        };
+        match (basis_index(a1), basis_index(a2)) {
+            (Some(0), Some(1)) => Self::of(Basis::<0>, Basis::<1>, p, q),
+            (Some(0), Some(2)) => Self::of(Basis::<0>, Basis::<2>, p, q),
+            (Some(1), Some(0)) => Self::of(Basis::<1>, Basis::<0>, p, q),
+            (Some(1), Some(2)) => Self::of(Basis::<1>, Basis::<2>, p, q),
+            (Some(2), Some(0)) => Self::of(Basis::<2>, Basis::<0>, p, q),
+            (Some(2), Some(1)) => Self::of(Basis::<2>, Basis::<1>, p, q),
+            _ => Self::of(AnyAxis(a1), AnyAxis(a2), p, q),
+        }
+    }
 
-    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output {
-        let Self { p, q } = self;
+    #[inline(always)]
+    fn of(a1: impl Axis, a2: impl Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<Self> {
         let meet = Intersection::of(a1, a2, p, q)?;
         let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?;
-        let (chosen, branch) = if meet.offset == Vector3::zeros() {
-            (plus, Subproblem2Branch::Plus)
+        let minus = if meet.offset == Vector3::zeros() {
+            None
         } else {
-            let minus = BranchArguments::of(a1, a2, p, q, &(meet.base - meet.offset))?;
-            if minus.magnitude().is_less_than(&plus.magnitude()) {
-                (minus, Subproblem2Branch::Minus)
-            } else {
-                (plus, Subproblem2Branch::Plus)
-            }
+            Some(BranchArguments::of(
+                a1,
+                a2,
+                p,
+                q,
+                &(meet.base - meet.offset),
+            )?)
         };
-        Ok(Subproblem2Smallest {
-            angles: chosen.angles(),
-            half_angles: [
-                HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
-                HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
-            ],
-            branch,
+        Ok(Self {
+            plus,
+            minus,
             kind: meet.kind,
         })
     }
@@ -457,32 +476,6 @@ impl<const K: usize> Axis for Basis<K> {
     }
 }
 
-/// Work on a pair of axes, monomorphised for pairs of coordinate axes.
-trait OnAxes {
-    type Output;
-    fn run(self, a1: impl Axis, a2: impl Axis) -> Self::Output;
-}
-
-/// Runs `task` on `a1`, `a2`: as coordinate axes when both are distinct
-/// `+e_k` (the simple robot's z and x), as general axes otherwise.
-fn on_axes<T: OnAxes>(a1: &Unit<Vector3<f64>>, a2: &Unit<Vector3<f64>>, task: T) -> T::Output {
-    let basis_index = |a: &Unit<Vector3<f64>>| match (a.x, a.y, a.z) {
-        (1.0, 0.0, 0.0) => Some(0),
-        (0.0, 1.0, 0.0) => Some(1),
-        (0.0, 0.0, 1.0) => Some(2),
-        _ => None,
-    };
-    match (basis_index(a1), basis_index(a2)) {
-        (Some(0), Some(1)) => task.run(Basis::<0>, Basis::<1>),
-        (Some(0), Some(2)) => task.run(Basis::<0>, Basis::<2>),
-        (Some(1), Some(0)) => task.run(Basis::<1>, Basis::<0>),
-        (Some(1), Some(2)) => task.run(Basis::<1>, Basis::<2>),
-        (Some(2), Some(0)) => task.run(Basis::<2>, Basis::<0>),
-        (Some(2), Some(1)) => task.run(Basis::<2>, Basis::<1>),
-        _ => task.run(AnyAxis(a1), AnyAxis(a2)),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]
@@ -503,22 +496,22 @@ mod tests {
         for _ in 0..200 {
             let (p, q) = (rng.vector(2.0), rng.vector(2.0));
             let pairs = [
-                (
-                    BothBranches { p: &p, q: &q }.run(Basis::<2>, Basis::<0>),
-                    (&z, &x),
-                ),
-                (
-                    BothBranches { p: &p, q: &q }.run(Basis::<0>, Basis::<1>),
-                    (&x, &y),
-                ),
-                (
-                    BothBranches { p: &p, q: &q }.run(Basis::<1>, Basis::<2>),
-                    (&y, &z),
-                ),
+                (Branches::of(Basis::<2>, Basis::<0>, &p, &q), (&z, &x)),
+                (Branches::of(Basis::<0>, Basis::<1>, &p, &q), (&x, &y)),
+                (Branches::of(Basis::<1>, Basis::<2>, &p, &q), (&y, &z)),
             ];
             for (special, (a1, a2)) in pairs {
-                let general = BothBranches { p: &p, q: &q }.run(AnyAxis(a1), AnyAxis(a2));
-                assert_eq!(special.unwrap(), general.unwrap());
+                let general = Branches::of(AnyAxis(a1), AnyAxis(a2), &p, &q).unwrap();
+                let special = special.unwrap();
+                assert_eq!(special.kind, general.kind);
+                let arguments = |b: &Branches| {
+                    (
+                        b.plus.theta_1,
+                        b.plus.theta_2,
+                        b.minus.map(|m| (m.theta_1, m.theta_2)),
+                    )
+                };
+                assert_eq!(arguments(&special), arguments(&general));
             }
         }
     }
