@@ -7,7 +7,7 @@ mod se3;
 mod so3;
 mod subproblem;
 
-pub use angle::{HalfAngle, angle_between, signed_angle};
+pub use angle::{HalfAngle, angle_between, atan2, signed_angle};
 pub use chain::{Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits};
 pub use error::{Error, Result};
 pub use se3::{

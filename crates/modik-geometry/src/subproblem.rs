@@ -4,7 +4,7 @@ use std::cmp::Ordering;
 
 use nalgebra::{Unit, Vector3};
 
-use crate::angle::HalfAngle;
+use crate::angle::{HalfAngle, atan2};
 use crate::error::{Error, Result};
 
 /// Relative size below which a projected vector or an axis cross product is
@@ -29,7 +29,7 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
 /// axis and any angle serves).
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
-    subproblem1_arguments(AnyAxis(axis), u, v).map(|(y, x)| y.atan2(x))
+    subproblem1_arguments(AnyAxis(axis), u, v).map(|(y, x)| atan2(y, x))
 }
 
 /// The `atan2` arguments `(⟨ω, u'×v'⟩, ⟨u', v'⟩)` of [`subproblem1`], after
@@ -361,8 +361,8 @@ impl BranchArguments {
 
     fn angles(&self) -> AnglePair {
         AnglePair {
-            theta_1: self.theta_1.0.atan2(self.theta_1.1),
-            theta_2: self.theta_2.0.atan2(self.theta_2.1),
+            theta_1: atan2(self.theta_1.0, self.theta_1.1),
+            theta_2: atan2(self.theta_2.0, self.theta_2.1),
         }
     }
 

@@ -163,6 +163,22 @@ proptest! {
         }
     }
 
+    /// modik's `atan2` is the library's to a few ε in every quadrant and on
+    /// the axes.
+    #[test]
+    fn atan2_agrees_with_the_library(
+        angle in prop_oneof![
+            -std::f64::consts::PI..std::f64::consts::PI,
+            Just(std::f64::consts::FRAC_PI_4), Just(-3.0 * std::f64::consts::FRAC_PI_4),
+            Just(std::f64::consts::FRAC_PI_2), Just(std::f64::consts::PI),
+        ],
+        radius in prop_oneof![1e-300..1e-290f64, 1e-3..1e3f64, 1e290..1e300f64],
+    ) {
+        let (y, x) = (radius * angle.sin(), radius * angle.cos());
+        let (ours, library) = (modik_geometry::atan2(y, x), y.atan2(x));
+        prop_assert!((ours - library).abs() <= tol::ATAN2, "atan2({y}, {x}): {ours} vs {library}");
+    }
+
     /// Half angles from `atan2`'s arguments in every quadrant and on the
     /// axes, signed zeros included.
     #[test]
@@ -273,6 +289,27 @@ fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain 
         rotation_vector_rad: [0.4, 0.0, 0.0],
     });
     Chain::try_from(ChainDescription { elements }).unwrap()
+}
+
+/// At every signed zero modik's `atan2` is the library's, bit for bit.
+#[test]
+fn atan2_at_signed_zeros_is_the_library_s() {
+    for (y, x) in [
+        (0.0, 0.0),
+        (-0.0, 0.0),
+        (0.0, -0.0),
+        (-0.0, -0.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (1.0, 0.0),
+        (-1.0, 0.0),
+        (1.0, -0.0),
+        (0.0, 1.0),
+        (-0.0, 1.0),
+    ] {
+        let (ours, library) = (modik_geometry::atan2(y, x), f64::atan2(y, x));
+        assert_eq!(ours.to_bits(), library.to_bits(), "atan2({y}, {x})");
+    }
 }
 
 /// On the negative x axis atan2 gives ±π by the sign of the zero: so do the

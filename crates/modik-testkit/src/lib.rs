@@ -17,6 +17,11 @@ pub mod tol {
     /// stays below 1e-12.
     pub const COMPOSE: f64 = 1e-12;
 
+    /// modik's `atan2` against `f64::atan2`: the library's `atan` (≤ 1 ulp)
+    /// of a rounded ratio (≤ ε/2 of angle), plus at most one rounded
+    /// addition of π/2 or π (≤ 1 ulp of π ≈ 2ε): 4ε absolute.
+    pub const ATAN2: f64 = 4.0 * f64::EPSILON;
+
     /// A half angle's sine and cosine computed two ways (libm's `sincos` of
     /// θ/2, ≤ 1 ulp, against the half-angle formulas from `atan2`'s
     /// arguments: a norm, two square roots and two divisions, ≈ 0.5 ulp

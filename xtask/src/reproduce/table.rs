@@ -249,14 +249,64 @@ pub fn compare_csv(
     differences
 }
 
+/// A number cell agrees within the tolerance; a text cell (a verdict's
+/// reason, say) when its words are the same and the numbers it prints agree
+/// within the tolerance, so that round-off in a printed residual does not
+/// count as a difference while a changed word or value does.
 fn cells_agree(fresh: &str, expected: &str, tolerance: Tolerance) -> bool {
     if fresh == expected {
         return true;
     }
     match (fresh.parse::<f64>(), expected.parse::<f64>()) {
         (Ok(fresh), Ok(expected)) => tolerance.accepts(fresh, expected),
-        _ => false,
+        _ => {
+            let (fresh_words, fresh_numbers) = split_numbers(fresh);
+            let (expected_words, expected_numbers) = split_numbers(expected);
+            fresh_words == expected_words
+                && fresh_numbers.len() == expected_numbers.len()
+                && fresh_numbers
+                    .iter()
+                    .zip(&expected_numbers)
+                    .all(|(&f, &e)| tolerance.accepts(f, e))
+        }
     }
+}
+
+/// The numbers a text prints (ASCII decimal literals such as `4.0351e-16`,
+/// `-3`, `0.0020532`, each the longest prefix of its run of digits, signs,
+/// points and exponents that parses) and the text around them.
+fn split_numbers(text: &str) -> (Vec<&str>, Vec<f64>) {
+    let bytes = text.as_bytes();
+    let is_number_byte =
+        |b: u8| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-');
+    let (mut words, mut numbers) = (Vec::new(), Vec::new());
+    let (mut word_start, mut i) = (0, 0);
+    while i < bytes.len() {
+        let starts_number = bytes[i].is_ascii_digit()
+            || (bytes[i] == b'-' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit));
+        if starts_number {
+            let run_end = i
+                + 1
+                + bytes[i + 1..]
+                    .iter()
+                    .take_while(|&&b| is_number_byte(b))
+                    .count();
+            // The run is ASCII, so every end inside it is a char boundary.
+            if let Some((end, value)) = (i + 1..=run_end)
+                .rev()
+                .find_map(|end| text[i..end].parse::<f64>().ok().map(|value| (end, value)))
+            {
+                words.push(&text[word_start..i]);
+                numbers.push(value);
+                word_start = end;
+                i = end;
+                continue;
+            }
+        }
+        i += 1;
+    }
+    words.push(&text[word_start..]);
+    (words, numbers)
 }
 
 #[cfg(test)]
@@ -320,6 +370,41 @@ mod tests {
             }
         }
         assert!(compare_csv(&text, &text, |column| table.tolerance(column), 10).is_empty());
+    }
+
+    #[test]
+    fn text_cells_compare_their_words_exactly_and_their_numbers_within_tolerance() {
+        let reason = |residual: &str, count: &str| {
+            format!(
+                "expected 0 m (SPEC §2, eq 50); |ours − expected| = {residual} m, {count} links"
+            )
+        };
+        let expected = reason("4.0351e-16", "4");
+        let tolerance = Tolerance::DEFAULT;
+        assert!(cells_agree(
+            &reason("5.9005e-16", "4"),
+            &expected,
+            tolerance
+        ));
+        assert!(!cells_agree(&reason("2.0e-3", "4"), &expected, tolerance));
+        assert!(!cells_agree(
+            &reason("4.0351e-16", "3"),
+            &expected,
+            tolerance
+        ));
+        assert!(!cells_agree(
+            &expected.replace("links", "modules"),
+            &expected,
+            tolerance
+        ));
+        assert!(!cells_agree("trend holds", "trend fails", tolerance));
+        assert_eq!(
+            split_numbers("(1-2-3) at -0.5 and 1e-3, eq 50"),
+            (
+                vec!["(", "", "", ") at ", " and ", ", eq ", ""],
+                vec![1.0, -2.0, -3.0, -0.5, 1e-3, 50.0]
+            )
+        );
     }
 
     #[test]
