@@ -131,7 +131,7 @@ impl Offset {
 
 /// A joint axis, for the specialised walk.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum AxisShape {
+pub(crate) enum AxisShape {
     /// `sign · e_index`, a coordinate axis: rotations about it and the
     /// rotated axis take a fraction of the general products.
     Coordinate { index: usize, sign: f64 },
@@ -140,7 +140,7 @@ enum AxisShape {
 }
 
 impl AxisShape {
-    fn of(axis: &Unit<Vector3<f64>>) -> Self {
+    pub(crate) fn of(axis: &Unit<Vector3<f64>>) -> Self {
         (0..3)
             .find_map(|index| {
                 let mut e = Vector3::zeros();

@@ -3,9 +3,9 @@
 
 use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, HalfAngle, Subproblem2Branch, Subproblem2Kind, Twist,
-    act, adjoint, compose, exp, exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2,
-    subproblem2_smallest, vee_se3,
+    Chain, ChainDescription, ChainElement, FullAngle, HalfAngle, JointKind, RevoluteSkeleton,
+    Subproblem2Branch, Subproblem2Kind, Twist, act, adjoint, compose, exp, exp_so3, hat_se3,
+    inverse, log, log_so3, subproblem1, subproblem2, subproblem2_smallest, vee_se3,
 };
 use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
 use proptest::prelude::*;
@@ -255,6 +255,17 @@ fn joint_value() -> impl Strategy<Value = f64> {
 /// general offset, a pure translation at joint 1 and none at joint 3, so
 /// every offset shape of the walk is exercised) and a tilted tool.
 fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain {
+    let revolute: Vec<bool> = (0..offsets.len()).map(|i| i % 2 == 0).collect();
+    random_chain_of_kinds(offsets, axes, &revolute)
+}
+
+/// [`random_chain`] with joint i revolute where `revolute[i]`, prismatic
+/// otherwise.
+fn random_chain_of_kinds(
+    offsets: &[Vector3<f64>],
+    axes: &[Unit<Vector3<f64>>],
+    revolute: &[bool],
+) -> Chain {
     let mut elements = Vec::new();
     for (i, (offset, axis)) in offsets.iter().zip(axes).enumerate() {
         if i != 3 {
@@ -270,7 +281,7 @@ fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain 
         }
         let axis = [axis.x, axis.y, axis.z];
         let name = format!("j{i}");
-        elements.push(if i % 2 == 0 {
+        elements.push(if revolute[i] {
             ChainElement::Revolute {
                 name,
                 axis,
@@ -351,5 +362,54 @@ proptest! {
             .fold(Isometry3::identity(), |t, (j, &v)| t * j.parent_from_joint * j.motion(v))
             * chain.last_from_tool();
         assert_pose_eq(&chain.forward_kinematics(&q), &product, tol::COMPOSE);
+    }
+
+    #[test]
+    fn skeleton_is_the_walk_with_prismatic_joints_at_zero(
+        q in proptest::collection::vec(joint_value(), 5),
+        offsets in proptest::collection::vec(vector(0.5), 5),
+        axes in proptest::collection::vec(joint_axis(), 5),
+        revolute in proptest::collection::vec(proptest::bool::ANY, 5),
+        slots in proptest::collection::vec(proptest::bool::ANY, 5),
+    ) {
+        // Exactly zero slots too, so that identity segments are exercised.
+        let offsets: Vec<Vector3<f64>> = offsets
+            .iter()
+            .zip(&slots)
+            .map(|(o, &keep)| if keep { *o } else { Vector3::zeros() })
+            .collect();
+        let chain = random_chain_of_kinds(&offsets, &axes, &revolute);
+        let at_zero: Vec<f64> = chain
+            .joints()
+            .iter()
+            .zip(&q)
+            .map(|(j, &v)| if j.kind == JointKind::Prismatic { 0.0 } else { v })
+            .collect();
+        let mut expected = Vec::new();
+        let walked = chain.for_each_frame(&at_zero, |j, frame| {
+            if chain.joints()[j].kind == JointKind::Prismatic {
+                expected.push((j, chain.world_axis(j, frame)));
+            }
+        });
+        let mut visited = Vec::new();
+        let skeleton = RevoluteSkeleton::of(&chain)
+            .evaluate(&q, |_, v| FullAngle::of(v), |j, w| visited.push((j, w)));
+        let rotation_error = (skeleton.rotation.matrix() - walked.rotation.to_rotation_matrix().matrix()).norm();
+        prop_assert!(rotation_error <= tol::COMPOSE, "rotation differs by {rotation_error:e}");
+        let translation_error = (skeleton.translation.vector - walked.translation.vector).norm();
+        prop_assert!(translation_error <= tol::COMPOSE, "translation differs by {translation_error:e}");
+        prop_assert_eq!(visited.len(), expected.len());
+        for ((j, w), (k, e)) in visited.iter().zip(&expected) {
+            prop_assert_eq!(j, k);
+            prop_assert!((w - e).norm() <= tol::COMPOSE, "direction of joint {j}: {w} against {e}");
+        }
+    }
+
+    #[test]
+    fn full_angle_from_the_half_angle(angle in -std::f64::consts::PI..std::f64::consts::PI) {
+        let doubled = FullAngle::from_half(HalfAngle::of(angle));
+        let reference = FullAngle::of(angle);
+        prop_assert!((doubled.cos - reference.cos).abs() <= tol::DOUBLE_ANGLE);
+        prop_assert!((doubled.sin - reference.sin).abs() <= tol::DOUBLE_ANGLE);
     }
 }

@@ -107,7 +107,7 @@ pub fn follow_planar(
         }
 
         let tool = chain.forward_kinematics(&current).translation.vector;
-        recorder.record(k, &current, (target - tool).norm(), tool.into(), clamped);
+        recorder.record(k, &current, &(target - tool), tool.into(), clamped);
     }
     Ok(recorder.finish(joints, points))
 }

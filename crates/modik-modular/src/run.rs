@@ -2,7 +2,7 @@
 //! per-step errors and the generated path.
 
 use modik_path::ErrorStats;
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -139,7 +139,10 @@ pub struct ConfigurationRun {
 #[derive(Debug)]
 pub(crate) struct RunRecorder {
     trajectory: JointTrajectory,
-    step_error_m: Vec<f64>,
+    /// Squared per-step errors, m²: the square roots are taken together in
+    /// [`RunRecorder::finish`], out of the step loop, whose iterations a
+    /// square root's latency would otherwise hold up.
+    step_error_squared_m2: Vec<f64>,
     generated: Vec<Point3<f64>>,
     clamped_steps: Vec<usize>,
 }
@@ -150,30 +153,31 @@ impl RunRecorder {
     pub(crate) fn start(q: &[f64], point: Point3<f64>, samples: usize) -> Self {
         let mut trajectory = JointTrajectory::with_capacity(q.len(), samples);
         trajectory.push(q);
-        let mut step_error_m = Vec::with_capacity(samples);
-        step_error_m.push(0.0);
+        let mut step_error_squared_m2 = Vec::with_capacity(samples);
+        step_error_squared_m2.push(0.0);
         let mut generated = Vec::with_capacity(samples);
         generated.push(point);
         Self {
             trajectory,
-            step_error_m,
+            step_error_squared_m2,
             generated,
             clamped_steps: Vec::new(),
         }
     }
 
-    /// Records step `k`: the joint values after it, its error, the generated
-    /// point, and whether a range cut it.
+    /// Records step `k`: the joint values after it, its error vector (the
+    /// target minus what the step reached), the generated point, and whether
+    /// a range cut it.
     pub(crate) fn record(
         &mut self,
         k: usize,
         q: &[f64],
-        error_m: f64,
+        error_m: &Vector3<f64>,
         point: Point3<f64>,
         clamped: bool,
     ) {
         self.trajectory.push(q);
-        self.step_error_m.push(error_m);
+        self.step_error_squared_m2.push(error_m.norm_squared());
         self.generated.push(point);
         if clamped {
             self.clamped_steps.push(k);
@@ -190,7 +194,12 @@ impl RunRecorder {
         ConfigurationRun {
             joint_names: joints.iter().map(|j| j.name.clone()).collect(),
             trajectory: self.trajectory,
-            step_error: ErrorStats::from_per_sample(self.step_error_m),
+            step_error: ErrorStats::from_per_sample(
+                self.step_error_squared_m2
+                    .into_iter()
+                    .map(f64::sqrt)
+                    .collect(),
+            ),
             error: ErrorStats::between(desired, &self.generated),
             generated: self.generated,
             clamped_steps: self.clamped_steps,

@@ -3,7 +3,7 @@
 //! forward kinematics.
 
 use modik_geometry::{
-    AnglePair, HalfAngle, JointKind, JointLimits, Pose, Subproblem2, Subproblem2Branch,
+    AnglePair, FullAngle, HalfAngle, Pose, RevoluteSkeleton, Subproblem2, Subproblem2Branch,
     Subproblem2Kind, Subproblem2Smallest, subproblem2, subproblem2_smallest,
 };
 use modik_path::Path;
@@ -336,15 +336,8 @@ pub fn replay_simple(
         .iter()
         .position(|m| m.kind() == ModuleKind::RotaryZx)
         .map(|position| robot.joints_of(position).start);
-    let prismatic: Vec<usize> = (0..dof)
-        .filter(|&j| joints[j].kind == JointKind::Prismatic)
-        .collect();
-
-    // Per joint: the limits of a prismatic joint, None for a revolute one.
-    let prismatic_limits: Vec<Option<Option<JointLimits>>> = joints
-        .iter()
-        .map(|j| (j.kind == JointKind::Prismatic).then_some(j.limits))
-        .collect();
+    // The chain with its prismatic joints at 0, composed once for the run.
+    let skeleton = RevoluteSkeleton::of(chain);
     let mut current = start.resolve(robot)?;
     let mut recorder = RunRecorder::start(&current, points[0], n);
 
@@ -354,8 +347,8 @@ pub fn replay_simple(
     for (k, (step, w)) in map.steps.iter().zip(points.windows(2)).enumerate() {
         let target = step.motion(&map.settings.rotary_centre_m);
         let mut clamped = false;
-        // The step's half angles, unless a range cut the angle.
-        let mut half_angles = [None; 2];
+        // The step's turns from its half angles, unless a range cut the angle.
+        let mut turns = [None; 2];
         if let Some(jz) = rotary {
             for (side, (angle, half)) in [
                 (step.theta_z, step.half_angle_z),
@@ -367,44 +360,39 @@ pub fn replay_simple(
                 let j = jz + side;
                 let (granted, cut) = clamp_increment(angle, joints[j].limits, current[j]);
                 increments[j] = granted;
-                half_angles[side] = (!cut).then_some(half);
+                turns[side] = (!cut).then(|| FullAngle::from_half(half));
                 clamped |= cut;
             }
         }
-        // Prismatic increments are 0 for the walk; the split writes them.
-        for &j in &prismatic {
-            increments[j] = 0.0;
-        }
         splitter.clear();
-        let unshifted = chain.for_each_frame_with(
+        // T₀ = T(Δq) with the prismatic increments 0, and the prismatic
+        // directions there.
+        let unshifted = skeleton.evaluate(
             &increments,
             |j, value| {
                 rotary
                     .and_then(|jz| j.checked_sub(jz))
-                    .and_then(|side| half_angles.get(side).copied().flatten())
-                    .unwrap_or_else(|| HalfAngle::of(value))
+                    .and_then(|side| turns.get(side).copied().flatten())
+                    .unwrap_or_else(|| FullAngle::of(value))
             },
-            |j, frame| {
-                if let Some(limits) = prismatic_limits[j] {
-                    splitter.push(j, chain.world_axis(j, frame), limits, current[j]);
-                }
-            },
+            |j, direction| splitter.push(j, direction, joints[j].limits, current[j]),
         );
         let needed = target.translation.vector - unshifted.translation.vector;
         clamped |= splitter.split_vector(&needed, &mut increments);
         // A prismatic joint translates everything after it along its world
         // direction and rotates nothing, so T(Δq) = Trans(Σ s_j w_j) · T₀:
-        // the chain's forward kinematics at Δq from the one walk above.
+        // the chain's forward kinematics at Δq from the one skeleton
+        // evaluation above.
         let shift = splitter.shift(&increments);
-        // T_k = (R₀, t₀ + shift), applied to two points through one matrix.
-        let rotation = unshifted.rotation.to_rotation_matrix();
+        // T_k = (R₀, t₀ + shift), applied to two points.
+        let rotation = unshifted.rotation;
         let translation = unshifted.translation.vector + shift;
-        let step_error_m = (w[1] - (rotation * w[0] + translation)).norm();
+        let step_error_m = w[1] - (rotation * w[0] + translation);
         replayed = rotation * replayed + translation;
         for (value, inc) in current.iter_mut().zip(&increments) {
             *value += inc;
         }
-        recorder.record(k, &current, step_error_m, replayed, clamped);
+        recorder.record(k, &current, &step_error_m, replayed, clamped);
     }
     Ok(recorder.finish(joints, points))
 }

@@ -324,25 +324,29 @@ fn independent_components(directions: &[Vector3<f64>], target: &Vector3<f64>) ->
     // Missing directions get a unit diagonal, so the padded Gram matrix has
     // the determinant of the g × g one.
     let diagonal = |a: usize, u: &Vector3<f64>| if a < g { u.norm_squared() } else { 1.0 };
-    let gram = Matrix3::new(
-        diagonal(0, &u0),
-        d01,
-        d02,
-        d01,
-        diagonal(1, &u1),
-        d12,
-        d02,
-        d12,
-        diagonal(2, &u2),
-    );
+    let (d00, d11, d22) = (diagonal(0, &u0), diagonal(1, &u1), diagonal(2, &u2));
+    // The symmetric Gram matrix's cofactors, hence its determinant and
+    // adjugate: G⁻¹ = adj(G) / det(G).
+    let c00 = d11 * d22 - d12 * d12;
+    let c01 = d02 * d12 - d01 * d22;
+    let c02 = d01 * d12 - d02 * d11;
+    let c11 = d00 * d22 - d02 * d02;
+    let c12 = d01 * d02 - d00 * d12;
+    let c22 = d00 * d11 - d01 * d01;
+    let determinant = d00 * c00 + d01 * c01 + d02 * c02;
     // Only well-separated directions: directions that are coplanar in exact
     // arithmetic (prismatic joints on either side of a rotation) leave a
     // Gram determinant of round-off size, on which the normal equations
-    // give meaningless components. Above the bound nalgebra's closed-form
-    // 3 × 3 inverse has the same κ(G)·ε error bound as a Cholesky solve, at
-    // a fraction of the cost.
-    if gram.determinant() > GRAM_DETERMINANT_TOL {
-        return gram.try_inverse().map(|inverse| (inverse * rhs).into());
+    // give meaningless components. Above the bound the closed-form 3 × 3
+    // solve by the adjugate has the same κ(G)·ε error bound as a Cholesky
+    // solve, at a fraction of the cost (one division).
+    if determinant > GRAM_DETERMINANT_TOL {
+        let scale = 1.0 / determinant;
+        return Some([
+            (c00 * rhs.x + c01 * rhs.y + c02 * rhs.z) * scale,
+            (c01 * rhs.x + c11 * rhs.y + c12 * rhs.z) * scale,
+            (c02 * rhs.x + c12 * rhs.y + c22 * rhs.z) * scale,
+        ]);
     }
     None
 }
