@@ -94,6 +94,9 @@ pub struct Chain {
     shapes: Vec<JointShape>,
     /// The shape of `last_from_tool`.
     tool: Offset,
+    /// How many leading joints come before the first revolute joint or
+    /// rotating offset: their frames keep the base's orientation.
+    straight: usize,
 }
 
 /// What a fixed offset does, for the specialised walk.
@@ -151,6 +154,19 @@ impl AxisShape {
                     .map(|sign| Self::Coordinate { index, sign })
             })
             .unwrap_or(Self::General(axis.into_inner()))
+    }
+
+    /// The unit axis itself.
+    #[inline(always)]
+    fn vector(self) -> Vector3<f64> {
+        match self {
+            AxisShape::Coordinate { index, sign } => {
+                let mut e = Vector3::zeros();
+                e[index] = sign;
+                e
+            }
+            AxisShape::General(axis) => axis,
+        }
     }
 
     /// `rotation · axis`.
@@ -240,7 +256,7 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
-        let shapes = joints
+        let shapes: Vec<JointShape> = joints
             .iter()
             .map(|j| JointShape {
                 kind: j.kind,
@@ -248,11 +264,16 @@ impl Chain {
                 axis: AxisShape::of(&j.axis),
             })
             .collect();
+        let straight = shapes
+            .iter()
+            .position(|s| s.kind == JointKind::Revolute || s.offset == Offset::General)
+            .unwrap_or(shapes.len());
         Ok(Self {
             joints,
             tool: Offset::of(&last_from_tool),
             last_from_tool,
             shapes,
+            straight,
         })
     }
 
@@ -302,9 +323,23 @@ impl Chain {
             "joint vector length must equal the chain's dof"
         );
         let mut base_from_frame = Pose::identity();
+        // Up to the first revolute joint or rotating offset the frame keeps
+        // the base's orientation: offsets and prismatic axes add as they
+        // are (what the general step below computes with the identity, to
+        // the bit).
+        let (straight, turning) = self.shapes.split_at(self.straight);
+        for (i, (shape, &value)) in straight.iter().zip(q).enumerate() {
+            if let Offset::Translation(t) = shape.offset {
+                base_from_frame.translation.vector += t;
+            }
+            if value != 0.0 {
+                base_from_frame.translation.vector += shape.axis.vector() * value;
+            }
+            visit(i, &base_from_frame);
+        }
         // The walk reads the compact shapes; the joints' fixed offsets only
         // when they are general.
-        for (i, (shape, &value)) in self.shapes.iter().zip(q).enumerate() {
+        for (i, (shape, &value)) in (self.straight..).zip(turning.iter().zip(&q[self.straight..])) {
             shape
                 .offset
                 .apply(&mut base_from_frame, || &self.joints[i].parent_from_joint);

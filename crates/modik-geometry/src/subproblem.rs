@@ -207,6 +207,7 @@ pub struct Subproblem2Smallest {
 ///
 /// # Errors
 /// Those of [`subproblem2`].
+#[inline]
 pub fn subproblem2_smallest(
     a1: &Unit<Vector3<f64>>,
     a2: &Unit<Vector3<f64>>,

@@ -256,20 +256,23 @@ fn joint_value() -> impl Strategy<Value = f64> {
 /// every offset shape of the walk is exercised) and a tilted tool.
 fn random_chain(offsets: &[Vector3<f64>], axes: &[Unit<Vector3<f64>>]) -> Chain {
     let revolute: Vec<bool> = (0..offsets.len()).map(|i| i % 2 == 0).collect();
-    random_chain_of_kinds(offsets, axes, &revolute)
+    let rotating: Vec<bool> = (0..offsets.len()).map(|i| i != 1).collect();
+    random_chain_of_kinds(offsets, axes, &revolute, &rotating)
 }
 
 /// [`random_chain`] with joint i revolute where `revolute[i]`, prismatic
-/// otherwise.
+/// otherwise, and the offset before joint i rotating where `rotating[i]`
+/// (a pure translation otherwise, so that chains may start without turning).
 fn random_chain_of_kinds(
     offsets: &[Vector3<f64>],
     axes: &[Unit<Vector3<f64>>],
     revolute: &[bool],
+    rotating: &[bool],
 ) -> Chain {
     let mut elements = Vec::new();
     for (i, (offset, axis)) in offsets.iter().zip(axes).enumerate() {
         if i != 3 {
-            let rotation_vector_rad = if i == 1 {
+            let rotation_vector_rad = if !rotating[i] {
                 [0.0; 3]
             } else {
                 [0.3 * i as f64, -0.2, 0.1]
@@ -353,8 +356,12 @@ proptest! {
         q in proptest::collection::vec(joint_value(), 5),
         offsets in proptest::collection::vec(vector(0.5), 5),
         axes in proptest::collection::vec(joint_axis(), 5),
+        revolute in proptest::collection::vec(proptest::bool::ANY, 5),
+        rotating in proptest::collection::vec(proptest::bool::ANY, 5),
     ) {
-        let chain = random_chain(&offsets, &axes);
+        // Random kinds and offset shapes: chains that start with prismatic
+        // joints and translations walk their first joints without turning.
+        let chain = random_chain_of_kinds(&offsets, &axes, &revolute, &rotating);
         let product = chain
             .joints()
             .iter()
@@ -370,6 +377,7 @@ proptest! {
         offsets in proptest::collection::vec(vector(0.5), 5),
         axes in proptest::collection::vec(joint_axis(), 5),
         revolute in proptest::collection::vec(proptest::bool::ANY, 5),
+        rotating in proptest::collection::vec(proptest::bool::ANY, 5),
         slots in proptest::collection::vec(proptest::bool::ANY, 5),
     ) {
         // Exactly zero slots too, so that identity segments are exercised.
@@ -378,7 +386,7 @@ proptest! {
             .zip(&slots)
             .map(|(o, &keep)| if keep { *o } else { Vector3::zeros() })
             .collect();
-        let chain = random_chain_of_kinds(&offsets, &axes, &revolute);
+        let chain = random_chain_of_kinds(&offsets, &axes, &revolute, &rotating);
         let at_zero: Vec<f64> = chain
             .joints()
             .iter()

@@ -72,8 +72,8 @@ pub enum StepStatus {
     /// centre, so an angle is undetermined: the step does not rotate and the
     /// translation takes it all.
     Degenerate {
-        /// What subproblem 2 reported.
-        reason: String,
+        /// What subproblem 2 reported (boxed, so that a step stays small).
+        reason: Box<str>,
     },
 }
 
@@ -93,8 +93,6 @@ pub struct IkStep {
     pub theta_x: f64,
     /// Translation increment `d`, m.
     pub translation: Vector3<f64>,
-    /// `R = R_z(θ_z) R_x(θ_x)`.
-    pub rotation: UnitQuaternion<f64>,
     /// Sine and cosine of `θ_z / 2`: `R_z(θ_z)`, kept so that replays turn
     /// every configuration's rotary joint without recomputing them.
     pub half_angle_z: HalfAngle,
@@ -107,17 +105,36 @@ pub struct IkStep {
 }
 
 impl IkStep {
+    /// `R = R_z(θ_z) R_x(θ_x)`, in closed form from the half angles:
+    /// `(c_z, s_z e_z)(c_x, s_x e_x) = (c_z c_x, c_z s_x, s_z s_x, s_z c_x)`.
+    #[inline]
+    pub fn rotation(&self) -> UnitQuaternion<f64> {
+        rotation_zx(self.half_angle_z, self.half_angle_x)
+    }
+
     /// The full simple robot's step motion `x ↦ R x + (d + r − R r)`.
     pub fn motion(&self, rotary_centre_m: &Point3<f64>) -> Pose {
         let r = rotary_centre_m.coords;
+        let rotation = self.rotation();
         // About the origin (the paper's centre) the rotation moves no centre.
         let translation = if r == Vector3::zeros() {
             self.translation
         } else {
-            self.translation + r - self.rotation * r
+            self.translation + r - rotation * r
         };
-        Pose::from_parts(translation.into(), self.rotation)
+        Pose::from_parts(translation.into(), rotation)
     }
+}
+
+/// `R_z(θ_z) R_x(θ_x)` from the half angles.
+#[inline]
+fn rotation_zx(z: HalfAngle, x: HalfAngle) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        z.cos * x.cos,
+        z.cos * x.sin,
+        z.sin * x.sin,
+        z.sin * x.cos,
+    ))
 }
 
 /// One step of the simple robot's inverse kinematics: subproblem 2 with
@@ -143,19 +160,11 @@ pub fn ik_step(
         Ok(solution) => {
             let AnglePair { theta_1, theta_2 } = solution.angles;
             let [half_z, half_x] = solution.half_angles;
-            // R_z(θ_z) R_x(θ_x) = (c_z, s_z e_z)(c_x, s_x e_x)
-            //                  = (c_z c_x, c_z s_x, s_z s_x, s_z c_x).
-            let rotation = UnitQuaternion::new_unchecked(Quaternion::new(
-                half_z.cos * half_x.cos,
-                half_z.cos * half_x.sin,
-                half_z.sin * half_x.sin,
-                half_z.sin * half_x.cos,
-            ));
             IkStep {
                 theta_z: theta_1,
                 theta_x: theta_2,
-                translation: qr - rotation * pr,
-                rotation,
+                // d = (q − r) − R (p − r).
+                translation: qr - rotation_zx(half_z, half_x) * pr,
                 half_angle_z: half_z,
                 half_angle_x: half_x,
                 branch: match solution.branch {
@@ -175,12 +184,11 @@ pub fn ik_step(
             theta_z: 0.0,
             theta_x: 0.0,
             translation: q - p,
-            rotation: UnitQuaternion::identity(),
             half_angle_z: HalfAngle::of(0.0),
             half_angle_x: HalfAngle::of(0.0),
             branch: Branch::Plus,
             status: StepStatus::Degenerate {
-                reason: reason.to_string(),
+                reason: reason.to_string().into(),
             },
         },
     }

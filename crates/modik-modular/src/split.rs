@@ -163,7 +163,7 @@ impl Splitter {
             for (d, e) in directions.iter_mut().zip(&self.entries) {
                 *d = e.direction;
             }
-            if let Some(c) = independent_components(&directions[..self.entries.len()], target) {
+            if let Some(c) = independent_components(&directions, self.entries.len(), target) {
                 let mut clamped = false;
                 for (e, &c) in self.entries.iter().zip(&c) {
                     let granted = c.clamp(e.lo, e.hi);
@@ -221,7 +221,9 @@ impl Splitter {
         let g = self.groups.len();
         self.coefficients.clear();
         if g <= 3 {
-            if let Some(c) = independent_components(&self.groups, target) {
+            let mut directions = [Vector3::zeros(); 3];
+            directions[..g].copy_from_slice(&self.groups);
+            if let Some(c) = independent_components(&directions, g, target) {
                 self.coefficients.extend(c.iter().take(g));
                 return;
             }
@@ -308,11 +310,18 @@ impl Splitter {
 /// none turned), the normal equations for others whose Gram
 /// determinant exceeds [`GRAM_DETERMINANT_TOL`]. `None` for directions that
 /// are parallel or coplanar to rounding, which need the grouping and the SVD.
-fn independent_components(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Option<[f64; 3]> {
-    let g = directions.len();
+#[inline(always)]
+fn independent_components(
+    directions: &[Vector3<f64>; 3],
+    g: usize,
+    target: &Vector3<f64>,
+) -> Option<[f64; 3]> {
     debug_assert!(g <= 3, "at most three directions");
-    let direction = |a: usize| directions.get(a).copied().unwrap_or_else(Vector3::zeros);
-    let (u0, u1, u2) = (direction(0), direction(1), direction(2));
+    debug_assert!(
+        directions[g..].iter().all(|d| *d == Vector3::zeros()),
+        "the missing directions are zero"
+    );
+    let [u0, u1, u2] = *directions;
     let rhs = Vector3::new(u0.dot(target), u1.dot(target), u2.dot(target));
     // Off-diagonal Gram entries (0 for missing directions). Unit directions
     // are unit to rounding, so the diagonal is 1 and only these decide

@@ -103,7 +103,7 @@ fn with_every_prismatic_module_before_the_rotary_the_step_error_is_q_minus_rp_pl
         let mask = Vector3::from_fn(|axis, _| f64::from(u8::from(configuration.contains(axis))));
         for (k, step) in map.steps().iter().enumerate() {
             let rotated = if rotary_at.is_some() {
-                step.rotation * points[k]
+                step.rotation() * points[k]
             } else {
                 points[k]
             };
