@@ -159,10 +159,12 @@ impl Splitter {
         // is its own group, so its share is its component, clamped. This is
         // what the grouping below computes, without building the groups.
         if self.entries.len() <= 3 {
-            let mut directions = [Vector3::zeros(); 3];
-            for (d, e) in directions.iter_mut().zip(&self.entries) {
-                *d = e.direction;
-            }
+            let direction = |a: usize| {
+                self.entries
+                    .get(a)
+                    .map_or_else(Vector3::zeros, |e| e.direction)
+            };
+            let directions = [direction(0), direction(1), direction(2)];
             if let Some(c) = independent_components(&directions, self.entries.len(), target) {
                 let mut clamped = false;
                 for (e, &c) in self.entries.iter().zip(&c) {
