@@ -2,7 +2,9 @@
 //! by its revolute joints, so the fixed transforms between them are composed
 //! once and each evaluation turns one rotation matrix per revolute joint.
 
-use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector4,
+};
 
 use crate::angle::FullAngle;
 use crate::chain::{AxisShape, Chain, JointKind};
@@ -73,12 +75,88 @@ impl Fixed {
     }
 
     #[inline(always)]
-    fn apply(&self, frame: &mut IsometryMatrix3<f64>) {
+    fn apply(&self, frame: &mut Frame) {
         match self {
             Fixed::Identity => {}
-            Fixed::Translation(t) => frame.translation.vector += frame.rotation * t,
-            Fixed::General(pose) => *frame *= pose,
+            Fixed::Translation(t) => frame.translation += frame.rotate(t),
+            Fixed::General(pose) => {
+                frame.translation += frame.rotate(&pose.translation.vector);
+                let m = pose.rotation.matrix();
+                frame.columns = [0, 1, 2].map(|k| frame.rotate(&m.column(k).into_owned()));
+            }
         }
+    }
+}
+
+/// A frame as the skeleton keeps it: the rotation matrix's columns and the
+/// translation, each padded to four lanes. Every pair of lanes that the
+/// compiler's 16-byte loads and stores touch then belongs to one column, so
+/// no load straddles two stores (which defeats store-to-load forwarding and
+/// cost a quarter of the replay's time with a plain 3 × 3 matrix).
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    /// The rotation's columns, with a zero fourth lane.
+    columns: [Vector4<f64>; 3],
+    /// The translation, with a zero fourth lane.
+    translation: Vector4<f64>,
+}
+
+impl Frame {
+    fn identity() -> Self {
+        Self {
+            columns: [Vector4::x(), Vector4::y(), Vector4::z()],
+            translation: Vector4::zeros(),
+        }
+    }
+
+    /// `R v`.
+    #[inline(always)]
+    fn rotate(&self, v: &Vector3<f64>) -> Vector4<f64> {
+        self.columns[0] * v.x + self.columns[1] * v.y + self.columns[2] * v.z
+    }
+
+    /// `R · axis`: a signed column for a coordinate axis.
+    #[inline(always)]
+    fn rotated(&self, axis: AxisShape) -> Vector3<f64> {
+        match axis {
+            AxisShape::Coordinate { index, sign } => self.columns[index].xyz() * sign,
+            AxisShape::General(axis) => self.rotate(&axis).xyz(),
+        }
+    }
+
+    /// `R ← R · R(axis, θ)` from `cos θ` and `sin θ`.
+    #[inline(always)]
+    fn turn(&mut self, axis: AxisShape, angle: FullAngle) {
+        let (s, c) = (angle.sin, angle.cos);
+        match axis {
+            AxisShape::Coordinate { index, sign } => {
+                let s = s * sign;
+                // R_k(θ) mixes the two columns i, j that follow k cyclically:
+                // col_i ← c col_i + s col_j, col_j ← c col_j − s col_i.
+                let (i, j) = match index {
+                    0 => (1, 2),
+                    1 => (2, 0),
+                    _ => (0, 1),
+                };
+                let (a, b) = (self.columns[i], self.columns[j]);
+                self.columns[i] = a * c + b * s;
+                self.columns[j] = b * c - a * s;
+            }
+            // Rodrigues: R(a, θ) = c I + s [a]× + (1 − c) a aᵀ.
+            AxisShape::General(a) => {
+                let turn =
+                    Matrix3::identity() * c + a.cross_matrix() * s + a * a.transpose() * (1.0 - c);
+                self.columns = [0, 1, 2].map(|k| self.rotate(&turn.column(k).into_owned()));
+            }
+        }
+    }
+
+    fn isometry(&self) -> IsometryMatrix3<f64> {
+        let [x, y, z] = self.columns.map(|c| c.xyz());
+        IsometryMatrix3::from_parts(
+            Translation3::from(self.translation.xyz()),
+            Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
+        )
     }
 }
 
@@ -139,17 +217,17 @@ impl RevoluteSkeleton {
             self.dof,
             "joint vector length must equal the chain's dof"
         );
-        let mut frame = IsometryMatrix3::identity();
+        let mut frame = Frame::identity();
         for segment in &self.segments {
             segment.walk(&mut frame, &mut visit);
             if let Some((i, axis)) = segment.revolute
                 && q[i] != 0.0
             {
-                turn(&mut frame.rotation, axis, angle(i, q[i]));
+                frame.turn(axis, angle(i, q[i]));
             }
         }
         self.tail.walk(&mut frame, &mut visit);
-        frame
+        frame.isometry()
     }
 }
 
@@ -157,52 +235,10 @@ impl Segment {
     /// Visits the segment's prismatic joints from its start `frame`, then
     /// moves the frame across the fixed transform.
     #[inline(always)]
-    fn walk(&self, frame: &mut IsometryMatrix3<f64>, visit: &mut impl FnMut(usize, Vector3<f64>)) {
+    fn walk(&self, frame: &mut Frame, visit: &mut impl FnMut(usize, Vector3<f64>)) {
         for &(j, direction) in &self.prismatic {
-            visit(j, column(&frame.rotation, direction));
+            visit(j, frame.rotated(direction));
         }
         self.fixed.apply(frame);
     }
-}
-
-/// `rotation · axis`: a signed column for a coordinate axis.
-#[inline(always)]
-fn column(rotation: &Rotation3<f64>, axis: AxisShape) -> Vector3<f64> {
-    match axis {
-        AxisShape::Coordinate { index, sign } => rotation.matrix().column(index) * sign,
-        AxisShape::General(axis) => rotation * axis,
-    }
-}
-
-/// `rotation ← rotation · R(axis, θ)` from `cos θ` and `sin θ`.
-#[inline(always)]
-fn turn(rotation: &mut Rotation3<f64>, axis: AxisShape, angle: FullAngle) {
-    let (s, c) = (angle.sin, angle.cos);
-    match axis {
-        AxisShape::Coordinate { index, sign } => {
-            let m = rotation.matrix_mut_unchecked();
-            let s = s * sign;
-            match index {
-                0 => mix_columns::<1, 2>(m, c, s),
-                1 => mix_columns::<2, 0>(m, c, s),
-                _ => mix_columns::<0, 1>(m, c, s),
-            }
-        }
-        // Rodrigues: R(a, θ) = c I + s [a]× + (1 − c) a aᵀ.
-        AxisShape::General(a) => {
-            let turn =
-                Matrix3::identity() * c + a.cross_matrix() * s + a * a.transpose() * (1.0 - c);
-            *rotation = Rotation3::from_matrix_unchecked(rotation.matrix() * turn);
-        }
-    }
-}
-
-/// A matrix turned about the coordinate axis k that precedes `I` and `J`
-/// cyclically (`R_k(θ)` mixes exactly those two columns):
-/// `col_I ← c col_I + s col_J`, `col_J ← c col_J − s col_I`.
-#[inline(always)]
-fn mix_columns<const I: usize, const J: usize>(m: &mut Matrix3<f64>, c: f64, s: f64) {
-    let (a, b) = (m.column(I).into_owned(), m.column(J).into_owned());
-    m.set_column(I, &(a * c + b * s));
-    m.set_column(J, &(b * c - a * s));
 }
