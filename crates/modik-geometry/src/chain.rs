@@ -323,38 +323,37 @@ impl Chain {
             "joint vector length must equal the chain's dof"
         );
         let mut base_from_frame = Pose::identity();
-        // Up to the first revolute joint or rotating offset the frame keeps
-        // the base's orientation: offsets and prismatic axes add as they
-        // are (what the general step below computes with the identity, to
-        // the bit).
-        let (straight, turning) = self.shapes.split_at(self.straight);
-        for (i, (shape, &value)) in straight.iter().zip(q).enumerate() {
-            if let Offset::Translation(t) = shape.offset {
-                base_from_frame.translation.vector += t;
-            }
-            if value != 0.0 {
-                base_from_frame.translation.vector += shape.axis.vector() * value;
-            }
-            visit(i, &base_from_frame);
-        }
-        // The walk reads the compact shapes; the joints' fixed offsets only
-        // when they are general.
-        for (i, (shape, &value)) in (self.straight..).zip(turning.iter().zip(&q[self.straight..])) {
-            shape
-                .offset
-                .apply(&mut base_from_frame, || &self.joints[i].parent_from_joint);
-            // The joint's motion, specialised: a rotation only turns the
-            // frame, a translation only moves it, a zero value does nothing
-            // (the same as composing `joint.motion(value)`, at a fraction of
-            // the cost).
-            if value != 0.0 {
-                match shape.kind {
-                    JointKind::Revolute => shape
-                        .axis
-                        .turn(&mut base_from_frame.rotation, half_angle(i, value)),
-                    JointKind::Prismatic => {
-                        base_from_frame.translation.vector +=
-                            shape.axis.rotated(&base_from_frame.rotation) * value;
+        for (i, (shape, &value)) in self.shapes.iter().zip(q).enumerate() {
+            if i < self.straight {
+                // Up to the first revolute joint or rotating offset the frame
+                // keeps the base's orientation: offsets and prismatic axes
+                // add as they are (what the general step below computes with
+                // the identity, to the bit).
+                if let Offset::Translation(t) = shape.offset {
+                    base_from_frame.translation.vector += t;
+                }
+                if value != 0.0 {
+                    base_from_frame.translation.vector += shape.axis.vector() * value;
+                }
+            } else {
+                // The walk reads the compact shapes; the joints' fixed
+                // offsets only when they are general.
+                shape
+                    .offset
+                    .apply(&mut base_from_frame, || &self.joints[i].parent_from_joint);
+                // The joint's motion, specialised: a rotation only turns the
+                // frame, a translation only moves it, a zero value does
+                // nothing (the same as composing `joint.motion(value)`, at a
+                // fraction of the cost).
+                if value != 0.0 {
+                    match shape.kind {
+                        JointKind::Revolute => shape
+                            .axis
+                            .turn(&mut base_from_frame.rotation, half_angle(i, value)),
+                        JointKind::Prismatic => {
+                            base_from_frame.translation.vector +=
+                                shape.axis.rotated(&base_from_frame.rotation) * value;
+                        }
                     }
                 }
             }
