@@ -107,9 +107,9 @@ impl HalfAngle {
 }
 
 /// The sine and cosine of a revolute joint's angle: what a rotation matrix
-/// is made of, `R(a, θ) = cos θ I + sin θ [a]× + (1 − cos θ) a aᵀ`. The
-/// matrix walk of [`Chain::for_each_matrix_frame_with`](crate::Chain::for_each_matrix_frame_with)
-/// turns frames by it.
+/// is made of, `R(a, θ) = cos θ I + sin θ [a]× + (1 − cos θ) a aᵀ`.
+/// [`RevoluteSkeleton::evaluate`](crate::RevoluteSkeleton::evaluate) turns
+/// its frames by it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FullAngle {
     /// `sin θ`.
