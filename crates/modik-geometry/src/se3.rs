@@ -122,7 +122,7 @@ fn exp_coefficients(theta: f64) -> (f64, f64, f64) {
 }
 
 /// `exp: se(3) → SE(3)`: rotation `exp(ω)`, translation `V v` with
-/// `V = I + B[ω]× + C[ω]×²` ([MLS94] Prop. 2.9).
+/// `V = I + B[ω]× + C[ω]×²` (MLS94, Prop. 2.9).
 pub fn exp(xi: &Twist) -> Pose {
     let theta = xi.angular.norm();
     let (_, b, c) = exp_coefficients(theta);

@@ -50,7 +50,7 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// `exp: so(3) → SO(3)`, the rotation by `|ω|` about `ω/|ω|`
-/// (Rodrigues' formula, [MLS94] §2.2).
+/// (Rodrigues' formula, MLS94 §2.2).
 pub fn exp_so3(omega: &Vector3<f64>) -> UnitQuaternion<f64> {
     let theta = omega.norm();
     let half = 0.5 * theta;

@@ -1,4 +1,4 @@
-//! Paden–Kahan subproblems 1 and 2 ([MLS94] §3.2).
+//! Paden–Kahan subproblems 1 and 2 (MLS94, §3.2).
 
 use std::cmp::Ordering;
 
@@ -150,7 +150,7 @@ impl Subproblem2 {
 /// c = α a1 + β a2 ± γ a3,  θ2 = SP1(a2, p → c),  θ1 = SP1(a1, c → q)
 /// ```
 ///
-/// Paper: Eqs. (11)–(19); [MLS94] §3.2.
+/// Paper: Eqs. (11)–(19); MLS94 §3.2.
 ///
 /// # Errors
 /// [`Error::ParallelAxes`] when `a₁ ∥ a₂`; [`Error::ZeroProjection`] when `p`
@@ -203,7 +203,7 @@ pub struct Subproblem2Smallest {
 /// rounding may be ordered differently from the `atan2` sums (either is
 /// then the smaller one); an exact tie takes the `+γ` branch.
 ///
-/// Paper: Eqs. (11)–(19); [MLS94] §3.2.
+/// Paper: Eqs. (11)–(19); MLS94 §3.2.
 ///
 /// # Errors
 /// Those of [`subproblem2`].

@@ -55,7 +55,7 @@ fn condition(step: &LinearStep) -> f64 {
 /// The arm as a product of exponentials `T(q) = Π exp(ξ_i q_i) · M`, built
 /// from SPEC §6's formula by hand: at q = 0 every frame is unrotated, joint
 /// i's axis `ω_i` passes through `r_i`, and `ξ_i = (ω_i, −ω_i × r_i)`
-/// ([MLS94] §3.2).
+/// (MLS94, §3.2).
 struct ProductOfExponentials {
     twists: Vec<Twist>,
     home: Pose,
