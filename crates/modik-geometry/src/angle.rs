@@ -54,9 +54,9 @@ pub fn signed_angle(a: &Vector3<f64>, b: &Vector3<f64>, axis: &Unit<Vector3<f64>
 }
 
 /// The sine and cosine of half a revolute joint's angle: what a rotation
-/// quaternion is made of, `R(a, θ) = (cos θ/2, sin θ/2 · a)`. A caller that
-/// turns many chains by the same angle computes it once and passes it to
-/// [`Chain::for_each_frame_with`](crate::Chain::for_each_frame_with).
+/// quaternion is made of, `R(a, θ) = (cos θ/2, sin θ/2 · a)`. The chain walk
+/// turns its frames by it; subproblem 2 returns the half angles of its
+/// solution, from which a caller builds the rotation without a `sincos`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HalfAngle {
     /// `sin(θ/2)`.

@@ -298,25 +298,7 @@ impl Chain {
     /// # Panics
     /// If `q.len() != self.dof()`.
     #[track_caller]
-    pub fn for_each_frame(&self, q: &[f64], visit: impl FnMut(usize, &Pose)) -> Pose {
-        self.for_each_frame_with(q, |_, value| HalfAngle::of(value), visit)
-    }
-
-    /// [`Chain::for_each_frame`] with revolute joint i turned by
-    /// `half_angle(i, q_i)`, which must be [`HalfAngle::of`]`(q_i)` to
-    /// rounding: a caller that turns many chains by the same angles passes
-    /// the half angles it already has instead of recomputing them. Called
-    /// only for revolute joints with `q_i ≠ 0`.
-    ///
-    /// # Panics
-    /// If `q.len() != self.dof()`.
-    #[track_caller]
-    pub fn for_each_frame_with(
-        &self,
-        q: &[f64],
-        half_angle: impl Fn(usize, f64) -> HalfAngle,
-        mut visit: impl FnMut(usize, &Pose),
-    ) -> Pose {
+    pub fn for_each_frame(&self, q: &[f64], mut visit: impl FnMut(usize, &Pose)) -> Pose {
         assert_eq!(
             q.len(),
             self.joints.len(),
@@ -349,7 +331,7 @@ impl Chain {
                     match shape.kind {
                         JointKind::Revolute => shape
                             .axis
-                            .turn(&mut base_from_frame.rotation, half_angle(i, value)),
+                            .turn(&mut base_from_frame.rotation, HalfAngle::of(value)),
                         JointKind::Prismatic => {
                             base_from_frame.translation.vector +=
                                 shape.axis.rotated(&base_from_frame.rotation) * value;
