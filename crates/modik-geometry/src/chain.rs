@@ -101,7 +101,7 @@ pub struct Chain {
 
 /// What a fixed offset does, for the specialised walk.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Offset {
+pub(crate) enum Offset {
     /// The identity: nothing to do.
     Identity,
     /// A pure translation: move the frame, no rotation product.
@@ -111,7 +111,7 @@ enum Offset {
 }
 
 impl Offset {
-    fn of(pose: &Pose) -> Self {
+    pub(crate) fn of(pose: &Pose) -> Self {
         if pose.rotation != UnitQuaternion::identity() {
             Self::General
         } else if pose.translation.vector == Vector3::zeros() {

@@ -2,12 +2,10 @@
 //! by its revolute joints, so the fixed transforms between them are composed
 //! once and each evaluation turns one rotation matrix per revolute joint.
 
-use nalgebra::{
-    IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector4,
-};
+use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3, Vector4};
 
 use crate::angle::FullAngle;
-use crate::chain::{AxisShape, Chain, JointKind};
+use crate::chain::{AxisShape, Chain, JointKind, Offset};
 use crate::se3::Pose;
 
 /// The revolute skeleton of a [`Chain`]: its forward kinematics with every
@@ -59,18 +57,16 @@ enum Fixed {
 }
 
 impl Fixed {
+    /// The chain walk's classification of `pose` ([`Offset::of`]), with a
+    /// general transform in matrix form.
     fn of(pose: &Pose) -> Self {
-        if pose.rotation == UnitQuaternion::identity() {
-            if pose.translation.vector == Vector3::zeros() {
-                Self::Identity
-            } else {
-                Self::Translation(pose.translation.vector)
-            }
-        } else {
-            Self::General(IsometryMatrix3::from_parts(
+        match Offset::of(pose) {
+            Offset::Identity => Self::Identity,
+            Offset::Translation(t) => Self::Translation(t),
+            Offset::General => Self::General(IsometryMatrix3::from_parts(
                 pose.translation,
                 pose.rotation.to_rotation_matrix(),
-            ))
+            )),
         }
     }
 
