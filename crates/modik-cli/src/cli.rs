@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use modik_search::SortKey;
+use modik_search::{SortKey, Verify};
 
 /// Rank configurations of a modular robot on a path, track a path with an
 /// arm, and print the built-in catalogs.
@@ -68,16 +68,33 @@ pub enum CurveName {
     ArmSinusoid,
 }
 
-/// How configurations follow the path.
+/// How configurations are screened.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MethodName {
-    /// Simple-ik for catalogs with a rotary_zx module, planar otherwise.
+    /// Per configuration, the cheapest method whose step model covers all
+    /// its joints: simple-ik, else planar (planar paths), else track.
     Auto,
-    /// The simple robot's inverse kinematics by subproblem 2 (SPEC §4).
+    /// The simple robot's inverse kinematics by subproblem 2 (SPEC §4)
+    /// where it applies, track elsewhere.
     SimpleIk,
     /// Rotations from the path-based map, translation from the prismatic
-    /// modules (planar paths only, SPEC §5).
+    /// modules (planar paths only, SPEC §5) where it applies, track
+    /// elsewhere.
     Planar,
+    /// The exact tracker for every configuration.
+    Track,
+}
+
+/// Where the path lies and which point of the robot follows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlacementName {
+    /// The path in the base frame; the tool at the end of the chain.
+    Absolute,
+    /// The path moved so that it starts at the tool (the paper's Table 3).
+    PathAtTool,
+    /// The tool is the point on the path's start, fixed to the last module
+    /// (the paper's simple robot, Table 4).
+    ToolAtPath,
 }
 
 /// Where joints start.
@@ -109,9 +126,16 @@ pub struct RankArgs {
     /// Also write the ranking as CSV, one row per configuration.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// How configurations follow the path.
+    /// How configurations are screened.
     #[arg(long, value_enum, default_value = "auto")]
     pub method: MethodName,
+    /// How many of the best screened configurations the exact tracker
+    /// verifies: a number, `all` or `none`.
+    #[arg(long, value_name = "K", default_value = "10", value_parser = parse_verify)]
+    pub verify: Verify,
+    /// Where the path lies and which point of the robot follows it.
+    #[arg(long, value_enum, default_value = "absolute")]
+    pub placement: PlacementName,
     /// Where joints start.
     #[arg(long, value_enum, default_value = "lower")]
     pub start: StartName,
@@ -221,4 +245,15 @@ pub enum FormatName {
 fn parse_sort_key(text: &str) -> Result<SortKey, String> {
     text.parse()
         .map_err(|error: modik_search::UnknownSortKey| error.to_string())
+}
+
+fn parse_verify(text: &str) -> Result<Verify, String> {
+    match text {
+        "all" => Ok(Verify::All),
+        "none" => Ok(Verify::None),
+        _ => text
+            .parse()
+            .map(Verify::Best)
+            .map_err(|_| format!("'{text}' is not a number of configurations, 'all' or 'none'")),
+    }
 }

@@ -4,14 +4,14 @@ use std::fmt::Write as _;
 use std::path::Path as FsPath;
 
 use anyhow::{Context as _, Result};
-use modik_modular::JointStart;
+use modik_modular::{BranchRule, JointStart, Placement};
 use modik_search::{
-    CostWeights, FollowMethod, Ranked, Ranking, SearchSettings, search_with_progress,
+    CostWeights, FollowMethod, Metrics, Ranked, Ranking, SearchSettings, search_with_progress,
 };
 use serde::Serialize;
 
 use crate::atomic::write_atomically;
-use crate::cli::{CurveName, MethodName, RankArgs, StartName};
+use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
 use crate::input::{load_catalog, load_path};
 use crate::progress::Progress;
 
@@ -43,11 +43,13 @@ struct PathInfo<'a> {
     points: usize,
 }
 
-/// One row of `--csv`.
+/// One row of `--csv`: the screen's numbers, then the verified ones (empty
+/// cells where not verified). Flat, as CSV needs.
 #[derive(Debug, Serialize)]
 struct CsvRow<'a> {
     rank: usize,
     label: &'a str,
+    method: &'static str,
     cost: f64,
     cost_actuation: f64,
     cost_inertia: f64,
@@ -56,38 +58,65 @@ struct CsvRow<'a> {
     max_error_m: f64,
     rms_error_m: f64,
     one_norm_error_m: f64,
-    mean_step_error_m: f64,
     reachable: bool,
+    fraction_followed: f64,
+    first_off_path_sample: Option<usize>,
+    max_joint_jump: f64,
     limit_steps: usize,
     operations_per_step: Option<u64>,
     modules: usize,
     dof: usize,
     index: u64,
     evaluated_as: &'a str,
+    verified_cost: Option<f64>,
+    verified_mean_error_m: Option<f64>,
+    verified_max_error_m: Option<f64>,
+    verified_rms_error_m: Option<f64>,
+    verified_reachable: Option<bool>,
+    verified_fraction_followed: Option<f64>,
+    verified_first_off_path_sample: Option<usize>,
+    verified_max_joint_jump: Option<f64>,
+    verified_limit_steps: Option<usize>,
+    verified_min_sigma: Option<f64>,
 }
 
 impl<'a> CsvRow<'a> {
     fn new(entry: &'a Ranked) -> Self {
         let e = &entry.evaluation;
+        let s = &e.screen;
+        let v = e.verified.as_ref();
         Self {
             rank: entry.rank,
             label: &e.label,
-            cost: e.cost,
-            cost_actuation: e.cost_terms.actuation,
-            cost_inertia: e.cost_terms.inertia,
-            cost_error: e.cost_terms.error,
-            mean_error_m: e.mean_error_m,
-            max_error_m: e.max_error_m,
-            rms_error_m: e.rms_error_m,
-            one_norm_error_m: e.one_norm_error_m,
-            mean_step_error_m: e.mean_step_error_m,
-            reachable: e.reachable,
-            limit_steps: e.limit_steps,
+            method: e.method.name(),
+            cost: s.cost,
+            cost_actuation: s.cost_terms.actuation,
+            cost_inertia: s.cost_terms.inertia,
+            cost_error: s.cost_terms.error,
+            mean_error_m: s.mean_error_m,
+            max_error_m: s.max_error_m,
+            rms_error_m: s.rms_error_m,
+            one_norm_error_m: s.one_norm_error_m,
+            reachable: s.reachable,
+            fraction_followed: s.fraction_followed,
+            first_off_path_sample: s.first_off_path_sample,
+            max_joint_jump: s.max_joint_jump,
+            limit_steps: s.limit_steps,
             operations_per_step: e.operations_per_step,
             modules: e.modules,
             dof: e.dof,
             index: e.index,
             evaluated_as: &e.evaluated_as,
+            verified_cost: v.map(|m| m.cost),
+            verified_mean_error_m: v.map(|m| m.mean_error_m),
+            verified_max_error_m: v.map(|m| m.max_error_m),
+            verified_rms_error_m: v.map(|m| m.rms_error_m),
+            verified_reachable: v.map(|m| m.reachable),
+            verified_fraction_followed: v.map(|m| m.fraction_followed),
+            verified_first_off_path_sample: v.and_then(|m| m.first_off_path_sample),
+            verified_max_joint_jump: v.map(|m| m.max_joint_jump),
+            verified_limit_steps: v.map(|m| m.limit_steps),
+            verified_min_sigma: v.and_then(|m| m.min_sigma),
         }
     }
 }
@@ -102,8 +131,10 @@ pub fn run(args: &RankArgs) -> Result<()> {
     let (path, path_source) = load_path(&args.path, CurveName::CurvedSinusoid)?;
     let settings = settings(args, &catalog);
     let method = match settings.evaluation.method {
+        FollowMethod::Auto => "auto",
         FollowMethod::SimpleIk(_) => "simple-ik",
         FollowMethod::Planar(_) => "planar",
+        FollowMethod::Track => "track",
     };
     let total = modik_modular::configuration_count(catalog.len()).unwrap_or(u64::MAX);
     let mut progress = Progress::new(total, "ranking");
@@ -146,13 +177,18 @@ pub fn run(args: &RankArgs) -> Result<()> {
 fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings {
     let mut settings = SearchSettings::for_catalog(catalog);
     let evaluation = &mut settings.evaluation;
-    match args.method {
-        MethodName::Auto => {}
-        MethodName::SimpleIk => {
-            evaluation.method = FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper());
-        }
-        MethodName::Planar => evaluation.method = FollowMethod::Planar(FollowMethod::planar_map()),
-    }
+    evaluation.method = match args.method {
+        MethodName::Auto => FollowMethod::Auto,
+        MethodName::SimpleIk => FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
+        MethodName::Planar => FollowMethod::Planar(FollowMethod::planar_map()),
+        MethodName::Track => FollowMethod::Track,
+    };
+    evaluation.placement = match args.placement {
+        PlacementName::Absolute => Placement::Absolute,
+        PlacementName::PathAtTool => Placement::PathAtTool,
+        PlacementName::ToolAtPath => Placement::ToolAtPath,
+    };
+    settings.verify = args.verify;
     evaluation.start = match args.start {
         StartName::Lower => JointStart::Lower,
         StartName::Middle => JointStart::Middle,
@@ -209,40 +245,43 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
     // Writing to a String cannot fail.
     let _ = writeln!(
         out,
-        "{catalog}: {} configurations{evaluated} on {path} ({points} points), by {}",
-        ranking.configurations, ranking.sort_by
+        "{catalog}: {} configurations{evaluated} on {path} ({points} points), by {}; {} verified by the tracker",
+        ranking.configurations, ranking.sort_by, ranking.verified
     );
     let header = [
         "rank",
         "config",
+        "screen",
         "cost",
-        "actuation",
-        "inertia",
-        "error",
-        "mean err m",
         "max err m",
-        "ops/step",
+        "verified cost",
+        "max err m",
+        "mean err m",
+        "followed",
         "reach",
         "limits",
     ];
+    let verified = |e: &modik_search::Evaluation, f: fn(&Metrics) -> String| {
+        e.verified.as_ref().map_or_else(|| "-".to_owned(), f)
+    };
     let rows: Vec<[String; 11]> = ranking
         .results
         .iter()
         .map(|entry| {
             let e = &entry.evaluation;
+            let best = e.metrics();
             [
                 entry.rank.to_string(),
                 e.label.clone(),
-                number(e.cost),
-                number(e.cost_terms.actuation),
-                number(e.cost_terms.inertia),
-                number(e.cost_terms.error),
-                number(e.mean_error_m),
-                number(e.max_error_m),
-                e.operations_per_step
-                    .map_or_else(|| "-".to_owned(), |n| n.to_string()),
-                if e.reachable { "yes" } else { "no" }.to_owned(),
-                e.limit_steps.to_string(),
+                e.method.name().to_owned(),
+                number(e.screen.cost),
+                number(e.screen.max_error_m),
+                verified(e, |m| number(m.cost)),
+                verified(e, |m| number(m.max_error_m)),
+                verified(e, |m| number(m.mean_error_m)),
+                format!("{:.1} %", 100.0 * best.fraction_followed),
+                if best.reachable { "yes" } else { "no" }.to_owned(),
+                best.limit_steps.to_string(),
             ]
         })
         .collect();

@@ -113,11 +113,23 @@ fn readme_walkthrough_works_as_written() {
     let results = document["results"].as_array().unwrap();
     assert_eq!(results.len(), 64);
     assert!(results.iter().any(|r| r["label"] == "(1234)"));
-    let max_errors: Vec<f64> = results
+    // The verified best ten first, by their verified max error; then the
+    // rest by the screen's.
+    let verified = results
         .iter()
-        .map(|r| r["max_error_m"].as_f64().unwrap())
-        .collect();
-    assert!(max_errors.is_sorted(), "{max_errors:?}");
+        .take_while(|r| !r["verified"].is_null())
+        .count();
+    assert_eq!(verified, 10);
+    for (part, key) in [(&results[..verified], true), (&results[verified..], false)] {
+        let max_errors: Vec<f64> = part
+            .iter()
+            .map(|r| {
+                let source = if key { &r["verified"] } else { r };
+                source["max_error_m"].as_f64().unwrap()
+            })
+            .collect();
+        assert!(max_errors.is_sorted(), "{max_errors:?}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -129,12 +141,8 @@ fn default_rank_equals_the_library_ranking_and_its_json() {
 
     let path =
         TaskPath::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
-    let library = search(
-        &Catalog::simple_robot(),
-        &path,
-        &SearchSettings::simple_robot(),
-    )
-    .unwrap();
+    let catalog = Catalog::simple_robot();
+    let library = search(&catalog, &path, &SearchSettings::for_catalog(&catalog)).unwrap();
     assert_eq!(library.results.len(), 64);
 
     let document: Value =
@@ -208,7 +216,7 @@ fn csv_output_has_one_row_per_configuration() {
     let header = lines.next().unwrap();
     assert!(
         header.starts_with(
-            "rank,label,cost,cost_actuation,cost_inertia,cost_error,mean_error_m,max_error_m"
+            "rank,label,method,cost,cost_actuation,cost_inertia,cost_error,mean_error_m,max_error_m"
         ),
         "{header}"
     );

@@ -11,8 +11,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use modik_mapping::nalgebra::{DMatrix, DVector, Matrix6xX};
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, RankCutoff, StepConfig, StepSolver, Task, null_space,
-    paper_arm, paper_arm_task_curve, solve_linearised, track,
+    ClosestSettings, MappingConfig, PAPER_ARM_Q_START, RankCutoff, StepConfig, StepSolver, Task,
+    null_space, paper_arm, paper_arm_task_curve, solve_linearised, track, track_closest,
 };
 use modik_path::{Path, Sampling};
 use modik_testkit::SeededRng;
@@ -90,6 +90,14 @@ fn tracking(c: &mut Criterion) {
             });
         }
     }
+    // The exact tracker (ranges enforced, closest point when out of reach)
+    // on the same task: the search's general evaluator per sample.
+    let settings = ClosestSettings::reference();
+    group.bench_function("closest/paper_arm", |b| {
+        b.iter(|| {
+            black_box(track_closest(&arm, path.points(), &PAPER_ARM_Q_START, &settings).unwrap())
+        })
+    });
     group.finish();
 }
 

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
+mod closest;
 mod config;
 mod error;
 mod objective;
@@ -15,6 +16,7 @@ pub use arm::{
     ReachBound, chain_from_json, chain_from_toml, load_chain, paper_arm, paper_arm_description,
     paper_arm_task_curve, reach_bound_m,
 };
+pub use closest::{ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest};
 pub use config::{LimitPolicy, MappingConfig, NewtonConfig, StepSolver, TrackingMode};
 pub use error::{Error, Result};
 pub use objective::SecondaryObjective;

@@ -1,5 +1,6 @@
 //! Modular benches: generated forward kinematics, one IK step, and all 64
-//! configurations of the simple robot on the curved sinusoid (seeded inputs).
+//! configurations of the simple robot following the curved sinusoid by the
+//! simple-IK step (seeded inputs).
 //!
 //! `fk/4_modules` and `ik/step` time one call through criterion's
 //! `iter_batched` (which also moves each result into criterion's buffer);
@@ -10,8 +11,8 @@
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use modik_geometry::nalgebra::Point3;
 use modik_modular::{
-    Catalog, Configuration, JointStart, ModularRobot, SimpleIkSettings, ik_step, replay_simple,
-    simple_ik,
+    Aim, BranchRule, Catalog, Configuration, JointStart, ModularRobot, Placement, SimpleIkSettings,
+    follow_simple, ik_step,
 };
 use modik_path::{CurvedSinusoid, Path, Sampling};
 use modik_testkit::SeededRng;
@@ -74,20 +75,26 @@ fn bench(c: &mut Criterion) {
         })
     });
     let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.001 }).unwrap();
-    let robots: Vec<ModularRobot> = catalog
+    let placed: Vec<_> = catalog
         .configurations()
-        .map(|c| ModularRobot::new(&catalog, &c).unwrap())
+        .map(|c| {
+            let robot = ModularRobot::new(&catalog, &c).unwrap();
+            let q = JointStart::Lower.resolve(&robot).unwrap();
+            let placed = Placement::ToolAtPath
+                .place(robot.chain(), &path, &q)
+                .unwrap();
+            (robot, placed, q)
+        })
         .collect();
     group.sample_size(20);
-    group.bench_function("replay/all_64_curved_sinusoid", |b| {
+    group.bench_function("follow_simple/all_64_curved_sinusoid", |b| {
         b.iter(|| {
-            let map = simple_ik(black_box(&path), &settings).unwrap();
-            robots
+            placed
                 .iter()
-                .map(|r| {
-                    replay_simple(r, &map, &JointStart::Lower)
+                .map(|(robot, placed, q)| {
+                    follow_simple(robot, placed, q, BranchRule::SmallestMagnitude, Aim::Target)
                         .unwrap()
-                        .step_error
+                        .error
                         .mean_m
                 })
                 .sum::<f64>()

@@ -249,6 +249,20 @@ pub enum Error {
         /// Upper end of the range.
         upper: f64,
     },
+    /// A follower's step model cannot move a joint of the configuration, so
+    /// its numbers would describe another robot: the configuration needs
+    /// another method (the general tracker).
+    #[error("the {method} method does not apply to joint {joint} ('{name}'): {reason}")]
+    MethodDoesNotApply {
+        /// The follower, e.g. `simple-ik`.
+        method: &'static str,
+        /// 0-based joint index in the robot's chain.
+        joint: usize,
+        /// The joint's name.
+        name: String,
+        /// Why the step model leaves the joint out.
+        reason: &'static str,
+    },
     /// The generated chain was rejected by the geometry crate.
     #[error(transparent)]
     Geometry(#[from] modik_geometry::Error),

@@ -5,6 +5,7 @@ mod configuration;
 mod error;
 mod module;
 mod ops;
+mod placement;
 mod planar;
 mod robot;
 mod run;
@@ -16,10 +17,11 @@ pub use configuration::{Configuration, Configurations, LabelStyle, configuration
 pub use error::{Error, Format, Location, Result};
 pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
 pub use ops::{OpCount, StepOperations, count_step_operations};
-pub use planar::{PlanarSettings, follow_planar};
+pub use placement::{Placed, Placement};
+pub use planar::{follow_planar, planar_applies};
 pub use robot::ModularRobot;
-pub use run::{ConfigurationRun, JointStart, JointTrajectory};
+pub use run::{Aim, ConfigurationRun, JointJump, JointStart, JointTrajectory};
 pub use simple::{
-    Branch, BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, ik_step, replay_simple,
-    simple_ik,
+    Branch, BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, follow_simple, ik_step,
+    simple_ik, simple_ik_applies,
 };

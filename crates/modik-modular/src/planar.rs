@@ -1,113 +1,140 @@
-//! Following a planar path with any configuration: rotation increments from
-//! the path-based map (SPEC §2), the translation that remains from the
-//! prismatic modules, and the accumulated joint values replayed through the
-//! generated forward kinematics (SPEC §5, Table 2).
+//! Following a planar path with a configuration whose revolute joints turn
+//! about the plane's normal: rotation increments from the path-based map
+//! (SPEC §2), the translation that remains from the prismatic modules, in
+//! absolute joint values (SPEC §5, Tables 2–3).
 
 use modik_geometry::{JointKind, Pose};
 use modik_path::PathMap;
-use serde::{Deserialize, Serialize};
+use nalgebra::{Point3, Vector3};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::placement::Placed;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, RunRecorder};
+use crate::run::{Aim, ConfigurationRun, RunRecorder};
 use crate::split::{PARALLEL_AXIS_SINE, Splitter};
 
-/// Settings of [`follow_planar`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PlanarSettings {
-    /// The joint values at the first path point.
-    pub start: JointStart,
-}
-
-impl PlanarSettings {
-    /// SPEC §5's literal reading: every joint at the lower end of its range,
-    /// the home pose of Eq. (50) from which Eq. (52) takes the insertion
-    /// point.
-    pub fn paper() -> Self {
-        Self {
-            start: JointStart::Lower,
-        }
+/// Whether [`follow_planar`]'s step model covers every joint of `robot`
+/// started at `q_start`: every revolute joint must turn about the plane
+/// normal `normal` (then it stays about it, since turning about u keeps
+/// u-parallel axes parallel to u).
+///
+/// # Errors
+/// [`Error::MethodDoesNotApply`] naming the first revolute joint whose
+/// axis is not along the normal.
+///
+/// # Panics
+/// If `q_start.len()` differs from the robot's degrees of freedom.
+#[track_caller]
+pub fn planar_applies(robot: &ModularRobot, q_start: &[f64], normal: &Vector3<f64>) -> Result<()> {
+    let chain = robot.chain();
+    let mut frames = vec![Pose::identity(); chain.dof()];
+    chain.joint_frames_into(q_start, &mut frames);
+    match chain.joints().iter().enumerate().find(|(j, joint)| {
+        joint.kind == JointKind::Revolute
+            && chain.world_axis(*j, &frames[*j]).cross(normal).norm() > PARALLEL_AXIS_SINE
+    }) {
+        Some((joint, j)) => Err(Error::MethodDoesNotApply {
+            method: "planar",
+            joint,
+            name: j.name.clone(),
+            reason: "the planar method turns only revolute joints about the path's plane normal",
+        }),
+        None => Ok(()),
     }
 }
 
-/// Follows the path of `map` with `robot`, in absolute joint values.
+/// Follows a placed planar path with `robot`, in absolute joint values from
+/// `q_start`, with the rotation increments of `map` (the path-based map of
+/// the same path).
 ///
-/// Per step k (`p_k → p_{k+1}`), from the accumulated joint values `q`:
+/// Per sample k (the first included, which is a step from the start with no
+/// rotation), from the joint values `q`, towards the point `y_k` that `aim`
+/// gives (the target, or the path's increment from where the tool is):
 ///
 /// ```text
-/// 1. the revolute joints about the plane normal u share θ_k (map.rotations(),
-///    0 for the last step) in proportion to their ranges, clamped
+/// 1. the revolute joints (all about the plane normal u) share θ_{k−1}
+///    (map.rotations(); 0 at the first sample and the last) in proportion
+///    to their ranges, clamped
 /// 2. x₀ = tool position of T(q + Δq_rot)
-/// 3. the prismatic joints share  y_{k+1} − x₀  along their world directions,
-///    in proportion to their ranges, clamped, where y = p + (p̂_0 − p_0) is
-///    the path moved to the robot's start
-/// 4. p̂_{k+1} = tool position of T(q + Δq),   ε_{k+1} = |y_{k+1} − p̂_{k+1}|
+/// 3. the prismatic joints share  y_k − x₀  along their world
+///    directions, in proportion to their ranges, clamped
+/// 4. p̂_k = x₀ + Σ_j s_j w_j = tool position of T(q + Δq)
 /// ```
 ///
 /// The rotation follows the path's tangent as the map prescribes; the
 /// translation is what the rotation leaves, as `d = q − R p` is for the
-/// simple robot (Eqs. 20–22). Each step aims at the next path point from
-/// where the robot is, so a stretch that a range forbids costs error only
-/// while it lasts. Joints that can contribute neither (revolute joints not
-/// about u) stay still.
+/// simple robot (Eqs. 20–22). Each step aims at the next target from where
+/// the tool is, so a stretch that a range forbids costs error only while it
+/// lasts.
 ///
 /// # Errors
-/// Those of [`JointStart::resolve`].
+/// [`Error::MethodDoesNotApply`] when a revolute joint is not about the
+/// normal ([`planar_applies`]).
+///
+/// # Panics
+/// If `q_start` or the placed chain do not fit `robot`, or `map` is of a
+/// path with another number of points.
+#[track_caller]
 pub fn follow_planar(
     robot: &ModularRobot,
+    placed: &Placed,
+    q_start: &[f64],
     map: &PathMap,
-    settings: &PlanarSettings,
+    aim: Aim,
 ) -> Result<ConfigurationRun> {
-    let chain = robot.chain();
+    let u = map.normal().into_inner();
+    planar_applies(robot, q_start, &u)?;
+    let chain = &placed.chain;
     let joints = chain.joints();
     let dof = chain.dof();
-    let points = map.path().points();
-    let n = points.len();
-    let u = map.normal().into_inner();
+    let n = placed.targets.len();
+    assert_eq!(map.path().point_count(), n, "the map is of the placed path");
 
-    let mut current = settings.start.resolve(robot)?;
+    let mut q = q_start.to_vec();
     let mut frames = vec![Pose::identity(); dof];
-    let start_tool = chain.forward_kinematics(&current).translation.vector;
-    let offset = start_tool - points[0].coords;
-
-    let mut recorder = RunRecorder::start(&current, start_tool.into(), n);
+    let mut recorder = RunRecorder::new(dof, n);
     let mut increments = vec![0.0; dof];
     let mut splitter = Splitter::default();
 
-    for k in 0..n - 1 {
-        increments.iter_mut().for_each(|v| *v = 0.0);
-        let theta = map.rotations().get(k).copied().unwrap_or(0.0);
-        chain.joint_frames_into(&current, &mut frames);
-        splitter.clear();
-        for (j, joint) in joints.iter().enumerate() {
-            let w = frames[j].rotation * joint.axis.into_inner();
-            if joint.kind == JointKind::Revolute && w.cross(&u).norm() <= PARALLEL_AXIS_SINE {
-                splitter.push(j, w, joint.limits, current[j]);
+    let mut last = Point3::from(chain.forward_kinematics(q_start).translation.vector);
+    for k in 0..placed.targets.len() {
+        let goal = aim.point(&placed.targets, k, &last);
+        let mut clamped = false;
+        let theta = k
+            .checked_sub(1)
+            .and_then(|i| map.rotations().get(i))
+            .copied()
+            .unwrap_or(0.0);
+        if theta != 0.0 {
+            increments.iter_mut().for_each(|v| *v = 0.0);
+            chain.joint_frames_into(&q, &mut frames);
+            splitter.clear();
+            for (j, joint) in joints.iter().enumerate() {
+                if joint.kind == JointKind::Revolute {
+                    splitter.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
+                }
+            }
+            clamped |= splitter.split_scalar(&u, theta, &mut increments);
+            for (value, inc) in q.iter_mut().zip(&increments) {
+                *value += inc;
             }
         }
-        let mut clamped = splitter.split_scalar(&u, theta, &mut increments);
-        for (value, inc) in current.iter_mut().zip(&increments) {
-            *value += inc;
-        }
 
-        let rotated = chain.joint_frames_into(&current, &mut frames);
+        let rotated = chain.joint_frames_into(&q, &mut frames).translation.vector;
         splitter.clear();
         for (j, joint) in joints.iter().enumerate() {
             if joint.kind == JointKind::Prismatic {
-                let w = frames[j].rotation * joint.axis.into_inner();
-                splitter.push(j, w, joint.limits, current[j]);
+                splitter.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
             }
         }
         increments.iter_mut().for_each(|v| *v = 0.0);
-        let target = points[k + 1].coords + offset;
-        let needed = target - rotated.translation.vector;
-        clamped |= splitter.split_vector(&needed, &mut increments);
-        for (value, inc) in current.iter_mut().zip(&increments) {
+        clamped |= splitter.split_vector(&(goal.coords - rotated), &mut increments);
+        let reached = rotated + splitter.shift(&increments);
+        for (value, inc) in q.iter_mut().zip(&increments) {
             *value += inc;
         }
-
-        let tool = chain.forward_kinematics(&current).translation.vector;
-        recorder.record(k, &current, &(target - tool), tool.into(), clamped);
+        recorder.record(k, &q, reached.into(), &goal, clamped);
+        last = reached.into();
     }
-    Ok(recorder.finish(joints, points))
+    Ok(recorder.finish(joints, &placed.targets))
 }

@@ -2,7 +2,7 @@
 //! per-step errors and the generated path.
 
 use modik_path::ErrorStats;
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -73,6 +73,23 @@ pub struct JointTrajectory {
 }
 
 impl JointTrajectory {
+    /// A trajectory from its values, sample-major (`values[k · joint_count + j]`
+    /// is joint j at sample k).
+    ///
+    /// # Panics
+    /// If `joint_count` is 0 or does not divide `values.len()`.
+    #[track_caller]
+    pub fn from_values(joint_count: usize, values: Vec<f64>) -> Self {
+        assert!(
+            joint_count > 0 && values.len().is_multiple_of(joint_count),
+            "values must hold whole samples of joint_count joints"
+        );
+        Self {
+            joint_count,
+            values,
+        }
+    }
+
     pub(crate) fn with_capacity(joint_count: usize, samples: usize) -> Self {
         Self {
             joint_count,
@@ -115,94 +132,208 @@ impl JointTrajectory {
     }
 }
 
-/// The result of running one configuration along a path.
+/// The result of running one configuration along a placed path: the joint
+/// values at every sample and, from them, the tool's path.
+///
+/// `generated[k]` is the placed chain's forward kinematics at
+/// `trajectory.sample(k)` (to round-off), and `error.per_sample_m[k]` is
+/// `|targets[k] − generated[k]|`: every number is a fact about the reported
+/// joint motion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConfigurationRun {
     /// Chain joint names, e.g. `4.theta_z`.
     pub joint_names: Vec<String>,
-    /// Accumulated joint values per sample (one row per path point).
+    /// Absolute joint values per sample (one row per path point).
     pub trajectory: JointTrajectory,
-    /// Per-step error of the configuration (what its modules could not do in
-    /// each step), m.
-    pub step_error: ErrorStats,
-    /// The generated path, one point per path point, m.
+    /// The tool's position per sample, m.
     pub generated: Vec<Point3<f64>>,
-    /// The generated path's error against the desired path after
-    /// re-aligning the start (eqs 9–10, 1-norm of Table 2).
+    /// `|target_k − generated_k|` and its statistics (Eq. 10's mean, the
+    /// 1-norm of Tables 2–3), m.
     pub error: ErrorStats,
-    /// Steps in which a joint range cut an increment.
+    /// What each step missed of what it aimed at, `|aim_k − generated_k|`
+    /// ([`Aim`]): the error itself when every step aims at its target, the
+    /// part of the path's increment the configuration could not do when
+    /// steps aim by increments, m.
+    pub step_error: ErrorStats,
+    /// Samples at which a joint range cut the motion the method asked for.
     pub clamped_steps: Vec<usize>,
 }
 
-/// What a follower records step by step, turned into a [`ConfigurationRun`]
-/// at the end.
+impl ConfigurationRun {
+    /// A run from its joint values and tool positions per sample against
+    /// `targets`.
+    ///
+    /// # Panics
+    /// If `generated` and `targets` differ in length or are empty, or the
+    /// trajectory has another number of samples.
+    #[track_caller]
+    pub fn new(
+        joint_names: Vec<String>,
+        trajectory: JointTrajectory,
+        generated: Vec<Point3<f64>>,
+        targets: &[Point3<f64>],
+        clamped_steps: Vec<usize>,
+    ) -> Self {
+        let error = distances(targets, &generated);
+        Self::with_step_error(
+            joint_names,
+            trajectory,
+            generated,
+            targets,
+            error.clone(),
+            clamped_steps,
+        )
+    }
+
+    fn with_step_error(
+        joint_names: Vec<String>,
+        trajectory: JointTrajectory,
+        generated: Vec<Point3<f64>>,
+        targets: &[Point3<f64>],
+        step_error: ErrorStats,
+        clamped_steps: Vec<usize>,
+    ) -> Self {
+        assert_eq!(
+            trajectory.sample_count(),
+            generated.len(),
+            "one joint row per generated point"
+        );
+        assert_eq!(targets.len(), generated.len(), "one target per point");
+        Self {
+            joint_names,
+            trajectory,
+            error: distances(targets, &generated),
+            generated,
+            step_error,
+            clamped_steps,
+        }
+    }
+
+    /// The largest change of one joint between consecutive samples (m or
+    /// rad), with its sample and joint; `None` for a one-sample run.
+    pub fn max_joint_jump(&self) -> Option<JointJump> {
+        let t = &self.trajectory;
+        let mut best: Option<JointJump> = None;
+        for k in 1..t.sample_count() {
+            for (joint, (a, b)) in t.sample(k).iter().zip(t.sample(k - 1)).enumerate() {
+                let size = (a - b).abs();
+                if best.is_none_or(|j| size > j.size) {
+                    best = Some(JointJump {
+                        sample: k,
+                        joint,
+                        size,
+                    });
+                }
+            }
+        }
+        best
+    }
+}
+
+/// `|a_k − b_k|` per sample, with its statistics.
+///
+/// # Panics
+/// If the slices differ in length or are empty.
+#[track_caller]
+fn distances(a: &[Point3<f64>], b: &[Point3<f64>]) -> ErrorStats {
+    assert_eq!(a.len(), b.len(), "one point per sample on each side");
+    ErrorStats::from_per_sample(a.iter().zip(b).map(|(a, b)| (a - b).norm()).collect())
+}
+
+/// What each step of a follower aims at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aim {
+    /// The sample's target: the error is the distance to the path at every
+    /// sample, and what one step cannot do is lost at that sample only.
+    Target,
+    /// The path's increment from where the tool is, `p̂_{k−1} + (x_k −
+    /// x_{k−1})`: the paper's relative reading (each step reproduces the
+    /// path's own increment), realised in absolute joint values. What a
+    /// step cannot do stays in the path error, which accumulates; the step
+    /// error is the part of each increment the configuration could not do.
+    Increment,
+}
+
+impl Aim {
+    /// The point step k aims at, from the tool's last position `reached`.
+    pub(crate) fn point(
+        self,
+        targets: &[Point3<f64>],
+        k: usize,
+        reached: &Point3<f64>,
+    ) -> Point3<f64> {
+        match (self, k.checked_sub(1)) {
+            (Aim::Increment, Some(previous)) => reached + (targets[k] - targets[previous]),
+            _ => targets[k],
+        }
+    }
+}
+
+/// A change of one joint between two consecutive samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointJump {
+    /// The later sample.
+    pub sample: usize,
+    /// The chain joint.
+    pub joint: usize,
+    /// `|q_k,j − q_{k−1},j|`, m or rad.
+    pub size: f64,
+}
+
+/// What a follower records sample by sample, turned into a
+/// [`ConfigurationRun`] at the end.
 #[derive(Debug)]
 pub(crate) struct RunRecorder {
     trajectory: JointTrajectory,
-    /// Squared per-step errors, m²: the square roots are taken together in
-    /// [`RunRecorder::finish`], out of the step loop, whose iterations a
-    /// square root's latency would otherwise hold up.
-    step_error_squared_m2: Vec<f64>,
     generated: Vec<Point3<f64>>,
+    step_error_m: Vec<f64>,
     clamped_steps: Vec<usize>,
 }
 
 impl RunRecorder {
-    /// A recorder for `samples` samples, starting at joint values `q` with
-    /// the tool at `point` (step error 0).
-    pub(crate) fn start(q: &[f64], point: Point3<f64>, samples: usize) -> Self {
-        let mut trajectory = JointTrajectory::with_capacity(q.len(), samples);
-        trajectory.push(q);
-        let mut step_error_squared_m2 = Vec::with_capacity(samples);
-        step_error_squared_m2.push(0.0);
-        let mut generated = Vec::with_capacity(samples);
-        generated.push(point);
+    /// A recorder for `samples` samples of a chain with `dof` joints.
+    pub(crate) fn new(dof: usize, samples: usize) -> Self {
         Self {
-            trajectory,
-            step_error_squared_m2,
-            generated,
+            trajectory: JointTrajectory::with_capacity(dof, samples),
+            generated: Vec::with_capacity(samples),
+            step_error_m: Vec::with_capacity(samples),
             clamped_steps: Vec::new(),
         }
     }
 
-    /// Records step `k`: the joint values after it, its error vector (the
-    /// target minus what the step reached), the generated point, and whether
-    /// a range cut it.
+    /// Records sample `k`: the joint values, the tool's position there, the
+    /// point the step aimed at, and whether a range cut the motion asked
+    /// for.
     pub(crate) fn record(
         &mut self,
         k: usize,
         q: &[f64],
-        error_m: &Vector3<f64>,
         point: Point3<f64>,
+        aim: &Point3<f64>,
         clamped: bool,
     ) {
         self.trajectory.push(q);
-        self.step_error_squared_m2.push(error_m.norm_squared());
         self.generated.push(point);
+        self.step_error_m.push((aim - point).norm());
         if clamped {
             self.clamped_steps.push(k);
         }
     }
 
-    /// The run, with the error statistics of the generated path against
-    /// `desired` computed here.
+    /// The run against `targets`.
     pub(crate) fn finish(
         self,
         joints: &[modik_geometry::Joint],
-        desired: &[Point3<f64>],
+        targets: &[Point3<f64>],
     ) -> ConfigurationRun {
-        ConfigurationRun {
-            joint_names: joints.iter().map(|j| j.name.clone()).collect(),
-            trajectory: self.trajectory,
-            step_error: ErrorStats::from_per_sample(
-                self.step_error_squared_m2
-                    .into_iter()
-                    .map(f64::sqrt)
-                    .collect(),
-            ),
-            error: ErrorStats::between(desired, &self.generated),
-            generated: self.generated,
-            clamped_steps: self.clamped_steps,
-        }
+        ConfigurationRun::with_step_error(
+            joints.iter().map(|j| j.name.clone()).collect(),
+            self.trajectory,
+            self.generated,
+            targets,
+            ErrorStats::from_per_sample(self.step_error_m),
+            self.clamped_steps,
+        )
     }
 }

@@ -1,19 +1,20 @@
 //! The simple robot's inverse kinematics by Paden–Kahan subproblem 2 (SPEC
-//! §4) and the replay of its increments through a configuration's generated
-//! forward kinematics.
+//! §4): the path's global increments, and the step that follows a placed
+//! path with any configuration that has the rotary module.
 
 use modik_geometry::{
-    AnglePair, FullAngle, HalfAngle, Pose, RevoluteSkeleton, Subproblem2, Subproblem2Branch,
-    Subproblem2Kind, Subproblem2Smallest, subproblem2, subproblem2_smallest,
+    AnglePair, HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
+    Subproblem2Smallest, subproblem2, subproblem2_smallest,
 };
 use modik_path::Path;
-use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Quaternion, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::module::ModuleKind;
+use crate::placement::Placed;
 use crate::robot::ModularRobot;
-use crate::run::{ConfigurationRun, JointStart, RunRecorder};
+use crate::run::{Aim, ConfigurationRun, RunRecorder};
 use crate::split::{Splitter, clamp_increment};
 
 /// Which of subproblem 2's two solutions a step takes.
@@ -301,106 +302,154 @@ pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap
     })
 }
 
-/// Replays the simple robot's increments through `robot`'s generated forward
-/// kinematics, step by step (the paper's relative joint space: each step's
-/// joint values are increments).
-///
-/// Per step k, with the full robot's step motion `M_k = (R, t)`
-/// ([`IkStep::motion`]):
-///
-/// ```text
-/// Δq:   the first rotary_zx module takes (θ_z, θ_x) (clamped to its ranges);
-///       other revolute joints stay still
-/// T₀  = T(Δq) with the prismatic increments 0
-/// Σ_j s_j w_j ≈ t − t(T₀)        prismatic increments s_j along their world
-///                                 directions w_j at Δq, shared per direction in
-///                                 proportion to the ranges, clamped
-/// T_k = T(Δq) = Trans(Σ_j s_j w_j) · T₀
-/// p̂_{k+1} = T_k p̂_k,   ε_k = |p_{k+1} − T_k p_k|
-/// ```
-///
-/// so a configuration without the rotary module loses the rotation
-/// (`R = I`), and one without a prismatic module loses that component of the
-/// translation: `ε = |q − (R p + mask∘d)|` when every prismatic module sits
-/// before the rotary one (SPEC §4). A prismatic module after the rotary one
-/// moves along rotated axes (`w = R a`), so its increment is expressed in the
-/// frame where it sits: the order matters only for configurations that miss
-/// a module. The trajectory accumulates the increments from `start`.
+/// Whether [`follow_simple`]'s step model covers every joint of `robot`:
+/// its revolute joints must be those of one `rotary_zx` module (prismatic
+/// joints take the translation).
 ///
 /// # Errors
-/// Those of [`JointStart::resolve`].
-pub fn replay_simple(
-    robot: &ModularRobot,
-    map: &SimpleIkMap,
-    start: &JointStart,
-) -> Result<ConfigurationRun> {
-    let chain = robot.chain();
-    let joints = chain.joints();
-    let dof = chain.dof();
-    let points = map.path.points();
-    let n = points.len();
-    let rotary = robot
+/// [`Error::MethodDoesNotApply`] naming the first revolute joint outside the
+/// first `rotary_zx` module.
+pub fn simple_ik_applies(robot: &ModularRobot) -> Result<()> {
+    let rotary = rotary_joints(robot);
+    let joints = robot.chain().joints();
+    match joints
+        .iter()
+        .enumerate()
+        .find(|(j, joint)| joint.kind == JointKind::Revolute && !rotary.contains(j))
+    {
+        Some((joint, j)) => Err(Error::MethodDoesNotApply {
+            method: "simple-ik",
+            joint,
+            name: j.name.clone(),
+            reason: "subproblem 2 turns only the joints of one rotary_zx module",
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The chain joints of the configuration's first `rotary_zx` module (z,
+/// then x), or an empty range.
+fn rotary_joints(robot: &ModularRobot) -> std::ops::Range<usize> {
+    robot
         .modules()
         .iter()
         .position(|m| m.kind() == ModuleKind::RotaryZx)
-        .map(|position| robot.joints_of(position).start);
-    // The chain with its prismatic joints at 0, composed once for the run.
-    let skeleton = RevoluteSkeleton::of(chain);
-    let mut current = start.resolve(robot)?;
-    let mut recorder = RunRecorder::start(&current, points[0], n);
+        .map_or(0..0, |position| robot.joints_of(position))
+}
 
+/// Follows a placed path with `robot` by the simple robot's step, in
+/// absolute joint values from `q_start`: at every sample k (the first
+/// included, which is a step from the start), towards the point `y_k` that
+/// `aim` gives (the target, or the path's increment from where the tool is),
+///
+/// ```text
+/// x   = tool position of T(q)
+/// c, a₁, a₂ = centre and world axes of the rotary_zx module's z and x
+///       joints at q (both axes pass through c)
+/// (Δθ_z, Δθ_x) = SP2(a₁, a₂, x − c → y_k − c), clamped to the ranges
+/// x'  = tool position of T(q + Δθ)
+/// Σ_j s_j w_j ≈ y_k − x'           prismatic increments along their world
+///       directions at q + Δθ, shared per direction in proportion to the
+///       ranges, clamped
+/// q ← q + Δθ + s,   p̂_k = x' + Σ_j s_j w_j = tool position of T(q)
+/// ```
+///
+/// The rotation is subproblem 2 about the module's actual centre and axes,
+/// whatever the slots and end-effector offsets before and after it: turning
+/// the z joint by Δθ_z and the x joint by Δθ_x moves the tool by
+/// `R(a₁, Δθ_z) R(a₂, Δθ_x)` about c, because a₂ is the x joint's axis
+/// after the z joint's turn. A prismatic joint translates everything after
+/// it along its world direction and turns nothing, so the shift is exact.
+/// Hence `p̂_k` is the configuration's own forward kinematics at the reported
+/// joint values (to round-off), and the error at sample k is
+/// `|target_k − p̂_k|`. With [`Aim::Target`] what the ranges or the missing
+/// modules cannot do is error at that sample only: the next step aims at
+/// the next target from where the tool is. Paper: Eqs. (11)–(22), read in
+/// absolute joint space (SPEC §4).
+///
+/// # Errors
+/// [`Error::MethodDoesNotApply`] when a revolute joint lies outside the
+/// first `rotary_zx` module ([`simple_ik_applies`]).
+///
+/// # Panics
+/// If `q_start` or the placed chain do not fit `robot`.
+#[track_caller]
+pub fn follow_simple(
+    robot: &ModularRobot,
+    placed: &Placed,
+    q_start: &[f64],
+    branch_rule: BranchRule,
+    aim: Aim,
+) -> Result<ConfigurationRun> {
+    simple_ik_applies(robot)?;
+    let chain = &placed.chain;
+    let joints = chain.joints();
+    let dof = chain.dof();
+    assert_eq!(q_start.len(), dof, "one start value per joint");
+    let rotary = rotary_joints(robot);
+    let mut q = q_start.to_vec();
+    let mut frames = vec![Pose::identity(); dof];
     let mut increments = vec![0.0; dof];
     let mut splitter = Splitter::default();
-    let mut replayed = points[0];
-    for (k, (step, w)) in map.steps.iter().zip(points.windows(2)).enumerate() {
-        let target = step.motion(&map.settings.rotary_centre_m);
+    let mut recorder = RunRecorder::new(dof, placed.targets.len());
+    let mut previous: Option<AnglePair> = None;
+    let mut last = Point3::from(chain.forward_kinematics(q_start).translation.vector);
+    for k in 0..placed.targets.len() {
+        let goal = aim.point(&placed.targets, k, &last);
         let mut clamped = false;
-        // The step's turns from its half angles, unless a range cut the angle.
-        let mut turns = [None; 2];
-        if let Some(jz) = rotary {
-            for (side, (angle, half)) in [
-                (step.theta_z, step.half_angle_z),
-                (step.theta_x, step.half_angle_x),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let j = jz + side;
-                let (granted, cut) = clamp_increment(angle, joints[j].limits, current[j]);
-                increments[j] = granted;
-                turns[side] = (!cut).then(|| FullAngle::from_half(half));
+        if !rotary.is_empty() {
+            let (jz, jx) = (rotary.start, rotary.start + 1);
+            let tool = chain.joint_frames_into(&q, &mut frames).translation.vector;
+            let centre = frames[jz].translation.vector;
+            let a1 = Unit::new_unchecked(chain.world_axis(jz, &frames[jz]));
+            let a2 = Unit::new_unchecked(chain.world_axis(jx, &frames[jx]));
+            let (p, to) = (tool - centre, goal.coords - centre);
+            let solved = match (branch_rule, previous) {
+                (BranchRule::ClosestToPrevious, Some(prev)) => {
+                    subproblem2(&a1, &a2, &p, &to).map(|s| closest_pair(&s, &prev))
+                }
+                _ => subproblem2_smallest(&a1, &a2, &p, &to).map(|s| s.angles),
+            };
+            // An undetermined angle (the tool on an axis through c) turns
+            // nothing: the translation takes the step.
+            let angles = solved.unwrap_or(AnglePair {
+                theta_1: 0.0,
+                theta_2: 0.0,
+            });
+            previous = Some(angles);
+            for (j, angle) in [(jz, angles.theta_1), (jx, angles.theta_2)] {
+                let (granted, cut) = clamp_increment(angle, joints[j].limits, q[j]);
+                q[j] += granted;
                 clamped |= cut;
             }
         }
+        // x' and the prismatic directions at q + Δθ.
+        let turned = chain.joint_frames_into(&q, &mut frames).translation.vector;
         splitter.clear();
-        // T₀ = T(Δq) with the prismatic increments 0, and the prismatic
-        // directions there.
-        let unshifted = skeleton.evaluate(
-            &increments,
-            |j, value| {
-                rotary
-                    .and_then(|jz| j.checked_sub(jz))
-                    .and_then(|side| turns.get(side).copied().flatten())
-                    .unwrap_or_else(|| FullAngle::of(value))
-            },
-            |j, direction| splitter.push(j, direction, joints[j].limits, current[j]),
-        );
-        let needed = target.translation.vector - unshifted.translation.vector;
-        clamped |= splitter.split_vector(&needed, &mut increments);
-        // A prismatic joint translates everything after it along its world
-        // direction and rotates nothing, so T(Δq) = Trans(Σ s_j w_j) · T₀:
-        // the chain's forward kinematics at Δq from the one skeleton
-        // evaluation above.
-        let shift = splitter.shift(&increments);
-        // T_k = (R₀, t₀ + shift), applied to two points.
-        let rotation = unshifted.rotation;
-        let translation = unshifted.translation.vector + shift;
-        let step_error_m = w[1] - (rotation * w[0] + translation);
-        replayed = rotation * replayed + translation;
-        for (value, inc) in current.iter_mut().zip(&increments) {
+        for (j, joint) in joints.iter().enumerate() {
+            if joint.kind == JointKind::Prismatic {
+                splitter.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
+            }
+        }
+        increments.iter_mut().for_each(|v| *v = 0.0);
+        clamped |= splitter.split_vector(&(goal.coords - turned), &mut increments);
+        let reached = turned + splitter.shift(&increments);
+        for (value, inc) in q.iter_mut().zip(&increments) {
             *value += inc;
         }
-        recorder.record(k, &current, &step_error_m, replayed, clamped);
+        recorder.record(k, &q, reached.into(), &goal, clamped);
+        last = reached.into();
     }
-    Ok(recorder.finish(joints, points))
+    Ok(recorder.finish(joints, &placed.targets))
+}
+
+/// The branch of `solution` closest (in `|Δθ₁| + |Δθ₂|`) to `previous`.
+fn closest_pair(solution: &Subproblem2, previous: &AnglePair) -> AnglePair {
+    let distance =
+        |a: &AnglePair| (a.theta_1 - previous.theta_1).abs() + (a.theta_2 - previous.theta_2).abs();
+    if distance(&solution.minus) < distance(&solution.plus) {
+        solution.minus
+    } else {
+        solution.plus
+    }
 }

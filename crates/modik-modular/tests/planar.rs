@@ -3,7 +3,7 @@
 
 use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_modular::{
-    Catalog, Configuration, ConfigurationRun, JointStart, ModularRobot, PlanarSettings,
+    Aim, Catalog, Configuration, ConfigurationRun, JointStart, ModularRobot, Placement,
     follow_planar,
 };
 use modik_path::{Interval, MapSettings, Path, PlanarSinusoid, PlaneNormal, Sampling, map_path};
@@ -26,7 +26,19 @@ fn follow(robot: &ModularRobot, start: JointStart, path: &Path) -> Configuration
         normal: PlaneNormal::Given(Vector3::y_axis()),
     };
     let map = map_path(path, &settings).unwrap();
-    follow_planar(robot, &map, &PlanarSettings { start }).unwrap()
+    let q = start.resolve(robot).unwrap();
+    let placed = Placement::PathAtTool
+        .place(robot.chain(), path, &q)
+        .unwrap();
+    let run = follow_planar(robot, &placed, &q, &map, Aim::Target).unwrap();
+    // The law every follower keeps: the reported path is the forward
+    // kinematics of the reported joint values.
+    for k in 0..run.trajectory.sample_count() {
+        let fk = placed.chain.forward_kinematics(run.trajectory.sample(k));
+        let gap = (fk.translation.vector - run.generated[k].coords).norm();
+        assert!(gap <= tol::REPLAY, "sample {k}: {gap}");
+    }
+    run
 }
 
 /// The sinusoid through the robot's start (Eq. 52's insertion point), followed.
@@ -56,7 +68,7 @@ fn starting_d2_at_mid_range_follows_the_sinusoid_exactly() {
 #[test]
 fn from_the_home_pose_only_the_stretch_below_the_start_is_missed() {
     let robot = robot("1-2-3");
-    let (path, run) = run(&robot, PlanarSettings::paper().start, 100);
+    let (path, run) = run(&robot, JointStart::Lower, 100);
     let start_z = path.points()[0].z;
     assert!(run.error.max_m > 1e-3);
     for (k, (&e, p)) in run.error.per_sample_m.iter().zip(path.points()).enumerate() {

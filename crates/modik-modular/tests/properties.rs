@@ -5,9 +5,9 @@ use std::collections::HashSet;
 
 use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_modular::{
-    Catalog, CatalogDescription, Configuration, Configurations, JointStart, LabelStyle,
-    ModularRobot, ModuleDescription, SimpleIkSettings, configuration_count, ik_step, replay_simple,
-    simple_ik,
+    Aim, BranchRule, Catalog, CatalogDescription, Configuration, Configurations, JointStart,
+    LabelStyle, ModularRobot, ModuleDescription, Placement, SimpleIkSettings, SlotDescription,
+    configuration_count, follow_simple, ik_step, simple_ik_applies,
 };
 use modik_path::{Interval, Parametric, Path, Sampling};
 use modik_testkit::tol;
@@ -82,9 +82,37 @@ fn module_description() -> impl Strategy<Value = ModuleDescription> {
         })
 }
 
-fn simple_robot(label: &str) -> ModularRobot {
-    let catalog = Catalog::simple_robot();
-    ModularRobot::new(&catalog, &Configuration::parse(&catalog, label).unwrap()).unwrap()
+/// A catalog of four modules (prismatic, revolute or rotary, any axes,
+/// offsets, ranges) with a slot of any rotation and translation per position.
+fn catalog_with_slots() -> impl Strategy<Value = Catalog> {
+    let slot = (
+        prop::array::uniform3(-0.5..0.5f64),
+        prop::array::uniform3(-1.0..1.0f64),
+    )
+        .prop_map(|(translation_m, rotation_vector_rad)| SlotDescription {
+            translation_m,
+            rotation_vector_rad,
+        });
+    (
+        prop::collection::vec(module_description(), 4),
+        prop::collection::vec(slot, 4),
+    )
+        .prop_map(|(modules, slots)| {
+            let modules = modules
+                .into_iter()
+                .enumerate()
+                .map(|(i, m)| ModuleDescription {
+                    label: char::from(b'a' + i as u8).to_string(),
+                    ..m
+                })
+                .collect();
+            Catalog::from_description(CatalogDescription {
+                name: "random".into(),
+                slots,
+                modules,
+            })
+            .unwrap()
+        })
 }
 
 proptest! {
@@ -124,25 +152,43 @@ proptest! {
     }
 
     #[test]
-    fn replay_with_every_module_reproduces_smooth_paths(path in smooth_path()) {
-        let map = simple_ik(&path, &SimpleIkSettings::paper()).unwrap();
+    fn with_the_rotary_module_first_or_last_all_four_modules_reproduce_smooth_paths(path in smooth_path()) {
         let catalog = Catalog::simple_robot();
         for configuration in catalog.configurations().filter(|c| c.len() == 4) {
+            if !matches!(configuration.indices().iter().position(|&m| m == 3), Some(0 | 3)) {
+                continue;
+            }
             let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-            let run = replay_simple(&robot, &map, &JointStart::Lower).unwrap();
+            let q = JointStart::Lower.resolve(&robot).unwrap();
+            let placed = Placement::ToolAtPath.place(robot.chain(), &path, &q).unwrap();
+            let run = follow_simple(&robot, &placed, &q, BranchRule::SmallestMagnitude, Aim::Target).unwrap();
             prop_assert!(run.error.max_m <= tol::REPLAY, "{:?}: {}", configuration, run.error.max_m);
         }
     }
 
     #[test]
-    fn replay_without_an_unused_module_reproduces_smooth_paths(path in smooth_path()) {
-        // Away from y = 0 every step has two solutions, d has no z, and x̂, ŷ
-        // and R x̂ = R_z x̂ all lie in the plane of d: the z module is unused.
-        let map = simple_ik(&path, &SimpleIkSettings::paper()).unwrap();
-        prop_assert!(map.least_squares_steps().is_empty());
-        for label in ["(124)", "(214)", "(241)"] {
-            let run = replay_simple(&simple_robot(label), &map, &JointStart::Lower).unwrap();
-            prop_assert!(run.error.max_m <= tol::REPLAY, "{}: {}", label, run.error.max_m);
+    fn simple_ik_reports_the_forward_kinematics_of_its_joint_values(
+        catalog in catalog_with_slots(),
+        order in Just((0..4usize).collect::<Vec<_>>()).prop_shuffle(),
+        len in 1..=4usize,
+        path in smooth_path(),
+        by_increment in any::<bool>(),
+        placement in prop::sample::select(vec![Placement::Absolute, Placement::PathAtTool, Placement::ToolAtPath]),
+    ) {
+        let configuration = Configuration::new(&catalog, order[..len].to_vec()).unwrap();
+        let robot = ModularRobot::new(&catalog, &configuration).unwrap();
+        prop_assume!(simple_ik_applies(&robot).is_ok());
+        let q = JointStart::Lower.resolve(&robot).unwrap();
+        let placed = placement.place(robot.chain(), &path, &q).unwrap();
+        let aim = if by_increment { Aim::Increment } else { Aim::Target };
+        let run = follow_simple(&robot, &placed, &q, BranchRule::SmallestMagnitude, aim).unwrap();
+        for k in 0..run.trajectory.sample_count() {
+            let sample = run.trajectory.sample(k);
+            prop_assert!(placed.chain.within_limits(sample), "sample {}: {:?}", k, sample);
+            let fk = placed.chain.forward_kinematics(sample).translation.vector;
+            // Round-off of a few rigid products at lever arms of metres.
+            prop_assert!((fk - run.generated[k].coords).norm() <= tol::REPLAY, "sample {}", k);
+            prop_assert_eq!(run.error.per_sample_m[k], (placed.targets[k] - run.generated[k]).norm());
         }
     }
 

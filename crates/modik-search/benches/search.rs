@@ -1,7 +1,12 @@
 //! Benchmarks of the configuration search (SPEC §8).
 //!
 //! - `search/simple_robot/64x1048/one_thread`: all 64 configurations of the
-//!   simple robot on the curved sinusoid at dt = 0.001 (1048 points).
+//!   simple robot on the curved sinusoid at dt = 0.001 (1048 points),
+//!   screened (no verification); `verify_all/two_threads` with every one
+//!   verified by the exact tracker.
+//! - `search/three_stage/helix1000/verify_all`: the three-stage robot's 15
+//!   configurations on a 1000-point helix near its tool, screened and all
+//!   verified.
 //! - `search/pool8/curved_dt0.01/two_threads`: a pool of 8 modules (109 600
 //!   configurations) on the curved sinusoid at dt = 0.01.
 //! - `search/configurations_per_second/pool_N`: throughput against pool size.
@@ -13,10 +18,11 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use modik_modular::{
-    Catalog, CatalogDescription, ModuleDescription, SimpleIkSettings, configuration_count,
+    BranchRule, Catalog, CatalogDescription, ModuleDescription, configuration_count,
 };
-use modik_path::{CurvedSinusoid, Path, Sampling};
-use modik_search::{FollowMethod, SearchSettings, search};
+use modik_path::nalgebra::Point3;
+use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
+use modik_search::{FollowMethod, SearchSettings, Verify, search};
 use modik_testkit::SeededRng;
 
 fn curved(dt: f64) -> Path {
@@ -68,17 +74,51 @@ fn simple_robot(c: &mut Criterion) {
     let catalog = Catalog::simple_robot();
     let path = curved(0.001);
     let mut group = c.benchmark_group("search/simple_robot/64x1048");
-    for (name, deduplicate) in [("one_thread", true), ("one_thread_brute_force", false)] {
+    for (name, deduplicate, verify, threads) in [
+        ("one_thread", true, Verify::None, 1),
+        ("one_thread_brute_force", false, Verify::None, 1),
+        ("verify_all/two_threads", true, Verify::All, 2),
+    ] {
         let settings = SearchSettings {
             deduplicate,
+            verify,
             ..SearchSettings::simple_robot()
         };
         group.bench_function(name, |b| {
-            on_threads(1, || {
+            on_threads(threads, || {
                 b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
             });
         });
     }
+    group.finish();
+}
+
+/// A helix of radius 5 cm about the three-stage robot's tool at its home,
+/// rising 2 cm over two turns, 1000 points.
+fn helix_near_the_three_stage_tool() -> Path {
+    let curve = Parametric::new(Interval::new(0.0, 4.0 * std::f64::consts::PI), |t: f64| {
+        Point3::new(
+            0.31 + 0.05 * t.cos(),
+            0.3 + 0.05 * t.sin(),
+            1.95 + 0.02 * t / (4.0 * std::f64::consts::PI),
+        )
+    });
+    Path::from_curve(&curve, &Sampling::Count { n: 1000 }).unwrap()
+}
+
+fn three_stage(c: &mut Criterion) {
+    let catalog = Catalog::three_stage_robot();
+    let path = helix_near_the_three_stage_tool();
+    let settings = SearchSettings {
+        verify: Verify::All,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let mut group = c.benchmark_group("search/three_stage/helix1000");
+    group.bench_function("verify_all", |b| {
+        on_threads(1, || {
+            b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+        });
+    });
     group.finish();
 }
 
@@ -111,9 +151,10 @@ fn throughput(c: &mut Criterion) {
             top: 20,
             ..SearchSettings::for_catalog(&catalog)
         };
-        // Pools of fewer than 4 lack the rotary module; the curved sinusoid
-        // is not planar, so every pool uses the simple robot's IK.
-        settings.evaluation.method = FollowMethod::SimpleIk(SimpleIkSettings::paper());
+        // The screen alone: the simple-IK step where it applies, the tracker
+        // for configurations with the revolute module 7.
+        settings.evaluation.method = FollowMethod::SimpleIk(BranchRule::SmallestMagnitude);
+        settings.verify = Verify::None;
         group.throughput(Throughput::Elements(configuration_count(n).unwrap()));
         group.bench_function(format!("pool_{n}"), |b| {
             on_threads(1, || {
@@ -124,5 +165,5 @@ fn throughput(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, simple_robot, pool8, throughput);
+criterion_group!(benches, simple_robot, three_stage, pool8, throughput);
 criterion_main!(benches);

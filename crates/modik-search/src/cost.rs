@@ -67,8 +67,8 @@ impl CostWeights {
 ///   distance between the axis and the parallel axis through the centre of
 ///   mass.
 /// - `θ̃_k(t)` is joint k's angular displacement from its start value.
-/// - `E(t)` is the error of the generated path against the desired one
-///   after re-aligning the start (Eqs. 9–10), so `E(0) = 0`.
+/// - `E(t)` is the tool's error against its placed target at sample t,
+///   `target_t − FK(q(t))` (Eqs. 45–48; see `modik_modular::Placement`).
 ///
 /// Paper: Eqs. (41)–(48), with the parallel-axis reading of Eq. (44) of
 /// SPEC §5 (the paper's Eq. 44 weights each joint's own θ, which is zero for

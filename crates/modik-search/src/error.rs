@@ -28,10 +28,6 @@ pub enum Error {
     /// the planar method).
     #[error(transparent)]
     Path(#[from] modik_path::Error),
-    /// The modular crate rejected a setting (e.g. a non-finite rotary
-    /// centre).
-    #[error(transparent)]
-    Settings(Box<modik_modular::Error>),
     /// The modular crate rejected a configuration or its start values.
     #[error("configuration {label}: {error}")]
     Configuration {
@@ -39,6 +35,21 @@ pub enum Error {
         label: String,
         /// What went wrong.
         error: Box<modik_modular::Error>,
+    },
+    /// The exact tracker rejected a configuration (e.g. start values
+    /// outside its ranges).
+    #[error("configuration {label}: {error}")]
+    Tracker {
+        /// The configuration's label.
+        label: String,
+        /// What went wrong.
+        error: Box<modik_mapping::Error>,
+    },
+    /// The planar method was asked for on a path that is not planar.
+    #[error("configuration {label}: the planar method needs a planar path")]
+    NotPlanar {
+        /// The configuration's label.
+        label: String,
     },
 }
 

@@ -1,10 +1,11 @@
 //! Evaluating one configuration on a path: a pure function of (pool,
 //! configuration, path, settings).
 
+use modik_mapping::{ClosestSettings, track_closest};
 use modik_modular::{
-    Catalog, Configuration, ConfigurationRun, JointStart, LabelStyle, ModularRobot, ModuleKind,
-    PlanarSettings, SimpleIkMap, SimpleIkSettings, count_step_operations, follow_planar,
-    replay_simple, simple_ik,
+    Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
+    LabelStyle, ModularRobot, Placed, Placement, SimpleIkSettings, count_step_operations,
+    follow_planar, follow_simple, planar_applies, simple_ik_applies,
 };
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
@@ -13,37 +14,27 @@ use crate::cost::{CostTerms, CostWeights};
 use crate::equivalence::enumeration_index;
 use crate::error::{Error, Result};
 
-/// How a configuration follows the path.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// How configurations are screened.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum FollowMethod {
-    /// The simple robot's inverse kinematics by subproblem 2, computed once
-    /// for the path, replayed through each configuration's generated forward
-    /// kinematics ([`replay_simple`]). For pools with the paper's 2-DOF
-    /// rotary module (SPEC §4, Table 4).
-    SimpleIk(SimpleIkSettings),
-    /// Rotation increments from the path-based map, computed once for the
-    /// path, and the translation they leave from the prismatic modules
-    /// ([`follow_planar`]). For planar paths (SPEC §5, Tables 2–3).
+    /// Per configuration, the cheapest method whose step model covers all of
+    /// its joints: [`Method::SimpleIk`] where its revolute joints are one
+    /// `rotary_zx` module, else [`Method::Planar`] where the path is planar
+    /// and its revolute joints turn about the plane's normal, else
+    /// [`Method::Track`].
+    Auto,
+    /// [`Method::SimpleIk`] with this branch rule wherever it applies, the
+    /// tracker elsewhere.
+    SimpleIk(BranchRule),
+    /// [`Method::Planar`] with this map wherever it applies, the tracker
+    /// elsewhere; the path must be planar.
     Planar(MapSettings),
+    /// [`Method::Track`] for every configuration.
+    Track,
 }
 
 impl FollowMethod {
-    /// The method the paper uses for `catalog`: [`FollowMethod::SimpleIk`]
-    /// (with [`SimpleIkSettings::paper`]) when it has a `rotary_zx` module,
-    /// else [`FollowMethod::Planar`] with [`FollowMethod::planar_map`].
-    pub fn for_catalog(catalog: &Catalog) -> Self {
-        let rotary_zx = catalog
-            .modules()
-            .iter()
-            .any(|m| m.kind() == ModuleKind::RotaryZx);
-        if rotary_zx {
-            FollowMethod::SimpleIk(SimpleIkSettings::paper())
-        } else {
-            FollowMethod::Planar(Self::planar_map())
-        }
-    }
-
-    /// Map settings for [`FollowMethod::Planar`]: the normal fitted to within
+    /// Map settings for the planar method: the normal fitted to within
     /// 1 nm, d = 1 m. Only the rotation increments of the map are used, and
     /// they do not depend on d (any d > 0 gives the same θ_k, Eq. 8).
     pub fn planar_map() -> MapSettings {
@@ -54,65 +45,96 @@ impl FollowMethod {
     }
 }
 
+/// The method that followed a configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Subproblem 2 about the rotary module's centre, the translation from
+    /// the prismatic modules (`modik_modular::follow_simple`).
+    SimpleIk,
+    /// Rotations from the path-based map, the translation from the
+    /// prismatic modules (`modik_modular::follow_planar`).
+    Planar,
+    /// The exact tracker on the configuration's chain
+    /// (`modik_mapping::track_closest`): bounded Levenberg–Marquardt to
+    /// 1 nm or the closest reachable point, ranges enforced.
+    Track,
+}
+
+impl Method {
+    /// The name used on the command line and in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::SimpleIk => "simple-ik",
+            Method::Planar => "planar",
+            Method::Track => "track",
+        }
+    }
+}
+
 /// Everything that decides an evaluation besides the pool, configuration
 /// and path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvaluationSettings {
-    /// How each configuration follows the path.
+    /// How each configuration is screened.
     pub method: FollowMethod,
-    /// The joint values at the first path point.
+    /// Where the path lies and which point of the robot follows it.
+    pub placement: Placement,
+    /// The joint values at the start.
     pub start: JointStart,
     /// Weights of the cost terms.
     pub weights: CostWeights,
-    /// A configuration reaches the path when its largest path error is at
-    /// most this, m.
+    /// A sample is followed when its error is at most this, and a
+    /// configuration reaches the path when every sample is, m.
     pub reach_tol_m: f64,
     /// How labels are written: `(1234)` or `(1-2-3)`.
     pub label_style: LabelStyle,
 }
 
-/// Largest path error, m, at which a configuration still counts as
-/// reaching the path in the paper's settings: replaying an exact map
-/// accumulates about ε per step, ≈ 1e-12 m over 10⁴ steps, so 1 nm separates
-/// round-off from real error by three orders of magnitude.
-const PAPER_REACH_TOL_M: f64 = 1e-9;
+/// Largest path error, m, at which a sample still counts as followed: the
+/// tracker's tolerance, three orders of magnitude above the round-off of a
+/// chain's forward kinematics (≈ 1e-12 m at a few metres).
+const REACH_TOL_M: f64 = 1e-9;
 
 impl EvaluationSettings {
-    /// The paper's simple robot on the curved sinusoid (Table 4): subproblem
-    /// 2 about the origin, every joint starting at 0, the unweighted cost,
-    /// compact labels `(1234)`.
+    /// The paper's simple robot on the curved sinusoid (Table 4): every
+    /// joint starting at 0, the path point as the tool
+    /// ([`Placement::ToolAtPath`]), the unweighted cost, compact labels
+    /// `(1234)`.
     pub fn simple_robot() -> Self {
         Self {
-            method: FollowMethod::SimpleIk(SimpleIkSettings::paper()),
+            method: FollowMethod::Auto,
+            placement: Placement::ToolAtPath,
             start: JointStart::Lower,
             weights: CostWeights::paper(),
-            reach_tol_m: PAPER_REACH_TOL_M,
+            reach_tol_m: REACH_TOL_M,
             label_style: LabelStyle::Compact,
         }
     }
 
-    /// The paper's three-stage robot on the planar sinusoid (Table 3): the
-    /// planar method, every joint at the lower end of its range (the home of
-    /// Eq. 50), the unweighted cost, dashed labels `(1-2-3)`.
+    /// The paper's three-stage robot on the planar sinusoid (Table 3):
+    /// every joint at the lower end of its range (the home of Eq. 50), the
+    /// path inserted at the tool ([`Placement::PathAtTool`]), the unweighted
+    /// cost, dashed labels `(1-2-3)`.
     pub fn three_stage_robot() -> Self {
         Self {
-            method: FollowMethod::Planar(FollowMethod::planar_map()),
-            start: PlanarSettings::paper().start,
+            placement: Placement::PathAtTool,
             label_style: LabelStyle::Dashed,
             ..Self::simple_robot()
         }
     }
 
-    /// Settings for any catalog: [`FollowMethod::for_catalog`], joints at the
-    /// lower end of their ranges, the unweighted cost, compact labels when
-    /// every module label is one character, dashed otherwise.
+    /// Settings for any catalog: [`FollowMethod::Auto`], the path in the
+    /// base frame ([`Placement::Absolute`]), joints at the lower end of their
+    /// ranges, the unweighted cost, compact labels when every module label
+    /// is one character, dashed otherwise.
     pub fn for_catalog(catalog: &Catalog) -> Self {
         let compact = catalog
             .modules()
             .iter()
             .all(|m| m.label().chars().count() == 1);
         Self {
-            method: FollowMethod::for_catalog(catalog),
+            placement: Placement::Absolute,
             label_style: if compact {
                 LabelStyle::Compact
             } else {
@@ -137,6 +159,38 @@ impl EvaluationSettings {
     }
 }
 
+/// What one method's joint trajectory does on the path: every number is
+/// computed from the reported joint values through the configuration's own
+/// forward kinematics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// The weighted cost `Σ w · term`.
+    pub cost: f64,
+    /// The cost terms, unweighted.
+    pub cost_terms: CostTerms,
+    /// Mean of `|target_k − p̂_k|` over all samples (Eq. 10), m.
+    pub mean_error_m: f64,
+    /// Largest `|target_k − p̂_k|`, m.
+    pub max_error_m: f64,
+    /// Root-mean-square error, m.
+    pub rms_error_m: f64,
+    /// 1-norm of the error `Σ_k |ε_k|` (Tables 2–3), m.
+    pub one_norm_error_m: f64,
+    /// Whether every sample is followed within the reach tolerance.
+    pub reachable: bool,
+    /// Fraction of the samples followed within the reach tolerance.
+    pub fraction_followed: f64,
+    /// The first sample whose error exceeds the reach tolerance.
+    pub first_off_path_sample: Option<usize>,
+    /// Largest change of one joint between consecutive samples, m or rad.
+    pub max_joint_jump: f64,
+    /// Samples at which a joint range cut or held the motion.
+    pub limit_steps: usize,
+    /// Smallest singular value of the position Jacobian along the path
+    /// (the tracker only), m or 1.
+    pub min_sigma: Option<f64>,
+}
+
 /// What one configuration does on the path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
@@ -151,51 +205,62 @@ pub struct Evaluation {
     pub modules: usize,
     /// Number of joints (degrees of freedom).
     pub dof: usize,
-    /// The weighted cost `Σ w · term`.
-    pub cost: f64,
-    /// The cost terms, unweighted.
-    pub cost_terms: CostTerms,
-    /// Mean path error after re-aligning the start (Eq. 10), m.
-    pub mean_error_m: f64,
-    /// Largest path error, m.
-    pub max_error_m: f64,
-    /// Root-mean-square path error, m.
-    pub rms_error_m: f64,
-    /// 1-norm of the path error `Σ_k |ε_k|` (Tables 2–3), m.
-    pub one_norm_error_m: f64,
-    /// Mean of the per-step errors (what the modules could not do in each
-    /// step), m.
-    pub mean_step_error_m: f64,
-    /// Whether the largest path error is within the reach tolerance.
-    pub reachable: bool,
-    /// Number of steps in which a joint range cut an increment (the motion
-    /// asked for would have violated a joint limit).
-    pub limit_steps: usize,
+    /// The method that screened it.
+    pub method: Method,
+    /// The screen's numbers.
+    #[serde(flatten)]
+    pub screen: Metrics,
     /// Arithmetic operations (multiplications, additions, divisions) of one
-    /// step, counted by running the step (the IK step and the configuration's
-    /// forward kinematics); `None` for the planar method, whose step is not
-    /// instrumented.
+    /// step of the paper's simple-robot formulation, counted by running it
+    /// (the IK step and the configuration's forward kinematics); `None`
+    /// unless screened by [`Method::SimpleIk`].
     pub operations_per_step: Option<u64>,
     /// The label of the configuration whose evaluation this is: its own, or
     /// that of a provably identical one evaluated in its place.
     pub evaluated_as: String,
+    /// The exact tracker's numbers, when the configuration was verified
+    /// (`None` when it was not, or when the tracker screened it).
+    pub verified: Option<Metrics>,
 }
 
-/// What is computed once per path and shared by every configuration.
+impl Evaluation {
+    /// The best-founded numbers: the verified ones where there are, else
+    /// the screen's.
+    pub fn metrics(&self) -> &Metrics {
+        self.verified.as_ref().unwrap_or(&self.screen)
+    }
+}
+
+/// One configuration followed along the placed path by one method: the
+/// robot, the placed path, the run and what the method reports beyond it.
 #[derive(Debug, Clone)]
-enum Prepared {
-    Simple(SimpleIkMap),
-    Planar(PathMap),
+pub struct Followed {
+    /// The configuration compiled.
+    pub robot: ModularRobot,
+    /// The path placed against it.
+    pub placed: Placed,
+    /// Its joint trajectory and the tool's path.
+    pub run: ConfigurationRun,
+    /// The method that followed it.
+    pub method: Method,
+    /// Smallest singular value of the position Jacobian along the path (the
+    /// tracker only).
+    pub min_sigma: Option<f64>,
 }
 
-/// Evaluates configurations of one pool on one path: the path's map is
-/// computed once in [`Evaluator::new`], then [`Evaluator::evaluate`] is a
-/// pure function of the configuration (safe to call from many threads).
+/// Evaluates configurations of one pool on one path: what depends only on
+/// the path is computed once in [`Evaluator::new`], then
+/// [`Evaluator::evaluate`] is a pure function of the configuration (safe to
+/// call from many threads).
 #[derive(Debug, Clone)]
 pub struct Evaluator<'a> {
     catalog: &'a Catalog,
+    path: Path,
     settings: EvaluationSettings,
-    prepared: Prepared,
+    /// The path-based map, when the path is planar (always for
+    /// [`FollowMethod::Planar`]).
+    planar: Option<PathMap>,
+    tracker: ClosestSettings,
 }
 
 impl<'a> Evaluator<'a> {
@@ -203,8 +268,8 @@ impl<'a> Evaluator<'a> {
     ///
     /// # Errors
     /// Those of [`EvaluationSettings::validate`], [`Error::PoolTooLarge`],
-    /// [`Error::Path`] (e.g. a non-planar path for the planar method) and
-    /// [`Error::Settings`] for invalid IK settings.
+    /// and [`Error::Path`] for [`FollowMethod::Planar`] on a path that is not
+    /// planar.
     pub fn new(catalog: &'a Catalog, path: &Path, settings: &EvaluationSettings) -> Result<Self> {
         settings.validate()?;
         if modik_modular::configuration_count(catalog.len()).is_none() {
@@ -212,16 +277,21 @@ impl<'a> Evaluator<'a> {
                 modules: catalog.len(),
             });
         }
-        let prepared = match &settings.method {
-            FollowMethod::SimpleIk(ik) => Prepared::Simple(
-                simple_ik(path, ik).map_err(|error| Error::Settings(Box::new(error)))?,
-            ),
-            FollowMethod::Planar(map) => Prepared::Planar(map_path(path, map)?),
+        let planar = match &settings.method {
+            FollowMethod::Planar(map) => Some(map_path(path, map)?),
+            // A path that is not planar leaves the planar method out.
+            FollowMethod::Auto => map_path(path, &FollowMethod::planar_map()).ok(),
+            FollowMethod::SimpleIk(_) | FollowMethod::Track => None,
         };
         Ok(Self {
             catalog,
+            path: path.clone(),
             settings: settings.clone(),
-            prepared,
+            planar,
+            tracker: ClosestSettings {
+                position_tol_m: settings.reach_tol_m.max(f64::MIN_POSITIVE),
+                ..ClosestSettings::reference()
+            },
         })
     }
 
@@ -235,69 +305,197 @@ impl<'a> Evaluator<'a> {
         &self.settings
     }
 
-    /// Evaluates `configuration` (which must belong to the pool).
+    /// Screens `configuration` (which must belong to the pool) with the
+    /// settings' method.
     ///
     /// # Errors
-    /// [`Error::Configuration`] when the start values do not fit it.
+    /// [`Error::Configuration`] when the start values do not fit it, and
+    /// [`Error::Tracker`] when the tracker fails on it.
     ///
     /// # Panics
     /// If the configuration was not built for this evaluator's catalog.
     #[track_caller]
     pub fn evaluate(&self, configuration: &Configuration) -> Result<Evaluation> {
         let label = configuration.label(self.catalog, self.settings.label_style);
-        let wrap = |error| Error::Configuration {
-            label: label.clone(),
-            error: Box::new(error),
-        };
-        let robot = ModularRobot::new(self.catalog, configuration).map_err(wrap)?;
-        let (run, operations_per_step) = match &self.prepared {
-            Prepared::Simple(map) => {
-                let run = replay_simple(&robot, map, &self.settings.start).map_err(wrap)?;
-                let operations = step_operations(&robot, map, &run);
-                (run, Some(operations))
-            }
-            Prepared::Planar(map) => {
-                let follow = PlanarSettings {
-                    start: self.settings.start.clone(),
-                };
-                (follow_planar(&robot, map, &follow).map_err(wrap)?, None)
-            }
-        };
-        let cost_terms = CostTerms::of_run(&robot, &run);
+        let followed = self.follow(configuration, None)?;
+        let operations_per_step =
+            (followed.method == Method::SimpleIk).then(|| step_operations(&followed));
         Ok(Evaluation {
             index: enumeration_index(self.catalog.len(), configuration.indices()),
             configuration: configuration.clone(),
             modules: configuration.len(),
-            dof: robot.dof(),
+            dof: followed.robot.dof(),
+            method: followed.method,
+            screen: self.metrics(&followed),
+            operations_per_step,
+            evaluated_as: label.clone(),
+            label,
+            verified: None,
+        })
+    }
+
+    /// `evaluation` with its configuration verified by the exact tracker
+    /// (unchanged if the tracker screened it).
+    ///
+    /// # Errors
+    /// As [`Evaluator::evaluate`].
+    ///
+    /// # Panics
+    /// If the configuration was not built for this evaluator's catalog.
+    #[track_caller]
+    pub fn verify(&self, evaluation: Evaluation) -> Result<Evaluation> {
+        if evaluation.method == Method::Track {
+            return Ok(evaluation);
+        }
+        let followed = self.follow(&evaluation.configuration, Some(Method::Track))?;
+        Ok(Evaluation {
+            verified: Some(self.metrics(&followed)),
+            ..evaluation
+        })
+    }
+
+    /// Follows the placed path with `configuration` by `method`, or by the
+    /// method the settings choose for it when `None`.
+    ///
+    /// # Errors
+    /// As [`Evaluator::evaluate`].
+    ///
+    /// # Panics
+    /// If the configuration was not built for this evaluator's catalog.
+    #[track_caller]
+    pub fn follow(
+        &self,
+        configuration: &Configuration,
+        method: Option<Method>,
+    ) -> Result<Followed> {
+        let label = || configuration.label(self.catalog, self.settings.label_style);
+        let wrap = |error| Error::Configuration {
+            label: label(),
+            error: Box::new(error),
+        };
+        let robot = ModularRobot::new(self.catalog, configuration).map_err(wrap)?;
+        let q_start = self.settings.start.resolve(&robot).map_err(wrap)?;
+        let placed = self
+            .settings
+            .placement
+            .place(robot.chain(), &self.path, &q_start)
+            .map_err(wrap)?;
+        let method = method.unwrap_or_else(|| self.choose(&robot, &q_start));
+        let (run, min_sigma) = match method {
+            Method::SimpleIk => {
+                let rule = match self.settings.method {
+                    FollowMethod::SimpleIk(rule) => rule,
+                    _ => BranchRule::SmallestMagnitude,
+                };
+                let run =
+                    follow_simple(&robot, &placed, &q_start, rule, Aim::Target).map_err(wrap)?;
+                (run, None)
+            }
+            Method::Planar => {
+                let map = self
+                    .planar
+                    .as_ref()
+                    .ok_or_else(|| Error::NotPlanar { label: label() })?;
+                (
+                    follow_planar(&robot, &placed, &q_start, map, Aim::Target).map_err(wrap)?,
+                    None,
+                )
+            }
+            Method::Track => {
+                let track = track_closest(&placed.chain, &placed.targets, &q_start, &self.tracker)
+                    .map_err(|error| Error::Tracker {
+                        label: label(),
+                        error: Box::new(error),
+                    })?;
+                let min_sigma = track.samples().iter().map(|s| s.sigma_min).reduce(f64::min);
+                let run = ConfigurationRun::new(
+                    placed
+                        .chain
+                        .joints()
+                        .iter()
+                        .map(|j| j.name.clone())
+                        .collect(),
+                    JointTrajectory::from_values(robot.dof(), track.joint_values().to_vec()),
+                    track.achieved_m().to_vec(),
+                    &placed.targets,
+                    track.limited_samples(),
+                );
+                (run, min_sigma)
+            }
+        };
+        Ok(Followed {
+            robot,
+            placed,
+            run,
+            method,
+            min_sigma,
+        })
+    }
+
+    /// The method the settings choose for `robot` started at `q_start`.
+    fn choose(&self, robot: &ModularRobot, q_start: &[f64]) -> Method {
+        let simple = || simple_ik_applies(robot).is_ok();
+        let planar = || {
+            self.planar
+                .as_ref()
+                .is_some_and(|map| planar_applies(robot, q_start, &map.normal()).is_ok())
+        };
+        match self.settings.method {
+            FollowMethod::Auto if simple() => Method::SimpleIk,
+            FollowMethod::Auto if planar() => Method::Planar,
+            FollowMethod::SimpleIk(_) if simple() => Method::SimpleIk,
+            FollowMethod::Planar(_) if planar() => Method::Planar,
+            _ => Method::Track,
+        }
+    }
+
+    /// The numbers of a followed configuration.
+    fn metrics(&self, followed: &Followed) -> Metrics {
+        let run = &followed.run;
+        let tol = self.settings.reach_tol_m;
+        let errors = &run.error.per_sample_m;
+        let followed_count = errors.iter().filter(|&&e| e <= tol).count();
+        let cost_terms = CostTerms::of_run(&followed.robot, run);
+        Metrics {
             cost: cost_terms.weighted(&self.settings.weights),
             cost_terms,
             mean_error_m: run.error.mean_m,
             max_error_m: run.error.max_m,
             rms_error_m: run.error.rms_m,
             one_norm_error_m: run.error.one_norm_m,
-            mean_step_error_m: run.step_error.mean_m,
-            reachable: run.error.max_m <= self.settings.reach_tol_m,
+            reachable: run.error.max_m <= tol,
+            fraction_followed: followed_count as f64 / errors.len() as f64,
+            first_off_path_sample: errors.iter().position(|&e| e > tol),
+            max_joint_jump: run.max_joint_jump().map_or(0.0, |j| j.size),
             limit_steps: run.clamped_steps.len(),
-            operations_per_step,
-            evaluated_as: label.clone(),
-            label,
-        })
+            min_sigma: followed.min_sigma,
+        }
     }
 }
 
-/// Operations of the first step, at the increments the run took there.
-fn step_operations(robot: &ModularRobot, map: &SimpleIkMap, run: &ConfigurationRun) -> u64 {
-    let points = map.path().points();
-    let (before, after) = (run.trajectory.sample(0), run.trajectory.sample(1));
+/// Operations of the paper's step from the first target to the second, at
+/// the increments the run took there.
+fn step_operations(followed: &Followed) -> u64 {
+    let run = &followed.run;
+    let targets = &followed.placed.targets;
+    let (before, after) = match run.trajectory.sample_count() {
+        0 | 1 => return 0,
+        _ => (run.trajectory.sample(0), run.trajectory.sample(1)),
+    };
     let increments: Vec<f64> = after.iter().zip(before).map(|(a, b)| a - b).collect();
-    count_step_operations(robot, &points[0], &points[1], &increments, map.settings())
-        .total
-        .arithmetic()
+    count_step_operations(
+        &followed.robot,
+        &targets[0],
+        &targets[1],
+        &increments,
+        &SimpleIkSettings::paper(),
+    )
+    .total
+    .arithmetic()
 }
 
 /// Evaluates one configuration of `catalog` on `path`: the pure function of
-/// SPEC §8. To evaluate many, build one [`Evaluator`] (it maps the path
-/// once).
+/// SPEC §8. To evaluate many, build one [`Evaluator`].
 ///
 /// # Errors
 /// Those of [`Evaluator::new`] and [`Evaluator::evaluate`].

@@ -11,7 +11,11 @@ mod topk;
 
 pub use cost::{CostTerms, CostWeights};
 pub use error::{Error, Result};
-pub use evaluate::{Evaluation, EvaluationSettings, Evaluator, FollowMethod, evaluate};
-pub use search::{Ranked, Ranking, SearchProgress, SearchSettings, search, search_with_progress};
+pub use evaluate::{
+    Evaluation, EvaluationSettings, Evaluator, FollowMethod, Followed, Method, Metrics, evaluate,
+};
+pub use search::{
+    Ranked, Ranking, SearchProgress, SearchSettings, Verify, search, search_with_progress,
+};
 pub use sort::{SortKey, UnknownSortKey};
 pub use topk::{TopK, compare_keys};

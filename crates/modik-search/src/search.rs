@@ -10,7 +10,8 @@ use crate::error::{Error, Result};
 use crate::evaluate::{Evaluation, EvaluationSettings, Evaluator};
 use crate::sort::SortKey;
 use crate::stream::evaluate_streamed;
-use crate::topk::TopK;
+use crate::topk::{TopK, compare_keys};
+use rayon::prelude::*;
 
 /// Settings of [`search`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,6 +28,25 @@ pub struct SearchSettings {
     /// result for each of them (see `docs/search-json.md`). Never applied
     /// with explicit start values, which are per position.
     pub deduplicate: bool,
+    /// Which configurations the exact tracker verifies after the screen.
+    pub verify: Verify,
+}
+
+/// Which configurations the exact tracker verifies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verify {
+    /// None: the ranking is the screen's.
+    None,
+    /// The best K by the screen's numbers.
+    Best(usize),
+    /// Every configuration.
+    All,
+}
+
+impl Verify {
+    /// The default of `modik rank`: the best 10.
+    pub const DEFAULT: Verify = Verify::Best(10);
 }
 
 impl SearchSettings {
@@ -53,6 +73,7 @@ impl SearchSettings {
             sort_by: SortKey::Cost,
             top: usize::MAX,
             deduplicate: true,
+            verify: Verify::DEFAULT,
         }
     }
 }
@@ -75,6 +96,8 @@ pub struct Ranking {
     /// Number of evaluations actually run (fewer than `configurations` when
     /// identical configurations were evaluated once).
     pub evaluated: u64,
+    /// Number of results verified by the exact tracker.
+    pub verified: u64,
     /// What the ranking is sorted by.
     pub sort_by: SortKey,
     /// The weights of the cost.
@@ -92,7 +115,11 @@ pub struct SearchProgress {
     pub total: u64,
 }
 
-/// Evaluates every configuration of `catalog` on `path` and ranks them.
+/// Evaluates every configuration of `catalog` on `path` and ranks them:
+/// every configuration is screened by the settings' method, and the best K
+/// by the screen (or all, per [`SearchSettings::verify`]) are verified by
+/// the exact tracker. The verified ones come first, ordered by their
+/// verified numbers; the rest follow in the screen's order.
 ///
 /// Runs on the current rayon thread pool (wrap the call in
 /// `ThreadPool::install` to choose the threads). The enumeration is
@@ -127,7 +154,12 @@ pub fn search_with_progress(
     let style = settings.evaluation.label_style;
     let sort_by = settings.sort_by;
 
-    let mut top = TopK::new(settings.top);
+    let keep = match settings.verify {
+        Verify::Best(k) => settings.top.max(k),
+        Verify::None | Verify::All => settings.top,
+    };
+    let verify_all = settings.verify == Verify::All;
+    let mut top = TopK::new(keep);
     let mut evaluated = 0u64;
     // Read by the progress callback between chunks, written by the sink.
     let covered = std::cell::Cell::new(0u64);
@@ -137,7 +169,14 @@ pub fn search_with_progress(
         .filter(|c| classifier.is_representative(c));
     evaluate_streamed(
         representatives,
-        |configuration| evaluator.evaluate(configuration),
+        |configuration| {
+            let screened = evaluator.evaluate(configuration)?;
+            if verify_all {
+                evaluator.verify(screened)
+            } else {
+                Ok(screened)
+            }
+        },
         |configuration, result| {
             if failure.is_some() {
                 return;
@@ -170,8 +209,23 @@ pub fn search_with_progress(
     if let Some(error) = failure {
         return Err(error);
     }
-    let results = top
-        .into_sorted_vec()
+    let mut kept = top.into_sorted_vec();
+    if let Verify::Best(k) = settings.verify {
+        // The best K by the screen, verified and ordered by their verified
+        // numbers, come first; the rest keep the screen's order, so that a
+        // ranking's first `top` are those of the full ranking.
+        let mut verified: Vec<Evaluation> = kept
+            .par_drain(..k.min(kept.len()))
+            .map(|evaluation| evaluator.verify(evaluation))
+            .collect::<Result<_>>()?;
+        verified.sort_by(|a, b| {
+            compare_keys(sort_by.value(a), sort_by.value(b)).then(a.index.cmp(&b.index))
+        });
+        kept.splice(0..0, verified);
+        kept.truncate(settings.top);
+    }
+    let verified_count = kept.iter().filter(|e| e.verified.is_some()).count() as u64;
+    let results = kept
         .into_iter()
         .enumerate()
         .map(|(i, evaluation)| Ranked {
@@ -182,6 +236,7 @@ pub fn search_with_progress(
     Ok(Ranking {
         configurations: total,
         evaluated,
+        verified: verified_count,
         sort_by,
         weights: settings.evaluation.weights,
         results,

@@ -52,15 +52,17 @@ impl SortKey {
         }
     }
 
-    /// The key of `evaluation` (NaN when it has none, which ranks last).
+    /// The key of `evaluation`, from its verified numbers where it has them
+    /// ([`Evaluation::metrics`]); NaN when it has none, which ranks last.
     pub fn value(self, evaluation: &Evaluation) -> f64 {
+        let metrics = evaluation.metrics();
         match self {
-            SortKey::Cost => evaluation.cost,
-            SortKey::Actuation => evaluation.cost_terms.actuation,
-            SortKey::Inertia => evaluation.cost_terms.inertia,
-            SortKey::Error => evaluation.cost_terms.error,
-            SortKey::MeanError => evaluation.mean_error_m,
-            SortKey::MaxError => evaluation.max_error_m,
+            SortKey::Cost => metrics.cost,
+            SortKey::Actuation => metrics.cost_terms.actuation,
+            SortKey::Inertia => metrics.cost_terms.inertia,
+            SortKey::Error => metrics.cost_terms.error,
+            SortKey::MeanError => metrics.mean_error_m,
+            SortKey::MaxError => metrics.max_error_m,
             // Operation counts stay far below 2^53, so the conversion is exact.
             SortKey::Operations => evaluation
                 .operations_per_step

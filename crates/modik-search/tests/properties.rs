@@ -7,7 +7,11 @@ use modik_path::nalgebra::Point3;
 use modik_path::{Interval, Path, PlanarSinusoid, Sampling};
 use std::collections::HashMap;
 
-use modik_search::{Evaluation, FollowMethod, SearchSettings, TopK, compare_keys, search};
+use modik_modular::ModularRobot;
+use modik_search::{
+    Evaluation, EvaluationSettings, Evaluator, FollowMethod, Method, SearchSettings, TopK,
+    compare_keys, search,
+};
 use modik_testkit::tol;
 use proptest::prelude::*;
 
@@ -104,6 +108,48 @@ fn assert_close(a: f64, b: f64, what: &str) {
     );
 }
 
+/// The representative's tracked joint trajectory, with each module's joints
+/// moved to the member's positions, drives the member's chain along the
+/// representative's path.
+fn check_permuted_run(
+    catalog: &Catalog,
+    path: &Path,
+    settings: &EvaluationSettings,
+    member: &Evaluation,
+    representative: &Evaluation,
+) {
+    let evaluator = Evaluator::new(catalog, path, settings).unwrap();
+    let followed = evaluator
+        .follow(&representative.configuration, Some(Method::Track))
+        .unwrap();
+    let from = &followed.robot;
+    let to = ModularRobot::new(catalog, &member.configuration).unwrap();
+    let q = settings.start.resolve(&to).unwrap();
+    let chain = settings
+        .placement
+        .place(to.chain(), path, &q)
+        .unwrap()
+        .chain;
+    for k in 0..followed.run.trajectory.sample_count() {
+        let sample = followed.run.trajectory.sample(k);
+        let mut permuted = vec![0.0; sample.len()];
+        for (position, &module) in member.configuration.indices().iter().enumerate() {
+            let source = representative
+                .configuration
+                .indices()
+                .iter()
+                .position(|&m| m == module)
+                .unwrap();
+            for (a, b) in to.joints_of(position).zip(from.joints_of(source)) {
+                permuted[a] = sample[b];
+            }
+        }
+        let reached = chain.forward_kinematics(&permuted).translation.vector;
+        let gap = (reached - followed.run.generated[k].coords).norm();
+        assert!(gap <= tol::REPLAY, "{} sample {k}: {gap}", member.label);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -114,10 +160,10 @@ proptest! {
         settings.evaluation.method = if planar {
             FollowMethod::Planar(FollowMethod::planar_map())
         } else {
-            FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper())
+            FollowMethod::SimpleIk(modik_modular::BranchRule::SmallestMagnitude)
         };
         let shortcut = search(&catalog, &path, &settings).unwrap();
-        let brute = search(&catalog, &path, &SearchSettings { deduplicate: false, ..settings }).unwrap();
+        let brute = search(&catalog, &path, &SearchSettings { deduplicate: false, ..settings.clone() }).unwrap();
         prop_assert_eq!(brute.evaluated, brute.configurations);
         let brute_by_label: HashMap<&str, &Evaluation> = brute
             .results
@@ -131,21 +177,30 @@ proptest! {
             let slow = brute_by_label[fast.label.as_str()];
             prop_assert_eq!(&fast.configuration, &slow.configuration);
             prop_assert_eq!((fast.index, fast.modules, fast.dof), (slow.index, slow.modules, slow.dof));
+            if fast.method == Method::Track {
+                // An iterative solution stops within its tolerance, where the
+                // order of the joints moves the last digits: a member reports
+                // its representative's run, which is its own motion with the
+                // run's joints permuted (checked below), exactly.
+                let representative = brute_by_label[fast.evaluated_as.as_str()];
+                prop_assert_eq!(fast.screen, representative.screen);
+                check_permuted_run(&catalog, &path, &settings.evaluation, fast, representative);
+                continue;
+            }
             // Continuous quantities: the member's own evaluation, to round-off.
-            assert_close(fast.cost, slow.cost, what);
-            assert_close(fast.cost_terms.actuation, slow.cost_terms.actuation, what);
-            assert_close(fast.cost_terms.inertia, slow.cost_terms.inertia, what);
-            assert_close(fast.cost_terms.error, slow.cost_terms.error, what);
-            assert_close(fast.mean_error_m, slow.mean_error_m, what);
-            assert_close(fast.max_error_m, slow.max_error_m, what);
-            assert_close(fast.mean_step_error_m, slow.mean_step_error_m, what);
+            assert_close(fast.screen.cost, slow.screen.cost, what);
+            assert_close(fast.screen.cost_terms.actuation, slow.screen.cost_terms.actuation, what);
+            assert_close(fast.screen.cost_terms.inertia, slow.screen.cost_terms.inertia, what);
+            assert_close(fast.screen.cost_terms.error, slow.screen.cost_terms.error, what);
+            assert_close(fast.screen.mean_error_m, slow.screen.mean_error_m, what);
+            assert_close(fast.screen.max_error_m, slow.screen.max_error_m, what);
             prop_assert_eq!(fast.operations_per_step, slow.operations_per_step);
             // Flags from exact comparisons (a range cut by 1e-18 m counts as a
             // cut) follow round-off, so members may differ among themselves by
             // brute force: the shortcut reports its representative's exactly.
             let representative = brute_by_label[fast.evaluated_as.as_str()];
-            prop_assert_eq!(fast.reachable, representative.reachable);
-            prop_assert_eq!(fast.limit_steps, representative.limit_steps);
+            prop_assert_eq!(fast.screen.reachable, representative.screen.reachable);
+            prop_assert_eq!(fast.screen.limit_steps, representative.screen.limit_steps);
         }
     }
 

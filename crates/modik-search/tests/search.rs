@@ -7,8 +7,8 @@ use std::collections::HashSet;
 use std::f64::consts::PI;
 
 use modik_modular::{
-    Catalog, CatalogDescription, Configuration, JointStart, ModularRobot, ModuleDescription,
-    PlanarSettings, follow_planar,
+    Aim, BranchRule, Catalog, CatalogDescription, Configuration, JointStart, ModularRobot,
+    ModuleDescription, Placement, follow_planar,
 };
 use modik_path::nalgebra::Point3;
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, PlanarSinusoid, Sampling, map_path};
@@ -101,8 +101,21 @@ fn every_configuration_is_ranked_once() {
         assert_eq!(labels.len() as u64, count);
         let ranks: Vec<usize> = ranking.results.iter().map(|r| r.rank).collect();
         assert_eq!(ranks, (1..=count as usize).collect::<Vec<_>>());
-        let costs: Vec<f64> = ranking.results.iter().map(|r| r.evaluation.cost).collect();
-        assert!(costs.is_sorted(), "{costs:?}");
+        // The verified best ten first, by their verified cost, then the
+        // rest by the screen's.
+        let verified = ranking
+            .results
+            .iter()
+            .take_while(|r| r.evaluation.verified.is_some())
+            .count();
+        assert_eq!(verified as u64, ranking.verified);
+        assert_eq!(verified, 10.min(count as usize));
+        let (head, tail) = ranking.results.split_at(verified);
+        for part in [head, tail] {
+            let costs: Vec<f64> = part.iter().map(|r| r.evaluation.metrics().cost).collect();
+            assert!(costs.is_sorted(), "{costs:?}");
+        }
+        assert!(tail.iter().all(|r| r.evaluation.verified.is_none()));
     }
 }
 
@@ -116,9 +129,19 @@ fn top_k_is_the_head_of_the_full_ranking() {
             ..SearchSettings::simple_robot()
         };
         let full = search(&catalog, &path, &all).unwrap();
-        let top = search(&catalog, &path, &SearchSettings { top: 10, ..all }).unwrap();
-        assert_eq!(top.results[..], full.results[..10], "{sort_by}");
-        assert_eq!(top.configurations, 64);
+        for k in [5, 10, 20] {
+            let top = search(
+                &catalog,
+                &path,
+                &SearchSettings {
+                    top: k,
+                    ..all.clone()
+                },
+            )
+            .unwrap();
+            assert_eq!(top.results[..], full.results[..k], "{sort_by}, top {k}");
+            assert_eq!(top.configurations, 64);
+        }
     }
 }
 
@@ -178,10 +201,19 @@ fn evaluate_equals_the_search_entry() {
         )
         .unwrap();
         if entry.evaluation.evaluated_as == entry.evaluation.label {
-            assert_eq!(direct, entry.evaluation);
+            // The search also verified the best ten.
+            let screened = modik_search::Evaluation {
+                verified: None,
+                ..entry.evaluation.clone()
+            };
+            assert_eq!(direct, screened);
         } else {
             assert_eq!(direct.label, entry.evaluation.label);
-            assert_close(direct.cost, entry.evaluation.cost, &direct.label);
+            assert_close(
+                direct.screen.cost,
+                entry.evaluation.screen.cost,
+                &direct.label,
+            );
         }
     }
 }
@@ -199,10 +231,10 @@ fn cost_is_the_weighted_sum_of_its_terms() {
     settings.weights = weights;
     for configuration in catalog.configurations() {
         let e = evaluate(&catalog, &configuration, &path, &settings).unwrap();
-        let t = e.cost_terms;
+        let t = e.screen.cost_terms;
         let expected = 0.5 * t.actuation + 3.0 * t.inertia + 100.0 * t.error;
-        assert_close(e.cost, expected, &e.label);
-        assert_eq!(e.cost, t.weighted(&weights));
+        assert_close(e.screen.cost, expected, &e.label);
+        assert_eq!(e.screen.cost, t.weighted(&weights));
     }
 }
 
@@ -220,11 +252,16 @@ fn error_term_is_half_the_sum_of_squared_path_errors() {
         )
         .unwrap();
         assert_close(
-            e.cost_terms.error,
-            0.5 * n * e.rms_error_m.powi(2),
+            e.screen.cost_terms.error,
+            0.5 * n * e.screen.rms_error_m.powi(2),
             &e.label,
         );
-        assert_eq!(e.reachable, e.max_error_m <= 1e-9, "{}", e.label);
+        assert_eq!(
+            e.screen.reachable,
+            e.screen.max_error_m <= 1e-9,
+            "{}",
+            e.label
+        );
     }
 }
 
@@ -234,15 +271,18 @@ fn a_massless_pool_costs_only_its_path_error() {
     let ranking = search(&catalog, &curved(0.01), &SearchSettings::simple_robot()).unwrap();
     for entry in &ranking.results {
         let e = &entry.evaluation;
-        assert_eq!((e.cost_terms.actuation, e.cost_terms.inertia), (0.0, 0.0));
-        assert_eq!(e.cost, e.cost_terms.error);
+        assert_eq!(
+            (e.screen.cost_terms.actuation, e.screen.cost_terms.inertia),
+            (0.0, 0.0)
+        );
+        assert_eq!(e.screen.cost, e.screen.cost_terms.error);
     }
 }
 
 #[test]
 fn actuation_of_one_slide_along_a_line_is_half_m_sum_of_squared_travel() {
-    // Points on the x axis through the rotary centre: the full robot's step
-    // is the pure translation q − p, all of which the x slide takes.
+    // Points on a line along x, placed at the tool: the slide takes all of
+    // each step.
     let (n, length_m, mass_kg) = (11usize, 0.5, 2.5);
     let mut slide = module("1", "prismatic", Some(vec![[1.0, 0.0, 0.0]]));
     slide.mass_kg = mass_kg;
@@ -254,7 +294,8 @@ fn actuation_of_one_slide_along_a_line_is_half_m_sum_of_squared_travel() {
     let configuration = Configuration::parse(&catalog, "(1)").unwrap();
     let settings = EvaluationSettings::for_catalog(&catalog);
     let settings = EvaluationSettings {
-        method: FollowMethod::SimpleIk(modik_modular::SimpleIkSettings::paper()),
+        method: FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
+        placement: Placement::PathAtTool,
         ..settings
     };
     let e = evaluate(&catalog, &configuration, &path, &settings).unwrap();
@@ -262,12 +303,16 @@ fn actuation_of_one_slide_along_a_line_is_half_m_sum_of_squared_travel() {
     let h = length_m / (n - 1) as f64;
     let sum_k2 = ((n - 1) * n * (2 * n - 1)) as f64 / 6.0;
     assert_close(
-        e.cost_terms.actuation,
+        e.screen.cost_terms.actuation,
         0.5 * mass_kg * h * h * sum_k2,
         "actuation",
     );
-    assert_eq!(e.cost_terms.inertia, 0.0);
-    assert!(e.max_error_m <= tol::REPLAY, "{}", e.max_error_m);
+    assert_eq!(e.screen.cost_terms.inertia, 0.0);
+    assert!(
+        e.screen.max_error_m <= tol::REPLAY,
+        "{}",
+        e.screen.max_error_m
+    );
 }
 
 #[test]
@@ -293,14 +338,9 @@ fn inertia_of_a_mass_swept_about_an_axis_follows_the_parallel_axis_theorem() {
     // The same run, through the modular crate's own API.
     let robot = ModularRobot::new(&catalog, &configuration).unwrap();
     let map = map_path(&path, &FollowMethod::planar_map()).unwrap();
-    let run = follow_planar(
-        &robot,
-        &map,
-        &PlanarSettings {
-            start: JointStart::Lower,
-        },
-    )
-    .unwrap();
+    let q = JointStart::Lower.resolve(&robot).unwrap();
+    let placed = Placement::Absolute.place(robot.chain(), &path, &q).unwrap();
+    let run = follow_planar(&robot, &placed, &q, &map, Aim::Target).unwrap();
     let trajectory = &run.trajectory;
     // The slide's centre of mass sits on the rotated arm at r + s from the
     // axis: I_p = (I_zz + m (r + s)²) θ̃².
@@ -312,7 +352,7 @@ fn inertia_of_a_mass_swept_about_an_axis_follows_the_parallel_axis_theorem() {
         })
         .sum();
     assert!(expected > 0.1, "the arc must turn the joint: {expected}");
-    assert_close(e.cost_terms.inertia, 0.5 * expected, "inertia");
+    assert_close(e.screen.cost_terms.inertia, 0.5 * expected, "inertia");
 }
 
 #[test]
@@ -386,29 +426,14 @@ fn a_pool_of_21_modules_is_too_large() {
 
 #[test]
 fn a_non_planar_path_for_the_planar_method_is_a_path_error() {
-    let error = search(
-        &Catalog::three_stage_robot(),
-        &curved(0.01),
-        &SearchSettings::three_stage_robot(),
-    )
-    .unwrap_err();
+    let mut settings = SearchSettings::three_stage_robot();
+    settings.evaluation.method = FollowMethod::Planar(FollowMethod::planar_map());
+    let error = search(&Catalog::three_stage_robot(), &curved(0.01), &settings).unwrap_err();
     assert!(matches!(
         error,
         Error::Path(modik_path::Error::NonPlanar { .. })
     ));
     assert!(error.to_string().contains("not planar"), "{error}");
-}
-
-#[test]
-fn a_non_finite_rotary_centre_is_a_settings_error() {
-    let mut settings = SearchSettings::simple_robot();
-    settings.evaluation.method = FollowMethod::SimpleIk(modik_modular::SimpleIkSettings {
-        rotary_centre_m: Point3::new(0.0, f64::INFINITY, 0.0),
-        ..modik_modular::SimpleIkSettings::paper()
-    });
-    let error = search(&Catalog::simple_robot(), &curved(0.1), &settings).unwrap_err();
-    assert!(matches!(error, Error::Settings(_)));
-    assert!(error.to_string().contains("inf"), "{error}");
 }
 
 #[test]

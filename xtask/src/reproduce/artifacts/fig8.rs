@@ -7,10 +7,9 @@ use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_mapping::{
     MappingConfig, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
 };
-use modik_modular::{
-    Catalog, Configuration, JointStart, ModularRobot, SimpleIkSettings, replay_simple, simple_ik,
-};
+use modik_modular::{Catalog, Configuration};
 use modik_path::{Path, Sampling};
+use modik_search::{EvaluationSettings, Evaluator};
 use modik_transport::{RobotAlongPath, measured_error, transported_error};
 
 use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
@@ -40,30 +39,6 @@ const POSITION_TOLERANCE: Tolerance = Tolerance {
     ..Tolerance::DEFAULT
 };
 
-/// The simple robot's forward kinematics along the path: the pose that its
-/// per-step replay applies, `C_{k+1} = T(Δq_k) C_k`, with the tool point at
-/// the path's start, re-expressed so the tool point is the frame origin
-/// (`C_k · T(p_0)`), as for the arm.
-fn simple_robot_poses(
-    robot: &ModularRobot,
-    samples: impl Fn(usize) -> Vec<f64>,
-    n: usize,
-    start: &Point3<f64>,
-) -> Vec<Pose> {
-    let chain = robot.chain();
-    let mut cumulative = Pose::identity();
-    let tool = modik_geometry::translation(start.coords);
-    let mut poses = Vec::with_capacity(n);
-    poses.push(tool);
-    for k in 1..n {
-        let (previous, current) = (samples(k - 1), samples(k));
-        let increment: Vec<f64> = current.iter().zip(&previous).map(|(c, p)| c - p).collect();
-        cumulative = chain.forward_kinematics(&increment) * cumulative;
-        poses.push(cumulative * tool);
-    }
-    poses
-}
-
 fn run(_context: &Context) -> anyhow::Result<Output> {
     let mut output = Output::default();
     output.parameter(
@@ -82,18 +57,17 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let points: Vec<Vector3<f64>> = path.points().iter().map(|p| p.coords).collect();
     let n = points.len();
 
-    // The simple robot: subproblem-2 increments, replayed through (1234).
+    // The simple robot (1234): the simple-IK step along the path, the path
+    // point as its tool (Table 4's placement).
     let catalog = Catalog::simple_robot();
     let configuration = Configuration::parse(&catalog, SIMPLE_CONFIGURATION)?;
-    let robot = ModularRobot::new(&catalog, &configuration)?;
-    let map = simple_ik(&path, &SimpleIkSettings::paper())?;
-    let simple_run = replay_simple(&robot, &map, &JointStart::Lower)?;
-    let simple_poses = simple_robot_poses(
-        &robot,
-        |k| simple_run.trajectory.sample(k).to_vec(),
-        n,
-        &path.points()[0],
-    );
+    let evaluator = Evaluator::new(&catalog, &path, &EvaluationSettings::simple_robot())?;
+    let simple_followed = evaluator.follow(&configuration, None)?;
+    let simple_chain = &simple_followed.placed.chain;
+    let simple_run = &simple_followed.run;
+    let simple_poses: Vec<Pose> = (0..n)
+        .map(|k| simple_chain.forward_kinematics(simple_run.trajectory.sample(k)))
+        .collect();
     let pose_replay_gap_m = simple_poses
         .iter()
         .zip(&simple_run.generated)
@@ -191,7 +165,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         pose_replay_gap_m,
         0.0,
         TRANSPORT_IDENTITY_BOUND_M,
-        "the simple robot's poses C_k p_0 reproduce its replayed path",
+        "the simple robot's forward kinematics at its reported joint values reproduces its \
+         reported path",
     ));
     output.summary.push(SummaryRow::against_spec(
         "arm_mean_error",

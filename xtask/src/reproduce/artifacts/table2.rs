@@ -3,7 +3,7 @@
 //! under SPEC §5's literal reading, and the repaired variant.
 
 use modik_modular::{
-    Catalog, Configuration, ConfigurationRun, JointStart, ModularRobot, PlanarSettings,
+    Aim, Catalog, Configuration, ConfigurationRun, JointStart, ModularRobot, Placement,
     follow_planar,
 };
 use modik_path::nalgebra::{Point3, Vector3};
@@ -108,13 +108,9 @@ pub(super) fn follow(variant: Variant, n: usize) -> anyhow::Result<Followed> {
         normal: PlaneNormal::Given(Vector3::y_axis()),
     };
     let map = map_path(&path, &settings)?;
-    let run = follow_planar(
-        &robot,
-        &map,
-        &PlanarSettings {
-            start: JointStart::Values(start),
-        },
-    )?;
+    // The path starts at the tool, so placing it at the tool moves nothing.
+    let placed = Placement::PathAtTool.place(robot.chain(), &path, &start)?;
+    let run = follow_planar(&robot, &placed, &start, &map, Aim::Target)?;
     Ok(Followed { path, run })
 }
 

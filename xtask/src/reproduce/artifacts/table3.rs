@@ -5,7 +5,7 @@
 use modik_modular::{Catalog, Configuration, ModularRobot};
 use modik_path::nalgebra::{Point3, Vector3};
 use modik_path::{Interval, MapSettings, Path, PlanarSinusoid, PlaneNormal, Sampling};
-use modik_search::{Evaluation, FollowMethod, SearchSettings, search};
+use modik_search::{Evaluation, FollowMethod, SearchSettings, Verify, search};
 
 use super::table2::X_RANGE_M;
 use crate::reproduce::table::Table;
@@ -93,6 +93,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         com_distance_m: 1.0,
         normal: PlaneNormal::Given(Vector3::y_axis()),
     });
+    // The planar screen's own numbers, as the paper's method gives them.
+    settings.verify = Verify::None;
     let ranking = search(&catalog, &path, &settings)?;
     let mut evaluations: Vec<Evaluation> =
         ranking.results.into_iter().map(|r| r.evaluation).collect();
@@ -154,14 +156,14 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         table.push(vec![
             e.label.clone().into(),
             group.into(),
-            e.cost.into(),
-            e.cost_terms.actuation.into(),
-            e.cost_terms.inertia.into(),
-            e.cost_terms.error.into(),
-            e.mean_error_m.into(),
-            e.max_error_m.into(),
-            e.one_norm_error_m.into(),
-            e.limit_steps.into(),
+            e.screen.cost.into(),
+            e.screen.cost_terms.actuation.into(),
+            e.screen.cost_terms.inertia.into(),
+            e.screen.cost_terms.error.into(),
+            e.screen.mean_error_m.into(),
+            e.screen.max_error_m.into(),
+            e.screen.one_norm_error_m.into(),
+            e.screen.limit_steps.into(),
             paper.map_or(f64::NAN, |v| v).into(),
         ]);
     }
@@ -174,16 +176,22 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let (with, without): (Vec<&Evaluation>, Vec<&Evaluation>) = evaluations
         .iter()
         .partition(|e| e.configuration.contains(heavy));
-    let min_with = with.iter().map(|e| e.cost).fold(f64::INFINITY, f64::min);
-    let max_without = without.iter().map(|e| e.cost).fold(0.0, f64::max);
+    let min_with = with
+        .iter()
+        .map(|e| e.screen.cost)
+        .fold(f64::INFINITY, f64::min);
+    let max_without = without.iter().map(|e| e.screen.cost).fold(0.0, f64::max);
     let separated = min_with > max_without;
     let clusters = format!(
         "with part 1 {} configurations cost {:.4}…{:.4}, without {} cost {:.4}…{:.4}",
         with.len(),
         min_with,
-        with.iter().map(|e| e.cost).fold(0.0, f64::max),
+        with.iter().map(|e| e.screen.cost).fold(0.0, f64::max),
         without.len(),
-        without.iter().map(|e| e.cost).fold(f64::INFINITY, f64::min),
+        without
+            .iter()
+            .map(|e| e.screen.cost)
+            .fold(f64::INFINITY, f64::min),
         max_without,
     );
 
@@ -192,13 +200,13 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             .iter()
             .filter(|e| group_of(e, &catalog) == group)
             .collect();
-        let ours = mean(members.iter().map(|e| e.cost));
+        let ours = mean(members.iter().map(|e| e.screen.cost));
         let has_heavy = group.split('-').any(|p| p == HEAVY_PART);
         let on_its_side = members.iter().all(|e| {
             if has_heavy {
-                e.cost > max_without
+                e.screen.cost > max_without
             } else {
-                e.cost < min_with
+                e.screen.cost < min_with
             }
         });
         let terms = members
@@ -207,10 +215,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
                 format!(
                     "{} = {:.4} (actuation {:.4}, inertia {:.4}, error {:.4})",
                     e.label,
-                    e.cost,
-                    e.cost_terms.actuation,
-                    e.cost_terms.inertia,
-                    e.cost_terms.error
+                    e.screen.cost,
+                    e.screen.cost_terms.actuation,
+                    e.screen.cost_terms.inertia,
+                    e.screen.cost_terms.error
                 )
             })
             .collect::<Vec<_>>()
@@ -239,7 +247,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         |e: &Evaluation| paper_cost(&group_of(e, &catalog)).map_or(f64::NAN, |p| p.value());
     let paper_ratio =
         mean(with.iter().map(|e| paper_of(e))) / mean(without.iter().map(|e| paper_of(e)));
-    let ours_ratio = mean(with.iter().map(|e| e.cost)) / mean(without.iter().map(|e| e.cost));
+    let ours_ratio =
+        mean(with.iter().map(|e| e.screen.cost)) / mean(without.iter().map(|e| e.screen.cost));
     output.summary.push(SummaryRow::against_paper(
         "cluster_mean_ratio",
         "1",
@@ -263,7 +272,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             .ok_or_else(|| anyhow::anyhow!("no configuration {label}"))
     };
     let orders: Vec<&Evaluation> = evaluations.iter().filter(|e| e.modules == 3).collect();
-    let order_costs: Vec<f64> = orders.iter().map(|e| e.cost).collect();
+    let order_costs: Vec<f64> = orders.iter().map(|e| e.screen.cost).collect();
     let spread = (order_costs.iter().copied().fold(0.0, f64::max)
         - order_costs.iter().copied().fold(f64::INFINITY, f64::min))
         / mean(order_costs.iter().copied());
@@ -277,7 +286,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
              modik: spread {spread:.4}, costs {}",
             orders
                 .iter()
-                .map(|e| format!("{} {:.4}", e.label, e.cost))
+                .map(|e| format!("{} {:.4}", e.label, e.screen.cost))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -286,43 +295,43 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let (c13, c23) = (cost_of("(1-3)")?, cost_of("(2-3)")?);
     output.summary.push(claim(
         "claim_1-3_cheaper_than_2-3",
-        c13.cost < c23.cost,
+        c13.screen.cost < c23.screen.cost,
         &format!(
             "prose: 'configuration 1-3 has a much lower cost than configuration 2-3 because \
              2-3 cannot traverse the entire sinusoid'; the table itself says the opposite \
              (550.9591 vs 12.3874); modik: (1-3) {:.4} vs (2-3) {:.4}, max errors {:.4} m vs \
              {:.4} m",
-            c13.cost, c23.cost, c13.max_error_m, c23.max_error_m
+            c13.screen.cost, c23.screen.cost, c13.screen.max_error_m, c23.screen.max_error_m
         ),
     ));
 
-    let mut all_costs: Vec<f64> = evaluations.iter().map(|e| e.cost).collect();
+    let mut all_costs: Vec<f64> = evaluations.iter().map(|e| e.screen.cost).collect();
     all_costs.sort_by(f64::total_cmp);
     let median = all_costs[all_costs.len() / 2];
     let pairs = [cost_of("(1-2)")?, cost_of("(2-1)")?];
     output.summary.push(claim(
         "claim_1-2_fairly_low_cost",
-        pairs.iter().all(|e| e.cost <= median),
+        pairs.iter().all(|e| e.screen.cost <= median),
         &format!(
             "prose: 'configurations 1-2 and 2-1 actually have fairly low costs'; read as at \
              most the median of the 15 (the table prints 556.1739, its highest value); modik: \
              (1-2) {:.4}, (2-1) {:.4}, median {median:.4}",
-            pairs[0].cost, pairs[1].cost
+            pairs[0].screen.cost, pairs[1].screen.cost
         ),
     ));
     output.summary.push(claim(
         "claim_1-2_traverses_sinusoid",
-        pairs.iter().all(|e| e.reachable),
+        pairs.iter().all(|e| e.screen.reachable),
         &format!(
             "prose: 1-2 and 2-1 'are independently able to traverse the entire sinusoidal \
              curve'; holds when the largest path error is within the reach tolerance {} m; \
              modik: max errors {:.4e} m and {:.4e} m, a joint range cut the motion in {} and \
              {} steps (d2 ≥ 0 forbids the half of the sinusoid below the start height)",
             settings.evaluation.reach_tol_m,
-            pairs[0].max_error_m,
-            pairs[1].max_error_m,
-            pairs[0].limit_steps,
-            pairs[1].limit_steps
+            pairs[0].screen.max_error_m,
+            pairs[1].screen.max_error_m,
+            pairs[0].screen.limit_steps,
+            pairs[1].screen.limit_steps
         ),
     ));
 
@@ -332,8 +341,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let (early, last): (Vec<&Evaluation>, Vec<&Evaluation>) = orders
         .iter()
         .partition(|e| e.configuration.indices()[2] != rotary);
-    let inertia = |set: &[&Evaluation]| mean(set.iter().map(|e| e.cost_terms.inertia));
-    let actuation = |set: &[&Evaluation]| mean(set.iter().map(|e| e.cost_terms.actuation));
+    let inertia = |set: &[&Evaluation]| mean(set.iter().map(|e| e.screen.cost_terms.inertia));
+    let actuation = |set: &[&Evaluation]| mean(set.iter().map(|e| e.screen.cost_terms.actuation));
     output.summary.push(claim(
         "claim_rotary_early_trades_inertia_for_translation",
         inertia(&early) > inertia(&last) && actuation(&early) < actuation(&last),

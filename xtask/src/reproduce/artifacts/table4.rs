@@ -4,10 +4,11 @@
 //! configurations of equal size have equal error (SPEC §4).
 
 use modik_modular::{
-    Catalog, ConfigurationRun, JointStart, LabelStyle, ModularRobot, SimpleIkMap, SimpleIkSettings,
-    StepOperations, count_step_operations, replay_simple, simple_ik,
+    Aim, Catalog, ConfigurationRun, JointStart, SimpleIkMap, SimpleIkSettings, StepOperations,
+    count_step_operations, follow_simple, simple_ik,
 };
-use modik_path::{CurvedSinusoid, Path, Sampling};
+use modik_path::{CurvedSinusoid, ErrorStats, Path, Sampling};
+use modik_search::{EvaluationSettings, Evaluator, Method, Metrics};
 
 use crate::reproduce::table::{Table, Tolerance};
 use crate::reproduce::verdict::{PaperValue, SummaryRow, Trend};
@@ -33,8 +34,10 @@ const PAPER_GROUPS: [(usize, &str, &str); 4] = [
     (2, "0.009943061", "343"),
     (1, "0.009929444", "279"),
 ];
-/// SPEC §4: the group means an independent prototype found under the same
-/// reading, printed to two digits.
+/// SPEC §4: the group means an independent prototype found under the
+/// earlier relative reading (step motions composed, joint increments
+/// summed), printed to two digits: kept as a comparison that says how far
+/// the realisable reading moves them.
 const PROTOTYPE_GROUP_MEANS_M: [(usize, f64); 4] =
     [(4, 0.0), (3, 0.0042), (2, 0.0071), (1, 0.0088)];
 /// One unit of the prototype's last printed digit: whether its means count
@@ -53,25 +56,44 @@ pub(super) struct Evaluated {
     pub label: String,
     /// Number of modules.
     pub links: usize,
-    /// The replay.
+    /// The simple-IK step's run with every step aiming at the path's
+    /// increment from where the tool is (the paper's reading): its step
+    /// error is what the configuration could not do of each increment.
     pub run: ConfigurationRun,
+    /// The simple-IK step's run with every step aiming at its target (the
+    /// screen of modik-search): the distance to the path per sample.
+    pub to_target: ErrorStats,
+    /// The exact tracker's numbers on the same placed path.
+    pub tracked: Metrics,
     /// Operations of one step.
     pub operations: StepOperations,
 }
 
-/// The simple robot's map of the curved sinusoid and every configuration's
-/// replay of it, in modik's enumeration order.
+/// The simple robot's map of the curved sinusoid (its global increments)
+/// and every configuration followed by the simple-IK step and verified by
+/// the tracker, in modik's enumeration order.
 pub(super) fn evaluate() -> anyhow::Result<(SimpleIkMap, Vec<Evaluated>)> {
     let catalog = Catalog::simple_robot();
     let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: DT })?;
-    let settings = SimpleIkSettings::paper();
-    let map = simple_ik(&path, &settings)?;
-    let (p, q) = (path.points()[0], path.points()[1]);
+    let ik_settings = SimpleIkSettings::paper();
+    let map = simple_ik(&path, &ik_settings)?;
+    let evaluator = Evaluator::new(&catalog, &path, &EvaluationSettings::simple_robot())?;
     let evaluated = catalog
         .configurations()
         .map(|configuration| {
-            let robot = ModularRobot::new(&catalog, &configuration)?;
-            let run = replay_simple(&robot, &map, &JointStart::Lower)?;
+            let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
+            let verified = evaluator.verify(evaluator.evaluate(&configuration)?)?;
+            let tracked = verified
+                .verified
+                .ok_or_else(|| anyhow::anyhow!("{} was not verified", verified.label))?;
+            let q_start = JointStart::Lower.resolve(&followed.robot)?;
+            let run = follow_simple(
+                &followed.robot,
+                &followed.placed,
+                &q_start,
+                ik_settings.branch_rule,
+                Aim::Increment,
+            )?;
             let first_increments: Vec<f64> = run
                 .trajectory
                 .sample(1)
@@ -79,11 +101,20 @@ pub(super) fn evaluate() -> anyhow::Result<(SimpleIkMap, Vec<Evaluated>)> {
                 .zip(run.trajectory.sample(0))
                 .map(|(after, before)| after - before)
                 .collect();
-            let operations = count_step_operations(&robot, &p, &q, &first_increments, &settings);
+            let targets = &followed.placed.targets;
+            let operations = count_step_operations(
+                &followed.robot,
+                &targets[0],
+                &targets[1],
+                &first_increments,
+                &ik_settings,
+            );
             Ok(Evaluated {
-                label: robot.label(LabelStyle::Compact),
+                label: verified.label,
                 links: configuration.len(),
                 run,
+                to_target: followed.run.error,
+                tracked,
                 operations,
             })
         })
@@ -137,9 +168,16 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.parameter("branch_flips", map.branch_flips().len());
     output.parameter(
         "error_reading",
-        "per-step error |p_{k+1} − T(Δq_k) p_k| of the configuration's generated forward \
-         kinematics at the full robot's increments, missing modules' increments lost; mean over \
-         all samples with ε_0 = 0 (SPEC §4, modik-modular README)",
+        "the configuration's own forward kinematics at its absolute joint values, the tool \
+         being the point on p_0 fixed to the last module (Placement::ToolAtPath); each step is \
+         subproblem 2 about the rotary module's actual centre from where the tool is, the \
+         translation from the prismatic modules (modik-modular follow_simple). Step error (the \
+         paper's reading, compared with Table 4): every step aims at the path's increment \
+         from where the tool is, and the step error |p̂_{k−1} + (p_k − p_{k−1}) − p̂_k| is the \
+         part of the increment the configuration could not do; path error: the same run's \
+         |p_k − p̂_k|, which accumulates. to_target: every step aims at its target (the \
+         screen of modik rank). tracker: the exact tracker on the same placed path \
+         (modik-mapping track_closest). Means over all samples, the first included (0)",
     );
     output.parameter(
         "operation_convention",
@@ -156,8 +194,12 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             "links",
             "mean_step_error_m",
             "max_step_error_m",
-            "replay_mean_error_m",
-            "replay_max_error_m",
+            "mean_error_m",
+            "max_error_m",
+            "to_target_mean_error_m",
+            "to_target_max_error_m",
+            "tracker_mean_error_m",
+            "tracker_max_error_m",
             "ik_multiplications",
             "ik_additions",
             "ik_divisions",
@@ -172,8 +214,12 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     for column in [
         "mean_step_error_m",
         "max_step_error_m",
-        "replay_mean_error_m",
-        "replay_max_error_m",
+        "mean_error_m",
+        "max_error_m",
+        "to_target_mean_error_m",
+        "to_target_max_error_m",
+        "tracker_mean_error_m",
+        "tracker_max_error_m",
     ] {
         table = table.with_tolerance(column, ERROR_TOLERANCE);
     }
@@ -191,6 +237,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             e.run.step_error.max_m.into(),
             e.run.error.mean_m.into(),
             e.run.error.max_m.into(),
+            e.to_target.mean_m.into(),
+            e.to_target.max_m.into(),
+            e.tracked.mean_error_m.into(),
+            e.tracked.max_error_m.into(),
             count(ik.multiplications),
             count(ik.additions),
             count(ik.divisions),
@@ -338,7 +388,11 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             ours,
             expected,
             PROTOTYPE_TOLERANCE_M,
-            "SPEC §4: an independent prototype's group mean under this reading, two digits",
+            "SPEC §4: an independent prototype's group mean, two digits, under the earlier \
+             relative reading (each step's motion applied to the path point, joint values summed \
+             as increments, which no joint motion realises); modik's steps are the \
+             configuration's forward kinematics at absolute joint values, so a configuration \
+             that lacks a module differs from that reading after its first step",
         ));
     }
     Ok(output)

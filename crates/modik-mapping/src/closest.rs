@@ -1,0 +1,502 @@
+//! The exact tracker: any chain through any sequence of position targets,
+//! joint ranges enforced, the closest reachable point where a target is out
+//! of reach.
+
+use modik_geometry::{Chain, JointLimits};
+use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::step::positive;
+use crate::svd::{SvdKind, svd};
+use crate::task::check_joints;
+
+/// Settings of [`track_closest`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosestSettings {
+    /// A target is reached when `|x − p(q)| <` this, m.
+    pub position_tol_m: f64,
+    /// Linear steps allowed per sample (accepted or rejected).
+    pub max_iterations: usize,
+}
+
+impl ClosestSettings {
+    /// 1 nm, the reach tolerance of the search (SPEC §6's Newton tolerance),
+    /// and 50 steps per sample.
+    pub fn reference() -> Self {
+        Self {
+            position_tol_m: 1e-9,
+            max_iterations: 50,
+        }
+    }
+
+    /// Checks the numbers.
+    ///
+    /// # Errors
+    /// [`Error::InvalidConfig`] for a tolerance that is not positive and
+    /// finite, or no iterations.
+    pub fn validate(&self) -> Result<()> {
+        positive("closest.position_tol_m", self.position_tol_m)?;
+        if self.max_iterations == 0 {
+            return Err(Error::InvalidConfig {
+                what: "closest.max_iterations",
+                value: 0.0,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// How a sample ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SampleStatus {
+    /// The target was reached to the tolerance.
+    Reached,
+    /// No step within the ranges brings the tool closer: `q` is a local
+    /// minimiser of the distance to the target (the target is out of reach
+    /// from here).
+    Closest,
+    /// The iteration limit ended the sample before either: the error is
+    /// still that of the reported joint values.
+    IterationLimit,
+}
+
+/// One sample of a [`ClosestTrack`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosestSample {
+    /// `|x_k − p(q_k)|`, m.
+    pub error_m: f64,
+    /// Linear steps taken (accepted and rejected).
+    pub iterations: usize,
+    /// How the sample ended.
+    pub status: SampleStatus,
+    /// Joints held at an end of their range by the last step.
+    pub held_joints: usize,
+    /// Smallest singular value of the 3 × n position Jacobian at `q_k`
+    /// (the `min(3, n)`-th), m or 1.
+    pub sigma_min: f64,
+}
+
+/// A joint trajectory from [`track_closest`]: the joint values, the tool
+/// positions they reach and how each sample ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosestTrack {
+    dof: usize,
+    joints: Vec<f64>,
+    achieved_m: Vec<Point3<f64>>,
+    samples: Vec<ClosestSample>,
+}
+
+impl ClosestTrack {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether there are no samples (never, for a successful track).
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The joint values of every sample, sample-major.
+    pub fn joint_values(&self) -> &[f64] {
+        &self.joints
+    }
+
+    /// The joint values `q_k` of sample `k`.
+    ///
+    /// # Panics
+    /// If `k >= self.len()`.
+    #[track_caller]
+    pub fn joints(&self, k: usize) -> &[f64] {
+        &self.joints[k * self.dof..(k + 1) * self.dof]
+    }
+
+    /// The tool positions `p(q_k)`, m.
+    pub fn achieved_m(&self) -> &[Point3<f64>] {
+        &self.achieved_m
+    }
+
+    /// How each sample ended.
+    pub fn samples(&self) -> &[ClosestSample] {
+        &self.samples
+    }
+
+    /// The samples left off their target while a joint was held at an end
+    /// of its range: those where a range limited the motion.
+    pub fn limited_samples(&self) -> Vec<usize> {
+        self.samples
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.held_joints > 0 && s.status != SampleStatus::Reached)
+            .map(|(k, _)| k)
+            .collect()
+    }
+}
+
+/// Smallest relative decrease of the error that still counts as progress:
+/// below it the distance has converged to round-off of the forward
+/// kinematics (a few ε of the tool's distance from the base).
+const PROGRESS_RATIO: f64 = 1e-12;
+
+/// Damping `μ` (relative to the mean diagonal of the normal matrix) taken
+/// when the undamped step fails: small enough that a regular step is still
+/// Newton's to 1e-9, large enough to make a rank-deficient system definite.
+const FIRST_DAMPING: f64 = 1e-9;
+
+/// Ratio by which a rejected step raises the damping and an accepted one
+/// lowers it (Levenberg–Marquardt).
+const DAMPING_FACTOR: f64 = 10.0;
+
+/// Largest damping tried before a sample is declared stationary: the step
+/// is then shorter than `1e-12` of a gradient step, so no step within the
+/// ranges brings the tool closer.
+const MAX_DAMPING: f64 = 1e12;
+
+/// Largest cosine between the error and the reachable directions at which a
+/// sample counts as stationary: the distance can then still fall by about
+/// `c² |e|`, ≈ 1e-18 of the error.
+const STATIONARY_COSINE: f64 = 1e-9;
+
+/// Ratio `λ_min/λ_max` of `J Jᵀ` below which σ_min is taken from faer's SVD
+/// of J instead of the eigenvalues of `J Jᵀ`: the eigenvalues carry an
+/// absolute error of about ε·λ_max, so σ_min from them keeps at least five
+/// digits above this ratio.
+const EIGEN_SIGMA_RATIO: f64 = 1e-6;
+
+/// Tracks `targets` with the tool of `chain`, from `q_start`, each sample
+/// warm-started from the previous one, the first one included: the closest
+/// point the chain can reach within its joint ranges, found by a bounded
+/// Levenberg–Marquardt iteration on `½ |x_k − p(q)|²`:
+///
+/// ```text
+/// e = x_k − p(q),  J = ∂p/∂q (3 × n),  g = Jᵀ e
+/// held: joints at an end of their range that g pushes out of it
+/// δ_F = J_Fᵀ (J_F J_Fᵀ + μ s I)⁻¹ e    (free joints F, n_F ≥ 3)
+/// δ_F = (J_Fᵀ J_F + μ s I)⁻¹ J_Fᵀ e    (n_F < 3)
+/// a free joint whose step leaves its range is moved to its end and held;
+/// the others are solved again for what remains of e
+/// accept q + δ if the error decreases (μ ← μ/10), else μ ← 10 μ
+/// ```
+///
+/// with `μ = 0` (Newton's minimum-norm step) first and `s` the mean
+/// diagonal of the normal matrix. A sample ends when the error is below
+/// [`ClosestSettings::position_tol_m`] ([`SampleStatus::Reached`]), when no
+/// step reduces it any more ([`SampleStatus::Closest`]: the target is out
+/// of reach, and the error is the distance to the closest point reached) or
+/// at the iteration limit. Every reported error is `|x_k − p(q_k)|` of the
+/// reported joint values, and every joint value lies within its range.
+///
+/// # Errors
+/// [`Error::InvalidConfig`], [`Error::DofMismatch`],
+/// [`Error::NonFiniteJoint`], [`Error::JointLimit`] for a start outside
+/// the ranges, [`Error::NonFiniteTarget`], and [`Error::SvdFailed`].
+pub fn track_closest(
+    chain: &Chain,
+    targets: &[Point3<f64>],
+    q_start: &[f64],
+    settings: &ClosestSettings,
+) -> Result<ClosestTrack> {
+    settings.validate()?;
+    let dof = chain.dof();
+    if q_start.len() != dof {
+        return Err(Error::DofMismatch {
+            expected: dof,
+            found: q_start.len(),
+        });
+    }
+    check_joints(q_start)?;
+    for (joint, (j, &value)) in chain.joints().iter().zip(q_start).enumerate() {
+        if let Some(l) = j.limits
+            && !l.contains(value)
+        {
+            return Err(Error::JointLimit {
+                joint,
+                name: j.name.clone(),
+                value,
+                lower: l.lower,
+                upper: l.upper,
+            });
+        }
+    }
+    for (sample, target) in targets.iter().enumerate() {
+        if let Some(&value) = target.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteTarget {
+                sample,
+                what: "position",
+                value,
+            });
+        }
+    }
+    let mut solver = Solver::new(chain, q_start);
+    let mut track = ClosestTrack {
+        dof,
+        joints: Vec::with_capacity(dof * targets.len()),
+        achieved_m: Vec::with_capacity(targets.len()),
+        samples: Vec::with_capacity(targets.len()),
+    };
+    for target in targets {
+        let mut sample = solver.solve(target, settings);
+        sample.sigma_min = solver.sigma_min()?;
+        track.joints.extend_from_slice(&solver.q);
+        track.achieved_m.push(solver.tool());
+        track.samples.push(sample);
+    }
+    Ok(track)
+}
+
+/// The iteration's state on one chain: the joint values, the chain
+/// evaluated there, and scratch space.
+struct Solver<'a> {
+    chain: &'a Chain,
+    limits: Vec<Option<JointLimits>>,
+    q: Vec<f64>,
+    jacobian: Matrix6xX<f64>,
+    tool: Vector3<f64>,
+    trial_q: Vec<f64>,
+    trial_jacobian: Matrix6xX<f64>,
+    delta: Vec<f64>,
+    free: Vec<bool>,
+    free_list: Vec<usize>,
+}
+
+impl<'a> Solver<'a> {
+    fn new(chain: &'a Chain, q: &[f64]) -> Self {
+        let dof = chain.dof();
+        let mut jacobian = Matrix6xX::zeros(dof);
+        let tool = chain.jacobian_into(q, &mut jacobian).translation.vector;
+        Self {
+            chain,
+            limits: chain.joints().iter().map(|j| j.limits).collect(),
+            q: q.to_vec(),
+            trial_jacobian: jacobian.clone(),
+            jacobian,
+            tool,
+            trial_q: q.to_vec(),
+            delta: vec![0.0; dof],
+            free: vec![true; dof],
+            free_list: Vec::with_capacity(dof),
+        }
+    }
+
+    fn tool(&self) -> Point3<f64> {
+        Point3::from(self.tool)
+    }
+
+    /// Column j of the position Jacobian at the current `q`.
+    fn column(&self, j: usize) -> Vector3<f64> {
+        self.jacobian.fixed_view::<3, 1>(3, j).into_owned()
+    }
+
+    /// Moves `q` to the closest point to `target` from where it is.
+    fn solve(&mut self, target: &Point3<f64>, settings: &ClosestSettings) -> ClosestSample {
+        let mut error = target.coords - self.tool;
+        let mut error_m = error.norm();
+        let mut damping = 0.0;
+        let mut iterations = 0;
+        let mut held_joints = 0;
+        let status = loop {
+            if error_m < settings.position_tol_m {
+                break SampleStatus::Reached;
+            }
+            if iterations == settings.max_iterations {
+                break SampleStatus::IterationLimit;
+            }
+            held_joints = self.hold(&error);
+            if self.is_stationary(&error) {
+                break SampleStatus::Closest;
+            }
+            iterations += 1;
+            self.step(&error, damping);
+            let trial_tool = self
+                .chain
+                .jacobian_into(&self.trial_q, &mut self.trial_jacobian)
+                .translation
+                .vector;
+            let trial_error = target.coords - trial_tool;
+            let trial_error_m = trial_error.norm();
+            if trial_error_m < error_m {
+                let progress = error_m - trial_error_m;
+                std::mem::swap(&mut self.q, &mut self.trial_q);
+                std::mem::swap(&mut self.jacobian, &mut self.trial_jacobian);
+                self.tool = trial_tool;
+                (error, error_m) = (trial_error, trial_error_m);
+                damping /= DAMPING_FACTOR;
+                if progress <= PROGRESS_RATIO * error_m.max(self.tool.norm()) {
+                    break if error_m < settings.position_tol_m {
+                        SampleStatus::Reached
+                    } else {
+                        SampleStatus::Closest
+                    };
+                }
+            } else if damping >= MAX_DAMPING {
+                break SampleStatus::Closest;
+            } else {
+                damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING);
+            }
+        };
+        ClosestSample {
+            error_m,
+            iterations,
+            status,
+            held_joints,
+            sigma_min: f64::NAN,
+        }
+    }
+
+    /// Frees every joint but those at an end of their range that the
+    /// descent direction `g = Jᵀ e` pushes out of it; returns how many are
+    /// held.
+    fn hold(&mut self, error: &Vector3<f64>) -> usize {
+        for j in 0..self.q.len() {
+            let g = self.column(j).dot(error);
+            self.free[j] = match self.limits[j] {
+                Some(l) => {
+                    !((self.q[j] <= l.lower && g < 0.0) || (self.q[j] >= l.upper && g > 0.0))
+                }
+                None => true,
+            };
+        }
+        self.free.iter().filter(|&&f| !f).count()
+    }
+
+    /// Whether the free joints cannot reduce the error to first order: the
+    /// error is orthogonal to their columns, `|J_Fᵀ e| ≤ c |J_F| |e|` with
+    /// `c` = [`STATIONARY_COSINE`] (`|J_F|` the Frobenius norm).
+    fn is_stationary(&self, error: &Vector3<f64>) -> bool {
+        let (mut gradient, mut columns) = (0.0, 0.0);
+        for j in (0..self.q.len()).filter(|&j| self.free[j]) {
+            let c = self.column(j);
+            gradient += c.dot(error).powi(2);
+            columns += c.norm_squared();
+        }
+        gradient.sqrt() <= STATIONARY_COSINE * columns.sqrt() * error.norm()
+    }
+
+    /// One bounded step from `q` towards removing `error` with relative
+    /// damping `damping`, the held joints as [`Solver::hold`] left them:
+    /// writes `trial_q`.
+    fn step(&mut self, error: &Vector3<f64>, damping: f64) {
+        let dof = self.q.len();
+        self.trial_q.copy_from_slice(&self.q);
+        let mut remaining = *error;
+        loop {
+            self.solve_free(&remaining, damping);
+            // A free joint whose step leaves its range goes to its end and
+            // is held; the others are solved again for what remains.
+            let mut bounded = false;
+            for j in 0..dof {
+                if !self.free[j] {
+                    continue;
+                }
+                let value = self.q[j] + self.delta[j];
+                if let Some(l) = self.limits[j]
+                    && !l.contains(value)
+                {
+                    let end = value.clamp(l.lower, l.upper);
+                    remaining -= self.column(j) * (end - self.q[j]);
+                    self.trial_q[j] = end;
+                    self.free[j] = false;
+                    bounded = true;
+                }
+            }
+            if !bounded {
+                break;
+            }
+        }
+        for j in 0..dof {
+            if self.free[j] {
+                self.trial_q[j] = self.q[j] + self.delta[j];
+            }
+        }
+    }
+
+    /// The damped least-squares step of the free joints for `rhs` into
+    /// `delta` (0 for held joints).
+    fn solve_free(&mut self, rhs: &Vector3<f64>, damping: f64) {
+        self.delta.iter_mut().for_each(|d| *d = 0.0);
+        let mut free = std::mem::take(&mut self.free_list);
+        free.clear();
+        free.extend((0..self.q.len()).filter(|&j| self.free[j]));
+        self.solve_listed(&free, rhs, damping);
+        self.free_list = free;
+    }
+
+    /// [`Solver::solve_free`] for the free joints `free`.
+    fn solve_listed(&mut self, free: &[usize], rhs: &Vector3<f64>, damping: f64) {
+        if free.is_empty() {
+            return;
+        }
+        let mut damping = damping;
+        if free.len() >= 3 {
+            // δ_F = J_Fᵀ (J_F J_Fᵀ + μ s I)⁻¹ e
+            let mut normal = Matrix3::zeros();
+            for &j in free {
+                let c = self.column(j);
+                normal += c * c.transpose();
+            }
+            let y = loop {
+                let shift = damping * normal.trace() / 3.0;
+                match (normal + Matrix3::identity() * shift).cholesky() {
+                    Some(factor) => break factor.solve(rhs),
+                    None => damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING),
+                }
+            };
+            for &j in free {
+                self.delta[j] = self.column(j).dot(&y);
+            }
+        } else {
+            // δ_F = (J_Fᵀ J_F + μ s I)⁻¹ J_Fᵀ e, padded to 3 × 3 with the
+            // identity.
+            let mut normal = Matrix3::identity();
+            let mut gradient = Vector3::zeros();
+            for (a, &ja) in free.iter().enumerate() {
+                let ca = self.column(ja);
+                gradient[a] = ca.dot(rhs);
+                for (b, &jb) in free.iter().enumerate() {
+                    normal[(a, b)] = ca.dot(&self.column(jb));
+                }
+            }
+            let m = free.len();
+            let scale = (0..m).map(|a| normal[(a, a)]).sum::<f64>() / m as f64;
+            let y = loop {
+                let mut damped = normal;
+                for a in 0..m {
+                    damped[(a, a)] += damping * scale;
+                }
+                match damped.cholesky() {
+                    Some(factor) => break factor.solve(&gradient),
+                    None => damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING),
+                }
+            };
+            for (a, &j) in free.iter().enumerate() {
+                self.delta[j] = y[a];
+            }
+        }
+    }
+
+    /// The `min(3, n)`-th singular value of the position Jacobian at `q`.
+    fn sigma_min(&self) -> Result<f64> {
+        let dof = self.q.len();
+        let rows = self.jacobian.fixed_rows::<3>(3);
+        let normal = rows * rows.transpose();
+        let eigenvalues = normal.symmetric_eigenvalues();
+        let (lambda_max, lambda_min) = (eigenvalues.max(), eigenvalues.min());
+        if dof >= 3 && lambda_min > EIGEN_SIGMA_RATIO * lambda_max {
+            return Ok(lambda_min.sqrt());
+        }
+        let matrix = DMatrix::from_fn(3, dof, |i, j| rows[(i, j)]);
+        let factors = svd(&matrix, SvdKind::Thin)?;
+        Ok(factors
+            .singular_values
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min))
+    }
+}
