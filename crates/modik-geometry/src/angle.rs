@@ -105,36 +105,3 @@ impl HalfAngle {
         ))
     }
 }
-
-/// The sine and cosine of a revolute joint's angle: what a rotation matrix
-/// is made of, `R(a, θ) = cos θ I + sin θ [a]× + (1 − cos θ) a aᵀ`.
-/// [`RevoluteSkeleton::evaluate`](crate::RevoluteSkeleton::evaluate) turns
-/// its frames by it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FullAngle {
-    /// `sin θ`.
-    pub sin: f64,
-    /// `cos θ`.
-    pub cos: f64,
-}
-
-impl FullAngle {
-    /// The sine and cosine of `angle` (rad), by libm's `sincos`.
-    #[inline]
-    pub fn of(angle: f64) -> Self {
-        let (sin, cos) = libm::sincos(angle);
-        Self { sin, cos }
-    }
-
-    /// The double angle of a half angle: `cos θ = (c − s)(c + s)` (which
-    /// does not cancel where `c ≈ s`, unlike `c² − s²`) and
-    /// `sin θ = 2 s c`, with `c, s` the cosine and sine of `θ / 2`.
-    #[inline]
-    pub fn from_half(half: HalfAngle) -> Self {
-        let (s, c) = (half.sin, half.cos);
-        Self {
-            sin: 2.0 * s * c,
-            cos: (c - s) * (c + s),
-        }
-    }
-}

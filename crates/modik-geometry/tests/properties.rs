@@ -3,9 +3,9 @@
 
 use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, FullAngle, HalfAngle, JointKind, RevoluteSkeleton,
-    Subproblem2Branch, Subproblem2Kind, Twist, act, adjoint, compose, exp, exp_so3, hat_se3,
-    inverse, log, log_so3, subproblem1, subproblem2, subproblem2_smallest, vee_se3,
+    Chain, ChainDescription, ChainElement, HalfAngle, Subproblem2Branch, Subproblem2Kind, Twist,
+    act, adjoint, compose, exp, exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2,
+    subproblem2_smallest, vee_se3,
 };
 use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
 use proptest::prelude::*;
@@ -371,53 +371,4 @@ proptest! {
         assert_pose_eq(&chain.forward_kinematics(&q), &product, tol::COMPOSE);
     }
 
-    #[test]
-    fn skeleton_is_the_walk_with_prismatic_joints_at_zero(
-        q in proptest::collection::vec(joint_value(), 5),
-        offsets in proptest::collection::vec(vector(0.5), 5),
-        axes in proptest::collection::vec(joint_axis(), 5),
-        revolute in proptest::collection::vec(proptest::bool::ANY, 5),
-        rotating in proptest::collection::vec(proptest::bool::ANY, 5),
-        slots in proptest::collection::vec(proptest::bool::ANY, 5),
-    ) {
-        // Exactly zero slots too, so that identity segments are exercised.
-        let offsets: Vec<Vector3<f64>> = offsets
-            .iter()
-            .zip(&slots)
-            .map(|(o, &keep)| if keep { *o } else { Vector3::zeros() })
-            .collect();
-        let chain = random_chain_of_kinds(&offsets, &axes, &revolute, &rotating);
-        let at_zero: Vec<f64> = chain
-            .joints()
-            .iter()
-            .zip(&q)
-            .map(|(j, &v)| if j.kind == JointKind::Prismatic { 0.0 } else { v })
-            .collect();
-        let mut expected = Vec::new();
-        let walked = chain.for_each_frame(&at_zero, |j, frame| {
-            if chain.joints()[j].kind == JointKind::Prismatic {
-                expected.push((j, chain.world_axis(j, frame)));
-            }
-        });
-        let mut visited = Vec::new();
-        let skeleton = RevoluteSkeleton::of(&chain)
-            .evaluate(&q, |_, v| FullAngle::of(v), |j, w| visited.push((j, w)));
-        let rotation_error = (skeleton.rotation.matrix() - walked.rotation.to_rotation_matrix().matrix()).norm();
-        prop_assert!(rotation_error <= tol::COMPOSE, "rotation differs by {rotation_error:e}");
-        let translation_error = (skeleton.translation.vector - walked.translation.vector).norm();
-        prop_assert!(translation_error <= tol::COMPOSE, "translation differs by {translation_error:e}");
-        prop_assert_eq!(visited.len(), expected.len());
-        for ((j, w), (k, e)) in visited.iter().zip(&expected) {
-            prop_assert_eq!(j, k);
-            prop_assert!((w - e).norm() <= tol::COMPOSE, "direction of joint {j}: {w} against {e}");
-        }
-    }
-
-    #[test]
-    fn full_angle_from_the_half_angle(angle in -std::f64::consts::PI..std::f64::consts::PI) {
-        let doubled = FullAngle::from_half(HalfAngle::of(angle));
-        let reference = FullAngle::of(angle);
-        prop_assert!((doubled.cos - reference.cos).abs() <= tol::DOUBLE_ANGLE);
-        prop_assert!((doubled.sin - reference.sin).abs() <= tol::DOUBLE_ANGLE);
-    }
 }

@@ -28,12 +28,6 @@ pub mod tol {
     /// each): a few ulps of values ≤ 1.
     pub const HALF_ANGLE: f64 = 8.0 * f64::EPSILON;
 
-    /// A full angle's sine and cosine from its half angle's (`2sc` and
-    /// `(c − s)(c + s)`: two roundings on top of c and s, each ≤ 1 ulp off,
-    /// whose errors double through the products, ≈ 5 ulps) against libm's
-    /// `sincos` of θ (≤ 1 ulp): a few ulps of values ≤ 1.
-    pub const DOUBLE_ANGLE: f64 = 8.0 * f64::EPSILON;
-
     /// `exp`/`log` round trips: closed forms lose about ε/θ² near the series
     /// switch (θ ≈ 0.011), i.e. ≈ 2e-12, plus composition round-off.
     pub const EXP_LOG: f64 = 1e-11;
