@@ -2,7 +2,7 @@
 //! joint ranges enforced, the closest reachable point where a target is out
 //! of reach.
 
-use modik_geometry::{Chain, JointLimits};
+use modik_geometry::{Chain, JointKind, JointLimits};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -164,6 +164,16 @@ const MAX_DAMPING: f64 = 1e12;
 /// `c² |e|`, ≈ 1e-18 of the error.
 const STATIONARY_COSINE: f64 = 1e-9;
 
+/// How far a revolute joint is nudged off a stall, rad: far enough that its
+/// column leaves the error's normal plane by a measurable amount (the
+/// error's decrease is then first order, about this times the lever arm),
+/// small enough to stay on the same branch of the path.
+const NUDGE_RAD: f64 = 1e-3;
+
+/// Smallest relative decrease of the error for which a nudged descent
+/// replaces the stall.
+const NUDGE_GAIN: f64 = 1e-9;
+
 /// Ratio `λ_min/λ_max` of `J Jᵀ` below which σ_min is taken from faer's SVD
 /// of J instead of the eigenvalues of `J Jᵀ`: the eigenvalues carry an
 /// absolute error of about ε·λ_max, so σ_min from them keeps at least five
@@ -294,8 +304,63 @@ impl<'a> Solver<'a> {
         self.jacobian.fixed_view::<3, 1>(3, j).into_owned()
     }
 
-    /// Moves `q` to the closest point to `target` from where it is.
+    /// Moves `q` to the closest point to `target` from where it is: the
+    /// descent of [`Solver::descend`], and where it stalls off the target,
+    /// the same descent again from each revolute joint nudged by
+    /// ±[`NUDGE_RAD`], the first that ends closer standing. The descent is first
+    /// order: at a revolute joint whose column is orthogonal to the error (a
+    /// singular value of the joint, e.g. an arm straight along the error's
+    /// normal) it stops on a saddle, which a nudge leaves.
     fn solve(&mut self, target: &Point3<f64>, settings: &ClosestSettings) -> ClosestSample {
+        let mut best = self.descend(target, settings, settings.max_iterations);
+        if best.status != SampleStatus::Closest {
+            return best;
+        }
+        let revolute: Vec<usize> = (0..self.q.len())
+            .filter(|&j| self.chain.joints()[j].kind == JointKind::Revolute)
+            .collect();
+        let (best_q, best_tool, best_jacobian) = (self.q.clone(), self.tool, self.jacobian.clone());
+        let mut iterations = best.iterations;
+        for &j in &revolute {
+            for sign in [1.0, -1.0] {
+                let budget = settings.max_iterations.saturating_sub(iterations);
+                if budget == 0 {
+                    break;
+                }
+                self.q.copy_from_slice(&best_q);
+                let nudged = best_q[j] + sign * NUDGE_RAD;
+                self.q[j] = self.limits[j].map_or(nudged, |l| nudged.clamp(l.lower, l.upper));
+                self.tool = self
+                    .chain
+                    .jacobian_into(&self.q, &mut self.jacobian)
+                    .translation
+                    .vector;
+                let outcome = self.descend(target, settings, budget);
+                iterations += outcome.iterations + 1;
+                // The first nudge that leaves the stall stands.
+                if outcome.error_m < best.error_m * (1.0 - NUDGE_GAIN) {
+                    return ClosestSample {
+                        iterations,
+                        ..outcome
+                    };
+                }
+            }
+        }
+        self.q.copy_from_slice(&best_q);
+        self.tool = best_tool;
+        self.jacobian.copy_from(&best_jacobian);
+        best.iterations = iterations;
+        best
+    }
+
+    /// Levenberg–Marquardt from `q` towards `target`, at most `budget`
+    /// linear steps.
+    fn descend(
+        &mut self,
+        target: &Point3<f64>,
+        settings: &ClosestSettings,
+        budget: usize,
+    ) -> ClosestSample {
         let mut error = target.coords - self.tool;
         let mut error_m = error.norm();
         let mut damping = 0.0;
@@ -305,7 +370,7 @@ impl<'a> Solver<'a> {
             if error_m < settings.position_tol_m {
                 break SampleStatus::Reached;
             }
-            if iterations == settings.max_iterations {
+            if iterations == budget {
                 break SampleStatus::IterationLimit;
             }
             held_joints = self.hold(&error);

@@ -1,0 +1,313 @@
+//! The general evaluator and the verification stage: right answers for any
+//! catalog on any path (issue 10's laws).
+
+#![allow(clippy::unwrap_used)]
+
+use modik_modular::{
+    Catalog, CatalogDescription, Configuration, JointStart, ModularRobot, ModuleDescription,
+    SlotDescription,
+};
+use modik_path::nalgebra::{Point3, Vector3};
+use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
+use modik_search::{
+    EvaluationSettings, Evaluator, Method, SearchSettings, SortKey, Verify, search,
+};
+use modik_testkit::tol;
+use proptest::prelude::*;
+
+/// The tracker's tolerance: a sample is followed when its error is below it.
+const REACH_M: f64 = 1e-9;
+
+/// One module of a random catalog: a slide or a revolute joint about any
+/// axis, or the rotary module, with an end-effector offset and a range or
+/// none.
+fn module_description() -> impl Strategy<Value = ModuleDescription> {
+    let axis = prop::array::uniform3(-1.0..1.0f64)
+        .prop_filter("non-zero", |a| Vector3::from(*a).norm() > 0.2);
+    (
+        prop_oneof![Just("prismatic"), Just("revolute"), Just("rotary_zx")],
+        axis,
+        prop::array::uniform3(-0.3..0.3f64),
+        0.0..10.0f64,
+        any::<bool>(),
+    )
+        .prop_map(|(kind, axis, offset, mass_kg, limited)| {
+            let axes = (kind != "rotary_zx").then(|| vec![axis]);
+            let dof = if kind == "rotary_zx" { 2 } else { 1 };
+            let range = if kind == "prismatic" { 0.4 } else { 1.5 };
+            ModuleDescription {
+                label: String::new(),
+                kind: kind.to_owned(),
+                axes,
+                ranges: limited.then(|| vec![[-range, range]; dof]),
+                mass_kg,
+                inertia_kg_m2: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
+                centre_of_mass_m: offset.map(|c| 0.5 * c),
+                end_effector_m: offset,
+            }
+        })
+}
+
+/// A catalog of 2 to 4 modules with a slot of any pose per position.
+fn catalog() -> impl Strategy<Value = Catalog> {
+    let slot = (
+        prop::array::uniform3(-0.3..0.3f64),
+        prop::array::uniform3(-0.8..0.8f64),
+    )
+        .prop_map(|(translation_m, rotation_vector_rad)| SlotDescription {
+            translation_m,
+            rotation_vector_rad,
+        });
+    (
+        prop::collection::vec(module_description(), 2..=4),
+        prop::collection::vec(slot, 4),
+    )
+        .prop_map(|(modules, slots)| {
+            let modules = modules
+                .into_iter()
+                .enumerate()
+                .map(|(i, m)| ModuleDescription {
+                    label: (i + 1).to_string(),
+                    ..m
+                })
+                .collect();
+            Catalog::from_description(CatalogDescription {
+                name: "random".to_owned(),
+                slots,
+                modules,
+            })
+            .unwrap()
+        })
+}
+
+/// Smallest singular value of the position Jacobian (the `min(3, n)`-th)
+/// along a drawn trajectory for which tracking it is well posed: near a
+/// singularity the branches of the inverse kinematics meet, and a local
+/// tracker may leave the drawing one for another (or stall on the
+/// singularity), which is the tracker's honest answer but not this law's
+/// subject.
+const WELL_POSED_SIGMA: f64 = 1e-2;
+
+/// The path that `configuration` draws with its own forward kinematics along
+/// `q_j(t) = q_j(0) + a_j sin(ω_j t)`, `t ∈ [0, 1]`, 40 samples, from the
+/// middle of every range (0 when unlimited): inside the ranges, since
+/// `|a_j|` is at most a quarter of the half-range (of 1 for unlimited
+/// joints). `None` where the motion leaves the tool still (repeated points)
+/// or passes within [`WELL_POSED_SIGMA`] of a singularity.
+fn drawn_path(
+    catalog: &Catalog,
+    configuration: &Configuration,
+    waves: &[(f64, f64)],
+) -> Option<Path> {
+    let robot = ModularRobot::new(catalog, configuration).unwrap();
+    let start = JointStart::Middle.resolve(&robot).unwrap();
+    let chain = robot.chain().clone();
+    let amplitudes: Vec<(f64, f64)> = chain
+        .joints()
+        .iter()
+        .zip(waves.iter().cycle())
+        .map(|(joint, &(fraction, omega))| {
+            let half = joint.limits.map_or(1.0, |l| 0.5 * l.span());
+            (0.25 * half * fraction, omega)
+        })
+        .collect();
+    let joints_at = move |t: f64| -> Vec<f64> {
+        start
+            .iter()
+            .zip(&amplitudes)
+            .map(|(q0, (a, omega))| q0 + a * (omega * t).sin())
+            .collect()
+    };
+    let well_posed = (0..=40).all(|k| {
+        let jacobian = chain.jacobian(&joints_at(f64::from(k) / 40.0));
+        let position = jacobian.fixed_rows::<3>(3).into_owned();
+        let sigma = position.svd(false, false).singular_values;
+        sigma.iter().copied().fold(f64::INFINITY, f64::min) >= WELL_POSED_SIGMA
+    });
+    if !well_posed {
+        return None;
+    }
+    let curve = Parametric::new(Interval::new(0.0, 1.0), move |t: f64| {
+        Point3::from(chain.forward_kinematics(&joints_at(t)).translation.vector)
+    });
+    Path::from_curve(&curve, &Sampling::Count { n: 40 }).ok()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn a_path_drawn_by_a_configuration_is_reached_by_it_and_ranks_it_first(
+        catalog in catalog(),
+        order in Just(vec![0usize, 1, 2, 3]).prop_shuffle(),
+        len in 1..=4usize,
+        waves in prop::collection::vec((-1.0..1.0f64, 0.5..3.0f64), 6),
+    ) {
+        let len = len.min(catalog.len());
+        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
+        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let path = drawn_path(&catalog, &configuration, &waves);
+        prop_assume!(path.is_some());
+        let path = path.unwrap();
+        let mut settings = SearchSettings::for_catalog(&catalog);
+        settings.evaluation.start = JointStart::Middle;
+        settings.sort_by = SortKey::MaxError;
+        settings.verify = Verify::All;
+        let ranking = search(&catalog, &path, &settings).unwrap();
+        let position = ranking
+            .results
+            .iter()
+            .position(|r| r.evaluation.configuration == configuration)
+            .unwrap();
+        let drawn = ranking.results[position].evaluation.metrics();
+        prop_assert!(drawn.max_error_m <= REACH_M, "its own path: {}", drawn.max_error_m);
+        prop_assert!(drawn.reachable);
+        for r in &ranking.results[..position] {
+            let m = r.evaluation.metrics();
+            prop_assert!(m.max_error_m <= REACH_M, "{} ranks above with {}", r.evaluation.label, m.max_error_m);
+        }
+    }
+
+    #[test]
+    fn a_tracked_error_is_that_of_the_forward_kinematics_of_its_joint_trajectory(
+        catalog in catalog(),
+        order in Just(vec![0usize, 1, 2, 3]).prop_shuffle(),
+        len in 1..=4usize,
+        centre in prop::array::uniform3(-0.5..0.5f64),
+        radius in 0.05..0.5f64,
+    ) {
+        // Any path, reachable or not: a helix about a random centre.
+        let len = len.min(catalog.len());
+        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
+        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let centre = Vector3::from(centre);
+        let curve = Parametric::new(Interval::new(0.0, 6.0), move |t: f64| {
+            Point3::from(centre + Vector3::new(radius * t.cos(), radius * t.sin(), 0.05 * t))
+        });
+        let path = Path::from_curve(&curve, &Sampling::Count { n: 30 }).unwrap();
+        let settings = EvaluationSettings::for_catalog(&catalog);
+        let evaluator = Evaluator::new(&catalog, &path, &settings).unwrap();
+        let followed = evaluator.follow(&configuration, Some(Method::Track)).unwrap();
+        let verified = evaluator.verify(evaluator.evaluate(&configuration).unwrap()).unwrap();
+        let metrics = verified.metrics();
+        let mut max_m: f64 = 0.0;
+        for k in 0..followed.run.trajectory.sample_count() {
+            let q = followed.run.trajectory.sample(k);
+            prop_assert!(followed.placed.chain.within_limits(q), "sample {} leaves a range", k);
+            let tool = followed.placed.chain.forward_kinematics(q).translation.vector;
+            let independent = (path.points()[k].coords - tool).norm();
+            // The reported error is the independent one (to the round-off of
+            // one forward kinematics), never below it.
+            prop_assert!(followed.run.error.per_sample_m[k] >= independent - tol::REPLAY);
+            prop_assert!((followed.run.error.per_sample_m[k] - independent).abs() <= tol::REPLAY);
+            max_m = max_m.max(independent);
+        }
+        prop_assert!(metrics.max_error_m >= max_m - tol::REPLAY, "{} < {}", metrics.max_error_m, max_m);
+        prop_assert!(metrics.max_error_m.is_finite() && metrics.mean_error_m.is_finite());
+    }
+}
+
+/// A helix of radius 5 cm about the three-stage robot's tool at its home,
+/// rising 2 cm over two turns.
+fn helix_near_the_three_stage_tool(n: usize) -> Path {
+    let curve = Parametric::new(Interval::new(0.0, 4.0 * std::f64::consts::PI), |t: f64| {
+        Point3::new(
+            0.31 + 0.05 * t.cos(),
+            0.3 + 0.05 * t.sin(),
+            1.95 + 0.02 * t / (4.0 * std::f64::consts::PI),
+        )
+    });
+    Path::from_curve(&curve, &Sampling::Count { n }).unwrap()
+}
+
+#[test]
+fn a_helix_near_the_three_stage_tool_has_errors_bounded_by_its_distance_to_the_workspace() {
+    // No module of the three-stage robot moves its tool along y, so every
+    // configuration's workspace lies in the plane y = 0.3 of its home tool
+    // (slots stack along y by 0.3 m in all). Each sample's error is at
+    // least |y − 0.3| (≤ 5 cm). In 1-2-3 the slides and the disk reach the
+    // helix's x–z projection from the home (x from 0.31 − 0.095 up, z from
+    // 1.95 to 2.1), so its error is exactly that distance.
+    let catalog = Catalog::three_stage_robot();
+    let path = helix_near_the_three_stage_tool(200);
+    let settings = SearchSettings {
+        verify: Verify::All,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let ranking = search(&catalog, &path, &settings).unwrap();
+    assert_eq!(ranking.results.len(), 15);
+    let off_plane_m: Vec<f64> = path.points().iter().map(|p| (p.y - 0.3).abs()).collect();
+    let bound = off_plane_m.iter().copied().fold(0.0, f64::max);
+    assert!((bound - 0.05).abs() < 1e-3, "{bound}");
+    let evaluator = Evaluator::new(&catalog, &path, &settings.evaluation).unwrap();
+    for entry in &ranking.results {
+        let e = &entry.evaluation;
+        let m = e.metrics();
+        assert!(
+            m.max_error_m.is_finite() && m.mean_error_m.is_finite(),
+            "{}",
+            e.label
+        );
+        assert!(
+            m.max_error_m >= bound - tol::REPLAY,
+            "{}: {}",
+            e.label,
+            m.max_error_m
+        );
+        if e.label == "(123)" {
+            let run = evaluator
+                .follow(&e.configuration, Some(Method::Track))
+                .unwrap()
+                .run;
+            for (k, (&error, &distance)) in
+                run.error.per_sample_m.iter().zip(&off_plane_m).enumerate()
+            {
+                assert!(
+                    (error - distance).abs() <= 2.0 * REACH_M,
+                    "{} sample {k}: error {error}, distance {distance}",
+                    e.label
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn on_the_idealised_simple_robot_the_tracker_reaches_wherever_the_simple_ik_does() {
+    let catalog = Catalog::simple_robot();
+    let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.005 }).unwrap();
+    let evaluator = Evaluator::new(&catalog, &path, &EvaluationSettings::simple_robot()).unwrap();
+    let mut both = 0;
+    let full = Configuration::parse(&catalog, "(1234)").unwrap();
+    for configuration in catalog.configurations() {
+        let screen = evaluator
+            .follow(&configuration, Some(Method::SimpleIk))
+            .unwrap();
+        let tracked = evaluator
+            .follow(&configuration, Some(Method::Track))
+            .unwrap();
+        for (k, (&s, &t)) in screen
+            .run
+            .error
+            .per_sample_m
+            .iter()
+            .zip(&tracked.run.error.per_sample_m)
+            .enumerate()
+        {
+            assert!(
+                configuration != full || s.max(t) <= REACH_M,
+                "(1234) sample {k}: {s}, {t}"
+            );
+            if s <= REACH_M {
+                assert!(
+                    t <= REACH_M,
+                    "{configuration:?} sample {k}: simple-ik {s}, tracker {t}"
+                );
+                let gap = (screen.run.generated[k] - tracked.run.generated[k]).norm();
+                assert!(gap <= 2.0 * REACH_M, "{configuration:?} sample {k}: {gap}");
+                both += 1;
+            }
+        }
+    }
+    assert!(both >= path.point_count(), "{both} samples reached by both");
+}
