@@ -16,7 +16,7 @@ use crate::input::{load_catalog, load_path};
 use crate::progress::Progress;
 
 /// The `schema` value of the JSON document (docs/search-json.md).
-pub const JSON_SCHEMA: &str = "modik-rank/1";
+pub const JSON_SCHEMA: &str = "modik-rank/2";
 
 /// The JSON document `--json` writes: where the numbers come from, then the
 /// library's [`Ranking`] as it is.
@@ -26,6 +26,7 @@ struct Document<'a> {
     catalog: CatalogInfo<'a>,
     path: PathInfo<'a>,
     method: &'static str,
+    placement: &'static str,
     #[serde(flatten)]
     ranking: &'a Ranking,
 }
@@ -161,6 +162,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
                 points: path.point_count(),
             },
             method,
+            placement: settings.evaluation.placement.name(),
             ranking: &ranking,
         };
         let mut text = serde_json::to_string_pretty(&document)

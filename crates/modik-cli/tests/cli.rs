@@ -108,7 +108,8 @@ fn readme_walkthrough_works_as_written() {
     // Step 5: every configuration, by max error, including the new module.
     let document: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ranking.json")).unwrap()).unwrap();
-    assert_eq!(document["schema"], "modik-rank/1");
+    assert_eq!(document["schema"], "modik-rank/2");
+    assert_eq!(document["placement"], "absolute");
     assert_eq!(document["sort_by"], "max-error");
     let results = document["results"].as_array().unwrap();
     assert_eq!(results.len(), 64);
