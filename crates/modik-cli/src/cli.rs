@@ -180,9 +180,9 @@ pub struct TrackArgs {
     pub arm: Option<PathBuf>,
     #[command(flatten)]
     pub path: PathArgs,
-    /// How each sample is reached.
-    #[arg(long, value_enum, default_value = "newton")]
-    pub mode: ModeName,
+    /// How each sample is reached (default: newton).
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeName>,
     /// Start joint values, comma-separated (rad or m; default: the paper's
     /// start for the built-in arm on its task path, else all zero).
     #[arg(
@@ -195,6 +195,16 @@ pub struct TrackArgs {
     /// Write the CSV here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// The paper's pipeline instead of tracking the path directly: this
+    /// configuration (e.g. `(1234)`) of `--catalog` follows the path by the
+    /// simple-IK step, and its tool increments and rotary turns are mapped
+    /// onto the arm (angle sums of eq 28, null-space posture, one damped
+    /// closed-loop step per sample; `--mode` does not apply).
+    #[arg(long, value_name = "CONFIG", conflicts_with = "mode")]
+    pub increments_from: Option<String>,
+    /// The module catalog of `--increments-from` (default: the simple robot).
+    #[arg(long, value_name = "FILE", requires = "increments_from")]
+    pub catalog: Option<PathBuf>,
 }
 
 /// Tracking modes.

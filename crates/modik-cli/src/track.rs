@@ -5,11 +5,13 @@ use std::io::Write as _;
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
 use modik_mapping::{Chain, MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, track};
+use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
+use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_arm};
 
 use crate::atomic::write_atomically;
 use crate::cli::{CurveName, ModeName, TrackArgs};
-use crate::input::{load_arm, load_path};
+use crate::input::{load_arm, load_catalog, load_path};
 
 /// Runs `modik track`.
 ///
@@ -28,14 +30,26 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         None if built_in => PAPER_ARM_Q_START.to_vec(),
         None => vec![0.0; chain.dof()],
     };
-    let config = match args.mode {
-        ModeName::Newton => MappingConfig::reference(),
-        ModeName::ClosedLoop => MappingConfig::reference_closed_loop(),
-        ModeName::OpenLoop => MappingConfig::reference_open_loop(),
+    let (trajectory, targets) = match &args.increments_from {
+        Some(label) => {
+            let (catalog, catalog_source) = load_catalog(args.catalog.as_deref())?;
+            pipeline(&catalog, label, &path, &chain, start).with_context(|| {
+                format!("mapping {label} of {catalog_source} on {path_source} onto {arm_source}")
+            })?
+        }
+        None => {
+            let config = match args.mode.unwrap_or(ModeName::Newton) {
+                ModeName::Newton => MappingConfig::reference(),
+                ModeName::ClosedLoop => MappingConfig::reference_closed_loop(),
+                ModeName::OpenLoop => MappingConfig::reference_open_loop(),
+            };
+            let task = Task::from_path(&path);
+            let trajectory = track(&chain, &task, &start, &config)
+                .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
+            (trajectory, task)
+        }
     };
-    let trajectory = track(&chain, &Task::from_path(&path), &start, &config)
-        .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
-    let bytes = csv_bytes(&chain, &path, &trajectory)?;
+    let bytes = csv_bytes(&chain, &targets, path.times(), &trajectory)?;
     match &args.out {
         Some(file) => write_atomically(file, &bytes)?,
         None => std::io::stdout()
@@ -44,8 +58,12 @@ pub fn run(args: &TrackArgs) -> Result<()> {
             .context("cannot write to standard output")?,
     }
     let summary = trajectory.summary();
+    let against = match &args.increments_from {
+        Some(label) => format!(" (against {label}'s tool path moved to the arm's start)"),
+        None => String::new(),
+    };
     eprintln!(
-        "tracked {} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m, {} flagged",
+        "tracked {} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m{against}, {} flagged",
         summary.samples,
         summary.mean_error_m,
         summary.max_error_m,
@@ -54,9 +72,35 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     Ok(())
 }
 
+/// The paper's pipeline: `label` of `catalog` follows `path` by the
+/// simple-IK step (the path point as its tool, Table 4's placement), and its
+/// motion is mapped onto `arm` from `start`; the trajectory and the task.
+fn pipeline(
+    catalog: &Catalog,
+    label: &str,
+    path: &Path,
+    arm: &Chain,
+    start: Vec<f64>,
+) -> Result<(Trajectory, Task)> {
+    let configuration = Configuration::parse(catalog, label)?;
+    let settings = EvaluationSettings {
+        label_style: LabelStyle::Compact,
+        ..EvaluationSettings::simple_robot()
+    };
+    let evaluator = Evaluator::new(catalog, path, &settings)?;
+    let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
+    let run = map_onto_arm(&followed, arm, &ArmMapping::paper(start))?;
+    Ok((run.trajectory, run.task))
+}
+
 /// One row per sample: the diagnostics (from `sample` on), the sample's
 /// time, target and reached position, and the joint values.
-fn csv_bytes(chain: &Chain, path: &Path, trajectory: &Trajectory) -> Result<Vec<u8>> {
+fn csv_bytes(
+    chain: &Chain,
+    task: &Task,
+    times: Option<&[f64]>,
+    trajectory: &Trajectory,
+) -> Result<Vec<u8>> {
     let steps = trajectory.steps();
     let Some(first) = steps.first() else {
         return Ok(Vec::new());
@@ -79,9 +123,8 @@ fn csv_bytes(chain: &Chain, path: &Path, trajectory: &Trajectory) -> Result<Vec<
         .has_headers(false)
         .from_writer(Vec::new());
     writer.write_record(&header)?;
-    let times = path.times();
     for (k, step) in steps.iter().enumerate() {
-        let target = path.points()[k];
+        let target = task.targets()[k].position_m;
         let achieved = trajectory.achieved_m()[k];
         let t = times.map(|t| t[k]);
         writer.serialize((

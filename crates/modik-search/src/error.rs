@@ -45,6 +45,20 @@ pub enum Error {
         /// What went wrong.
         error: Box<modik_mapping::Error>,
     },
+    /// The configuration mapped onto an arm has no rotary module, so there
+    /// are no turns for the arm's angle sums.
+    #[error("the configuration has no rotary_zx module, whose turns the arm's angle sums take")]
+    NoRotaryModule,
+    /// The arm has no revolute joint about its local axis for one angle
+    /// sum of Eq. (28).
+    #[error("the arm has no revolute joint about its local {axis} axis for the angle sum of eq 28")]
+    NoAngleSumJoints {
+        /// `z` or `y`.
+        axis: &'static str,
+    },
+    /// The mapping onto an arm failed.
+    #[error(transparent)]
+    Mapping(Box<modik_mapping::Error>),
     /// The planar method was asked for on a path that is not planar.
     #[error("configuration {label}: the planar method needs a planar path")]
     NotPlanar {

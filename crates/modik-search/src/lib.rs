@@ -4,6 +4,7 @@ mod cost;
 mod equivalence;
 mod error;
 mod evaluate;
+mod pipeline;
 mod search;
 mod sort;
 mod stream;
@@ -14,6 +15,7 @@ pub use error::{Error, Result};
 pub use evaluate::{
     Evaluation, EvaluationSettings, Evaluator, FollowMethod, Followed, Method, Metrics, evaluate,
 };
+pub use pipeline::{ArmMapping, ArmRun, arm_task, map_onto_arm};
 pub use search::{
     Ranked, Ranking, SearchProgress, SearchSettings, Verify, search, search_with_progress,
 };

@@ -311,3 +311,44 @@ fn on_the_idealised_simple_robot_the_tracker_reaches_wherever_the_simple_ik_does
     }
     assert!(both >= path.point_count(), "{both} samples reached by both");
 }
+
+#[test]
+fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
+    use modik_mapping::{PAPER_ARM_Q_START, paper_arm, paper_arm_task_curve};
+    use modik_search::{ArmMapping, Error, map_onto_arm};
+    let catalog = Catalog::simple_robot();
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 0.002 }).unwrap();
+    let evaluator = Evaluator::new(&catalog, &path, &EvaluationSettings::simple_robot()).unwrap();
+    let arm = paper_arm();
+    let mapping = ArmMapping::paper(PAPER_ARM_Q_START.to_vec());
+    let full = Configuration::parse(&catalog, "(1234)").unwrap();
+    let followed = evaluator.follow(&full, Some(Method::SimpleIk)).unwrap();
+    let run = map_onto_arm(&followed, &arm, &mapping).unwrap();
+    let trajectory = &run.trajectory;
+    assert_eq!(trajectory.len(), path.point_count());
+    // The task starts at the arm's tool and moves by the simple robot's
+    // increments: with all four modules, along the path itself.
+    for (target, point) in run.task.targets().iter().zip(path.points()) {
+        assert!((target.position_m - point).norm() <= tol::REPLAY);
+    }
+    // Eq 28: Σ of the z joints moves by θ_z, Σ of the y joints by θ_x, to
+    // the accuracy each sample reports.
+    let simple = &followed.run.trajectory;
+    for k in 0..trajectory.len() {
+        let q = trajectory.joints(k);
+        let sum = |joints: &[usize]| joints.iter().map(|&j| q[j] - PAPER_ARM_Q_START[j]).sum::<f64>();
+        let turned_z = simple.sample(k)[3] - simple.sample(0)[3];
+        let turned_x = simple.sample(k)[4] - simple.sample(0)[4];
+        let reported = trajectory.steps()[k].angle_sum_error_rad;
+        assert!((sum(&[1, 2, 4]) - turned_z).abs() <= reported + tol::REPLAY, "sample {k}");
+        assert!((sum(&[0, 3, 5]) - turned_x).abs() <= reported + tol::REPLAY, "sample {k}");
+        assert!(reported <= 1e-6, "sample {k}: {reported}");
+    }
+    let summary = trajectory.summary();
+    assert!(summary.mean_error_m <= 1e-4, "{}", summary.mean_error_m);
+    // Without the rotary module there are no turns to map.
+    let slides = Configuration::parse(&catalog, "(123)").unwrap();
+    let followed = evaluator.follow(&slides, Some(Method::SimpleIk)).unwrap();
+    let error = map_onto_arm(&followed, &arm, &mapping).unwrap_err();
+    assert!(matches!(error, Error::NoRotaryModule), "{error}");
+}

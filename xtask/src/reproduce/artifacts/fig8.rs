@@ -9,7 +9,7 @@ use modik_mapping::{
 };
 use modik_modular::{Catalog, Configuration};
 use modik_path::{Path, Sampling};
-use modik_search::{EvaluationSettings, Evaluator};
+use modik_search::{ArmMapping, EvaluationSettings, Evaluator, map_onto_arm};
 use modik_transport::{RobotAlongPath, measured_error, transported_error};
 
 use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
@@ -32,6 +32,8 @@ const DT_S: f64 = 1e-3;
 const SIMPLE_CONFIGURATION: &str = "(1234)";
 /// SPEC §7 / issue: the transported error equals the measured one to 1e-12 m.
 const TRANSPORT_IDENTITY_BOUND_M: f64 = 1e-12;
+/// A position difference invisible in Fig. 8 (a 0.5 m path): 0.1 mm.
+const VISIBLE_M: f64 = 1e-4;
 /// `--check` tolerance of position and error columns: Newton residuals and
 /// transport differences are round-off (≤ 1e-11 m) without stable digits.
 const POSITION_TOLERANCE: Tolerance = Tolerance {
@@ -49,7 +51,11 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.parameter("simple_configuration", SIMPLE_CONFIGURATION);
     output.parameter(
         "arm_mode",
-        "min-norm Newton to 1e-9 m per sample (MappingConfig::reference)",
+        "the paper's pipeline: the simple robot (1234)'s tool increments and rotary turns as \
+         the arm's task (position from the arm's start, Σ z-joints and Σ y-joints from their \
+         start sums, eq 28), one damped (λ = 1e-4) minimum-norm step per sample with error \
+         feedback and a null-space drift to the start posture (gain 0.1); min-norm Newton to \
+         1e-9 m on the same path is the reference",
     );
     output.parameter("q_start_rad", PAPER_ARM_Q_START);
 
@@ -75,9 +81,12 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         .fold(0.0, f64::max);
     let simple = RobotAlongPath::new(simple_poses, Point3::origin())?;
 
-    // The arm: Newton per sample from q_start.
+    // The arm: the simple robot's increments and turns mapped onto it
+    // (the paper's pipeline, eqs 23–36), against Newton on the same path.
     let arm_chain = paper_arm();
-    let trajectory = track(
+    let mapping = ArmMapping::paper(PAPER_ARM_Q_START.to_vec());
+    let trajectory = map_onto_arm(&simple_followed, &arm_chain, &mapping)?.trajectory;
+    let newton = track(
         &arm_chain,
         &Task::from_path(&path),
         &PAPER_ARM_Q_START,
@@ -87,6 +96,13 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         .joint_rows()
         .map(|q| arm_chain.forward_kinematics(q))
         .collect();
+    let pipeline = trajectory.summary();
+    let newton_summary = newton.summary();
+    let angle_sum_max_rad = trajectory
+        .steps()
+        .iter()
+        .map(|s| s.angle_sum_error_rad)
+        .fold(0.0, f64::max);
     let arm = RobotAlongPath::new(arm_poses.clone(), Point3::origin())?;
 
     let eps_simple = measured_error(&points, &simple)?;
@@ -169,12 +185,52 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
          reported path",
     ));
     output.summary.push(SummaryRow::against_spec(
-        "arm_mean_error",
+        "arm_newton_mean_error",
         "m",
-        mean_norm(&eps_arm),
+        newton_summary.mean_error_m,
         0.0,
         1e-9,
-        "SPEC §6: Newton to 1e-9 m per sample; the paper's Fig. 8 shows no visible difference",
+        "SPEC §6: Newton to 1e-9 m per sample on the same path, the reference",
+    ));
+    let jump = simple_run.max_joint_jump();
+    let jump_text = jump.map_or_else(String::new, |j| {
+        format!(
+            "; the simple robot's largest joint change between samples is {:.3e} ({}) at \
+             sample {}",
+            j.size, simple_run.joint_names[j.joint], j.sample
+        )
+    });
+    output.summary.push(SummaryRow::against_spec(
+        "arm_pipeline_mean_error",
+        "m",
+        pipeline.mean_error_m,
+        newton_summary.mean_error_m,
+        VISIBLE_M,
+        "the paper's pipeline (the simple robot's increments and turns mapped onto the arm, \
+         angle sums of eq 28, null-space posture, one damped closed-loop step per sample) \
+         against Newton on the same path, within 0.1 mm (no visible difference in Fig. 8); \
+         SPEC §6's position-only closed loop has mean 6.57e-6 m",
+    ));
+    output.summary.push(SummaryRow::against_spec(
+        "arm_pipeline_max_error",
+        "m",
+        pipeline.max_error_m,
+        newton_summary.max_error_m,
+        VISIBLE_M,
+        &format!(
+            "the pipeline's largest position error against Newton's, at sample {} (one \
+             step per sample falls behind where the angle sums ask for a fast turn){jump_text}",
+            pipeline.max_error_sample
+        ),
+    ));
+    output.summary.push(SummaryRow::against_spec(
+        "arm_pipeline_angle_sum_error",
+        "rad",
+        angle_sum_max_rad,
+        0.0,
+        1e-4,
+        "the arm's z- and y-joint sums follow the simple robot's θ_z and θ_x (eq 28) to \
+         the closed loop's one-step accuracy",
     ));
     output.summary.push(SummaryRow::against_spec(
         "simple_mean_error",
