@@ -420,18 +420,40 @@ fn track_maps_a_configuration_s_increments_onto_the_arm() {
     let dir = scratch("pipeline");
     let output = modik(
         &dir,
-        &["track", "--increments-from", "(1234)", "--dt", "0.01", "-o", "arm.csv"],
+        &[
+            "track",
+            "--increments-from",
+            "(1234)",
+            "--dt",
+            "0.01",
+            "-o",
+            "arm.csv",
+        ],
     );
     assert_success(&output);
     let text = std::fs::read_to_string(dir.join("arm.csv")).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    assert!(header.contains("angle_sum_error_rad") && header.contains("q6_rad"), "{header}");
+    assert!(
+        header.contains("angle_sum_error_rad") && header.contains("q6_rad"),
+        "{header}"
+    );
     assert_eq!(lines.count(), 105);
-    assert!(stderr(&output).contains("(1234)'s tool path"), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("(1234)'s tool path"),
+        "{}",
+        stderr(&output)
+    );
     // A configuration without the rotary module has no turns to map.
-    let output = modik(&dir, &["track", "--increments-from", "(123)", "--dt", "0.01"]);
+    let output = modik(
+        &dir,
+        &["track", "--increments-from", "(123)", "--dt", "0.01"],
+    );
     assert!(!output.status.success());
-    assert!(stderr(&output).contains("no rotary_zx module"), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("no rotary_zx module"),
+        "{}",
+        stderr(&output)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

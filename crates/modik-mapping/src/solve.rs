@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::arm::{ReachBound, reach_bound_m};
 use crate::config::{MappingConfig, StepSolver, TrackingMode};
 use crate::error::{Error, Result};
-use crate::step::{Damping, normal_equations_step, solve_linearised};
+use crate::step::{Damping, gram_step, normal_equations_step, solve_linearised};
 use crate::task::{Target, check_joints};
 
 /// What one linear step reported.
@@ -275,6 +275,30 @@ impl<'a> Engine<'a> {
             }
         }
         let rows = target.rows();
+        // Position rows alone, without null-space motion: the SVD's step
+        // from the 3 × 3 Gram matrix where it is well conditioned.
+        let secondary_active = with_secondary && self.config.secondary.is_active();
+        if rows == 3
+            && !secondary_active
+            && let Some(gram) = gram_step(
+                &self.jacobian6,
+                &position_rhs,
+                &self.config.step,
+                &mut self.delta,
+            )
+        {
+            for (v, d) in q.iter_mut().zip(&self.delta) {
+                *v += d;
+            }
+            return Ok(StepReport {
+                rows: 3,
+                rank: Some(3),
+                sigma_max: Some(gram.sigma_max),
+                sigma_min: Some(gram.sigma_min),
+                damping_m: gram.damping_m,
+                linear_residual: Some(gram.residual),
+            });
+        }
         let dof = self.chain.dof();
         let mut jacobian = DMatrix::zeros(rows, dof);
         jacobian

@@ -356,6 +356,92 @@ pub fn solve_linearised(
     })
 }
 
+/// Smallest `λ_min / λ_max` of `G = J_c J_cᵀ` for which [`gram_step`] trusts
+/// its eigenvalues: they carry an absolute error of about `3ε·λ_max`, so the
+/// singular values `σ_i = √λ_i` keep a relative accuracy of `≈ 1.5ε/ratio`,
+/// better than 1e-7 above this ratio (`cond(J_c) ≤ 1e4`); below it faer's
+/// SVD is taken.
+const GRAM_MIN_EIGENVALUE_RATIO: f64 = 1e-8;
+
+/// A position step solved by [`gram_step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GramStep {
+    /// Largest singular value.
+    pub(crate) sigma_max: f64,
+    /// Smallest singular value.
+    pub(crate) sigma_min: f64,
+    /// The damping λ applied.
+    pub(crate) damping_m: f64,
+    /// `|J_c δ − Δ|`.
+    pub(crate) residual: f64,
+}
+
+/// The step of [`solve_linearised`] for the three position rows (3–5) of a
+/// geometric Jacobian with at least three joints, without a secondary
+/// objective, from the eigen-decomposition of the 3 × 3 Gram matrix instead
+/// of an SVD of `J_c`:
+///
+/// ```text
+/// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i,  v_i = J_cᵀ u_i / σ_i
+/// δ = Σ_i f(σ_i) v_i u_iᵀ Δ = J_cᵀ Σ_i u_i (u_iᵀ Δ) / (σ_i² + λ²)
+/// ```
+///
+/// the same singular values, rank (3), damping and minimum-norm step. Writes
+/// δ into `delta`, or returns `None` (leaving `delta` untouched) when `G` is
+/// too ill-conditioned for its eigenvalues to give the singular values
+/// ([`GRAM_MIN_EIGENVALUE_RATIO`]), has fewer than three joints, or has a
+/// rank below 3 under the cut-off, so that the caller takes faer's SVD.
+pub(crate) fn gram_step(
+    jacobian6: &Matrix6xX<f64>,
+    rhs: &Vector3<f64>,
+    config: &StepConfig,
+    delta: &mut [f64],
+) -> Option<GramStep> {
+    let cols = jacobian6.ncols();
+    if cols < 3 {
+        return None;
+    }
+    let mut gram = Matrix3::zeros();
+    for column in jacobian6.column_iter() {
+        let c = column.fixed_rows::<3>(3);
+        gram += c * c.transpose();
+    }
+    let eigen = gram.symmetric_eigen();
+    // Nonincreasing order.
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
+    let (lambda_max, lambda_min) = (eigen.eigenvalues[order[0]], eigen.eigenvalues[order[2]]);
+    // Written so that NaN eigenvalues also refuse.
+    if !(lambda_min > GRAM_MIN_EIGENVALUE_RATIO * lambda_max) {
+        return None;
+    }
+    let sigma = order.map(|i| eigen.eigenvalues[i].sqrt());
+    let threshold = config.rank_cutoff.threshold(sigma[0], 3, cols);
+    // A rank below 3 (only under a custom cut-off) is faer's to decide:
+    // consistent or not.
+    if sigma[2] <= threshold {
+        return None;
+    }
+    let damping_m = config.damping.lambda(sigma[2]);
+    let mut y = Vector3::zeros();
+    for (&i, &s) in order.iter().zip(&sigma) {
+        let u = eigen.eigenvectors.column(i);
+        y += u * (u.dot(rhs) / (s * s + damping_m * damping_m));
+    }
+    let mut reached = Vector3::zeros();
+    for (d, column) in delta.iter_mut().zip(jacobian6.column_iter()) {
+        let c = column.fixed_rows::<3>(3);
+        *d = c.dot(&y);
+        reached += c * *d;
+    }
+    Some(GramStep {
+        sigma_max: sigma[0],
+        sigma_min: sigma[2],
+        damping_m,
+        residual: (reached - rhs).norm(),
+    })
+}
+
 /// Smallest `det(A) / tr(A)³` for which the normal equations are trusted.
 /// Since `det(A)/tr(A)³ ≤ λ_min/λ_max`, it guarantees `cond(A) ≤ 1e8`, so
 /// `cond(J) ≤ 1e4` and the Cholesky solve loses at most ≈ 1e8·ε ≈ 2e-8 of
@@ -397,6 +483,67 @@ pub(crate) fn normal_equations_step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// A geometric Jacobian whose position rows are `U diag(σ) Vᵀ` with
+    /// `σ = (1, s, c)`: orthonormal `U` (3 × 3) and `V` (n × 3) from QR of
+    /// seeded entries.
+    fn jacobian_with(entries: &[f64], n: usize, s: f64, c: f64) -> Matrix6xX<f64> {
+        let u = DMatrix::from_column_slice(3, 3, &entries[..9]).qr().q();
+        let v = DMatrix::from_column_slice(n, 3, &entries[9..9 + 3 * n])
+            .qr()
+            .q();
+        let position =
+            u * DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, s, c])) * v.transpose();
+        let mut j = Matrix6xX::zeros(n);
+        j.fixed_rows_mut::<3>(3).copy_from(&position);
+        j
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// The Gram step is faer's SVD step (singular values, minimum-norm
+        /// δ, residual) wherever it trusts itself, and declines the
+        /// ill-conditioned rest.
+        #[test]
+        fn gram_step_equals_the_svd_step(
+            entries in proptest::collection::vec(-1.0..1.0f64, 30),
+            n in 3usize..=7,
+            decades in 0.0..6.0f64,
+            middle in 0.0..1.0f64,
+            rhs in proptest::array::uniform3(-1.0..1.0f64),
+            damped in any::<bool>(),
+        ) {
+            let c = 10f64.powf(-decades);
+            let s = c + (1.0 - c) * middle;
+            let j = jacobian_with(&entries, n, s, c);
+            let rhs = Vector3::from(rhs);
+            let config = if damped { StepConfig::damped(1e-4) } else { StepConfig::minimum_norm() };
+            let mut delta = vec![0.0; n];
+            let gram = gram_step(&j, &rhs, &config, &mut delta);
+            let position = DMatrix::from_fn(3, n, |r, k| j[(3 + r, k)]);
+            let svd = solve_linearised(&position, &DVector::from_column_slice(rhs.as_slice()), None, &config).unwrap();
+            let kappa = svd.condition_number();
+            // The eigenvalues of J Jᵀ are exact to ≈ 3ε λ_max, so σ_i to
+            // ≈ 1.5ε σ_max²/σ_i, and the solve to ≈ ε κ² relative.
+            let tolerance = 64.0 * f64::EPSILON * kappa * kappa;
+            match gram {
+                Some(g) => {
+                    prop_assert!(kappa <= 1.01e4, "trusted at κ = {kappa:e}");
+                    prop_assert!((g.sigma_max - svd.sigma_max()).abs() <= tolerance * svd.sigma_max());
+                    prop_assert!((g.sigma_min - svd.sigma_min()).abs() <= tolerance * svd.sigma_min(), "{} vs {}", g.sigma_min, svd.sigma_min());
+                    prop_assert_eq!(g.damping_m, svd.damping_m);
+                    let scale = svd.delta.norm().max(1.0);
+                    for (a, b) in delta.iter().zip(svd.delta.iter()) {
+                        prop_assert!((a - b).abs() <= tolerance * scale, "{a} vs {b} at κ = {kappa:e}");
+                    }
+                    prop_assert!((g.residual - svd.constraint_residual).abs() <= tolerance * rhs.norm().max(1.0));
+                }
+                None => prop_assert!(kappa >= 0.99e4, "declined at κ = {kappa:e}"),
+            }
+        }
+    }
 
     #[test]
     fn adaptive_damping_is_zero_away_from_singularity() {

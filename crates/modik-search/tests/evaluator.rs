@@ -336,12 +336,23 @@ fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
     let simple = &followed.run.trajectory;
     for k in 0..trajectory.len() {
         let q = trajectory.joints(k);
-        let sum = |joints: &[usize]| joints.iter().map(|&j| q[j] - PAPER_ARM_Q_START[j]).sum::<f64>();
+        let sum = |joints: &[usize]| {
+            joints
+                .iter()
+                .map(|&j| q[j] - PAPER_ARM_Q_START[j])
+                .sum::<f64>()
+        };
         let turned_z = simple.sample(k)[3] - simple.sample(0)[3];
         let turned_x = simple.sample(k)[4] - simple.sample(0)[4];
         let reported = trajectory.steps()[k].angle_sum_error_rad;
-        assert!((sum(&[1, 2, 4]) - turned_z).abs() <= reported + tol::REPLAY, "sample {k}");
-        assert!((sum(&[0, 3, 5]) - turned_x).abs() <= reported + tol::REPLAY, "sample {k}");
+        assert!(
+            (sum(&[1, 2, 4]) - turned_z).abs() <= reported + tol::REPLAY,
+            "sample {k}"
+        );
+        assert!(
+            (sum(&[0, 3, 5]) - turned_x).abs() <= reported + tol::REPLAY,
+            "sample {k}"
+        );
         assert!(reported <= 1e-6, "sample {k}: {reported}");
     }
     let summary = trajectory.summary();
