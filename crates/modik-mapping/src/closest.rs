@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::step::positive;
+use crate::step::{Gram, positive};
 use crate::svd::{SvdKind, svd};
 use crate::task::check_joints;
 
@@ -173,12 +173,6 @@ const NUDGE_RAD: f64 = 1e-3;
 /// Smallest relative decrease of the error for which a nudged descent
 /// replaces the stall.
 const NUDGE_GAIN: f64 = 1e-9;
-
-/// Ratio `λ_min/λ_max` of `J Jᵀ` below which σ_min is taken from faer's SVD
-/// of J instead of the eigenvalues of `J Jᵀ`: the eigenvalues carry an
-/// absolute error of about ε·λ_max, so σ_min from them keeps at least five
-/// digits above this ratio.
-const EIGEN_SIGMA_RATIO: f64 = 1e-6;
 
 /// Tracks `targets` with the tool of `chain`, from `q_start`, each sample
 /// warm-started from the previous one, the first one included: the closest
@@ -546,16 +540,18 @@ impl<'a> Solver<'a> {
         }
     }
 
-    /// The `min(3, n)`-th singular value of the position Jacobian at `q`.
+    /// The `min(3, n)`-th singular value of the position Jacobian at `q`:
+    /// from [`Gram`] where it is well conditioned (relative accuracy better
+    /// than 1e-7), the column length for one joint, else faer's SVD.
     fn sigma_min(&self) -> Result<f64> {
-        let dof = self.q.len();
-        let rows = self.jacobian.fixed_rows::<3>(3);
-        let normal = rows * rows.transpose();
-        let eigenvalues = normal.symmetric_eigenvalues();
-        let (lambda_max, lambda_min) = (eigenvalues.max(), eigenvalues.min());
-        if dof >= 3 && lambda_min > EIGEN_SIGMA_RATIO * lambda_max {
-            return Ok(lambda_min.sqrt());
+        if let Some(gram) = Gram::of(&self.jacobian) {
+            return Ok(gram.sigma[2]);
         }
+        let dof = self.q.len();
+        if dof == 1 {
+            return Ok(self.column(0).norm());
+        }
+        let rows = self.jacobian.fixed_rows::<3>(3);
         let matrix = DMatrix::from_fn(3, dof, |i, j| rows[(i, j)]);
         let factors = svd(&matrix, SvdKind::Thin)?;
         Ok(factors

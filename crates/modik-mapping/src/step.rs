@@ -363,6 +363,50 @@ pub fn solve_linearised(
 /// SVD is taken.
 const GRAM_MIN_EIGENVALUE_RATIO: f64 = 1e-8;
 
+/// The singular values and left singular vectors of the position rows `J_c`
+/// (rows 3–5) of a geometric Jacobian with at least three joints, from the
+/// eigen-decomposition of the 3 × 3 Gram matrix:
+///
+/// ```text
+/// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i,  v_i = J_cᵀ u_i / σ_i
+/// ```
+///
+/// `None` when `G` is too ill-conditioned for its eigenvalues to give the
+/// singular values ([`GRAM_MIN_EIGENVALUE_RATIO`]) or there are fewer than
+/// three joints: faer's SVD is then the one to take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Gram {
+    /// The singular values, nonincreasing.
+    pub(crate) sigma: [f64; 3],
+    /// The left singular vectors, in the order of `sigma`.
+    pub(crate) u: [Vector3<f64>; 3],
+}
+
+impl Gram {
+    pub(crate) fn of(jacobian6: &Matrix6xX<f64>) -> Option<Self> {
+        if jacobian6.ncols() < 3 {
+            return None;
+        }
+        let mut gram = Matrix3::zeros();
+        for column in jacobian6.column_iter() {
+            let c = column.fixed_rows::<3>(3);
+            gram += c * c.transpose();
+        }
+        let eigen = gram.symmetric_eigen();
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
+        let (lambda_max, lambda_min) = (eigen.eigenvalues[order[0]], eigen.eigenvalues[order[2]]);
+        // Written so that NaN eigenvalues also refuse.
+        if !(lambda_min > GRAM_MIN_EIGENVALUE_RATIO * lambda_max) {
+            return None;
+        }
+        Some(Self {
+            sigma: order.map(|i| eigen.eigenvalues[i].sqrt()),
+            u: order.map(|i| eigen.eigenvectors.column(i).into_owned()),
+        })
+    }
+}
+
 /// A position step solved by [`gram_step`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct GramStep {
@@ -377,46 +421,25 @@ pub(crate) struct GramStep {
 }
 
 /// The step of [`solve_linearised`] for the three position rows (3–5) of a
-/// geometric Jacobian with at least three joints, without a secondary
-/// objective, from the eigen-decomposition of the 3 × 3 Gram matrix instead
+/// geometric Jacobian, without a secondary objective, from [`Gram`] instead
 /// of an SVD of `J_c`:
 ///
 /// ```text
-/// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i,  v_i = J_cᵀ u_i / σ_i
 /// δ = Σ_i f(σ_i) v_i u_iᵀ Δ = J_cᵀ Σ_i u_i (u_iᵀ Δ) / (σ_i² + λ²)
 /// ```
 ///
 /// the same singular values, rank (3), damping and minimum-norm step. Writes
-/// δ into `delta`, or returns `None` (leaving `delta` untouched) when `G` is
-/// too ill-conditioned for its eigenvalues to give the singular values
-/// ([`GRAM_MIN_EIGENVALUE_RATIO`]), has fewer than three joints, or has a
-/// rank below 3 under the cut-off, so that the caller takes faer's SVD.
+/// δ into `delta`, or returns `None` (leaving `delta` untouched) where
+/// [`Gram::of`] declines or the rank under the cut-off is below 3, so that
+/// the caller takes faer's SVD.
 pub(crate) fn gram_step(
     jacobian6: &Matrix6xX<f64>,
     rhs: &Vector3<f64>,
     config: &StepConfig,
     delta: &mut [f64],
 ) -> Option<GramStep> {
-    let cols = jacobian6.ncols();
-    if cols < 3 {
-        return None;
-    }
-    let mut gram = Matrix3::zeros();
-    for column in jacobian6.column_iter() {
-        let c = column.fixed_rows::<3>(3);
-        gram += c * c.transpose();
-    }
-    let eigen = gram.symmetric_eigen();
-    // Nonincreasing order.
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-    let (lambda_max, lambda_min) = (eigen.eigenvalues[order[0]], eigen.eigenvalues[order[2]]);
-    // Written so that NaN eigenvalues also refuse.
-    if !(lambda_min > GRAM_MIN_EIGENVALUE_RATIO * lambda_max) {
-        return None;
-    }
-    let sigma = order.map(|i| eigen.eigenvalues[i].sqrt());
-    let threshold = config.rank_cutoff.threshold(sigma[0], 3, cols);
+    let Gram { sigma, u } = Gram::of(jacobian6)?;
+    let threshold = config.rank_cutoff.threshold(sigma[0], 3, jacobian6.ncols());
     // A rank below 3 (only under a custom cut-off) is faer's to decide:
     // consistent or not.
     if sigma[2] <= threshold {
@@ -424,8 +447,7 @@ pub(crate) fn gram_step(
     }
     let damping_m = config.damping.lambda(sigma[2]);
     let mut y = Vector3::zeros();
-    for (&i, &s) in order.iter().zip(&sigma) {
-        let u = eigen.eigenvectors.column(i);
+    for (u, s) in u.iter().zip(sigma) {
         y += u * (u.dot(rhs) / (s * s + damping_m * damping_m));
     }
     let mut reached = Vector3::zeros();
