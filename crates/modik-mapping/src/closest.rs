@@ -268,6 +268,11 @@ struct Solver<'a> {
     delta: Vec<f64>,
     free: Vec<bool>,
     free_list: Vec<usize>,
+    /// The revolute joints, nudged off a stall.
+    revolute: Vec<usize>,
+    /// The stall's joint values and Jacobian while nudges are tried.
+    stall_q: Vec<f64>,
+    stall_jacobian: Matrix6xX<f64>,
 }
 
 impl<'a> Solver<'a> {
@@ -286,6 +291,11 @@ impl<'a> Solver<'a> {
             delta: vec![0.0; dof],
             free: vec![true; dof],
             free_list: Vec::with_capacity(dof),
+            revolute: (0..dof)
+                .filter(|&j| chain.joints()[j].kind == JointKind::Revolute)
+                .collect(),
+            stall_q: q.to_vec(),
+            stall_jacobian: Matrix6xX::zeros(dof),
         }
     }
 
@@ -310,19 +320,19 @@ impl<'a> Solver<'a> {
         if best.status != SampleStatus::Closest {
             return best;
         }
-        let revolute: Vec<usize> = (0..self.q.len())
-            .filter(|&j| self.chain.joints()[j].kind == JointKind::Revolute)
-            .collect();
-        let (best_q, best_tool, best_jacobian) = (self.q.clone(), self.tool, self.jacobian.clone());
+        self.stall_q.copy_from_slice(&self.q);
+        self.stall_jacobian.copy_from(&self.jacobian);
+        let stall_tool = self.tool;
         let mut iterations = best.iterations;
-        for &j in &revolute {
+        for index in 0..self.revolute.len() {
+            let j = self.revolute[index];
             for sign in [1.0, -1.0] {
                 let budget = settings.max_iterations.saturating_sub(iterations);
                 if budget == 0 {
                     break;
                 }
-                self.q.copy_from_slice(&best_q);
-                let nudged = best_q[j] + sign * NUDGE_RAD;
+                self.q.copy_from_slice(&self.stall_q);
+                let nudged = self.stall_q[j] + sign * NUDGE_RAD;
                 self.q[j] = self.limits[j].map_or(nudged, |l| nudged.clamp(l.lower, l.upper));
                 self.tool = self
                     .chain
@@ -340,9 +350,9 @@ impl<'a> Solver<'a> {
                 }
             }
         }
-        self.q.copy_from_slice(&best_q);
-        self.tool = best_tool;
-        self.jacobian.copy_from(&best_jacobian);
+        self.q.copy_from_slice(&self.stall_q);
+        self.jacobian.copy_from(&self.stall_jacobian);
+        self.tool = stall_tool;
         best.iterations = iterations;
         best
     }

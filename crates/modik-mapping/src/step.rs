@@ -363,12 +363,12 @@ pub fn solve_linearised(
 /// SVD is taken.
 const GRAM_MIN_EIGENVALUE_RATIO: f64 = 1e-8;
 
-/// The singular values and left singular vectors of the position rows `J_c`
-/// (rows 3–5) of a geometric Jacobian with at least three joints, from the
-/// eigen-decomposition of the 3 × 3 Gram matrix:
+/// The Gram matrix `G = J_c J_cᵀ` of the position rows `J_c` (rows 3–5) of
+/// a geometric Jacobian with at least three joints, and the singular values
+/// of `J_c` from its eigenvalues:
 ///
 /// ```text
-/// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i,  v_i = J_cᵀ u_i / σ_i
+/// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i
 /// ```
 ///
 /// `None` when `G` is too ill-conditioned for its eigenvalues to give the
@@ -376,10 +376,10 @@ const GRAM_MIN_EIGENVALUE_RATIO: f64 = 1e-8;
 /// three joints: faer's SVD is then the one to take.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Gram {
-    /// The singular values, nonincreasing.
+    /// `J_c J_cᵀ`.
+    pub(crate) matrix: Matrix3<f64>,
+    /// The singular values of `J_c`, nonincreasing.
     pub(crate) sigma: [f64; 3],
-    /// The left singular vectors, in the order of `sigma`.
-    pub(crate) u: [Vector3<f64>; 3],
 }
 
 impl Gram {
@@ -387,22 +387,20 @@ impl Gram {
         if jacobian6.ncols() < 3 {
             return None;
         }
-        let mut gram = Matrix3::zeros();
+        let mut matrix = Matrix3::zeros();
         for column in jacobian6.column_iter() {
             let c = column.fixed_rows::<3>(3);
-            gram += c * c.transpose();
+            matrix += c * c.transpose();
         }
-        let eigen = gram.symmetric_eigen();
-        let mut order = [0usize, 1, 2];
-        order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-        let (lambda_max, lambda_min) = (eigen.eigenvalues[order[0]], eigen.eigenvalues[order[2]]);
+        let mut lambda: [f64; 3] = matrix.symmetric_eigenvalues().into();
+        lambda.sort_by(|a, b| b.total_cmp(a));
         // Written so that NaN eigenvalues also refuse.
-        if !(lambda_min > GRAM_MIN_EIGENVALUE_RATIO * lambda_max) {
+        if !(lambda[2] > GRAM_MIN_EIGENVALUE_RATIO * lambda[0]) {
             return None;
         }
         Some(Self {
-            sigma: order.map(|i| eigen.eigenvalues[i].sqrt()),
-            u: order.map(|i| eigen.eigenvectors.column(i).into_owned()),
+            matrix,
+            sigma: lambda.map(f64::sqrt),
         })
     }
 }
@@ -422,23 +420,24 @@ pub(crate) struct GramStep {
 
 /// The step of [`solve_linearised`] for the three position rows (3–5) of a
 /// geometric Jacobian, without a secondary objective, from [`Gram`] instead
-/// of an SVD of `J_c`:
+/// of an SVD of `J_c`: with full rank,
 ///
 /// ```text
-/// δ = Σ_i f(σ_i) v_i u_iᵀ Δ = J_cᵀ Σ_i u_i (u_iᵀ Δ) / (σ_i² + λ²)
+/// δ = Σ_i f(σ_i) v_i u_iᵀ Δ = J_cᵀ U (Λ + λ² I)⁻¹ Uᵀ Δ = J_cᵀ (G + λ² I)⁻¹ Δ
 /// ```
 ///
-/// the same singular values, rank (3), damping and minimum-norm step. Writes
-/// δ into `delta`, or returns `None` (leaving `delta` untouched) where
-/// [`Gram::of`] declines or the rank under the cut-off is below 3, so that
-/// the caller takes faer's SVD.
+/// solved by a Cholesky factorisation of `G + λ² I`: the same singular
+/// values, rank (3), damping and minimum-norm step. Writes δ into `delta`,
+/// or returns `None` (leaving `delta` untouched) where [`Gram::of`] declines
+/// or the rank under the cut-off is below 3, so that the caller takes faer's
+/// SVD.
 pub(crate) fn gram_step(
     jacobian6: &Matrix6xX<f64>,
     rhs: &Vector3<f64>,
     config: &StepConfig,
     delta: &mut [f64],
 ) -> Option<GramStep> {
-    let Gram { sigma, u } = Gram::of(jacobian6)?;
+    let Gram { matrix, sigma } = Gram::of(jacobian6)?;
     let threshold = config.rank_cutoff.threshold(sigma[0], 3, jacobian6.ncols());
     // A rank below 3 (only under a custom cut-off) is faer's to decide:
     // consistent or not.
@@ -446,10 +445,9 @@ pub(crate) fn gram_step(
         return None;
     }
     let damping_m = config.damping.lambda(sigma[2]);
-    let mut y = Vector3::zeros();
-    for (u, s) in u.iter().zip(sigma) {
-        y += u * (u.dot(rhs) / (s * s + damping_m * damping_m));
-    }
+    let y = (matrix + Matrix3::identity() * (damping_m * damping_m))
+        .cholesky()?
+        .solve(rhs);
     let mut reached = Vector3::zeros();
     for (d, column) in delta.iter_mut().zip(jacobian6.column_iter()) {
         let c = column.fixed_rows::<3>(3);
