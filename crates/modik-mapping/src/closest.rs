@@ -552,14 +552,29 @@ impl<'a> Solver<'a> {
 
     /// The `min(3, n)`-th singular value of the position Jacobian at `q`:
     /// from [`Gram`] where it is well conditioned (relative accuracy better
-    /// than 1e-7), the column length for one joint, else faer's SVD.
+    /// than 1e-7); in closed form for one joint (`|c|`) and two
+    /// (`σ₂ = |a × b| / σ₁`, since `σ₁ σ₂` is the area `|a × b|` and
+    /// `σ₁² + σ₂² = |a|² + |b|²`, both to rounding); else faer's SVD.
     fn sigma_min(&self) -> Result<f64> {
         if let Some(gram) = Gram::of(&self.jacobian) {
             return Ok(gram.sigma[2]);
         }
         let dof = self.q.len();
-        if dof == 1 {
-            return Ok(self.column(0).norm());
+        match dof {
+            1 => return Ok(self.column(0).norm()),
+            2 => {
+                let (a, b) = (self.column(0), self.column(1));
+                let area = a.cross(&b).norm();
+                let sum = a.norm_squared() + b.norm_squared();
+                let gap = ((sum - 2.0 * area) * (sum + 2.0 * area)).max(0.0).sqrt();
+                let sigma_max = (0.5 * (sum + gap)).sqrt();
+                return Ok(if sigma_max > 0.0 {
+                    area / sigma_max
+                } else {
+                    0.0
+                });
+            }
+            _ => {}
         }
         let rows = self.jacobian.fixed_rows::<3>(3);
         let matrix = DMatrix::from_fn(3, dof, |i, j| rows[(i, j)]);

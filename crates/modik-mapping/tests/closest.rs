@@ -1,0 +1,232 @@
+//! The exact tracker: ranges enforced, the closest point where a target is
+//! out of reach, and errors and singular values that are those of the
+//! reported joints.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use modik_geometry::{ChainDescription, ChainElement};
+use modik_mapping::nalgebra::{Point3, Vector3};
+use modik_mapping::{
+    Chain, ClosestSettings, Error, PAPER_ARM_Q_START, SampleStatus, paper_arm,
+    paper_arm_task_curve, track_closest,
+};
+use modik_path::{Path, Sampling};
+use modik_testkit::tol;
+
+
+fn chain(elements: Vec<ChainElement>) -> Chain {
+    Chain::try_from(ChainDescription { elements }).unwrap()
+}
+
+fn slide(axis: [f64; 3], limits_m: Option<[f64; 2]>) -> ChainElement {
+    ChainElement::Prismatic {
+        name: "s".into(),
+        axis,
+        limits_m,
+    }
+}
+
+fn hinge(axis: [f64; 3]) -> ChainElement {
+    ChainElement::Revolute {
+        name: "r".into(),
+        axis,
+        limits_rad: None,
+    }
+}
+
+fn link(x: f64, y: f64, z: f64) -> ChainElement {
+    ChainElement::Fixed {
+        translation_m: [x, y, z],
+        rotation_vector_rad: [0.0; 3],
+    }
+}
+
+/// The smallest singular value of the position Jacobian (the `min(3, n)`-th)
+/// by nalgebra's SVD, an independent reference.
+fn reference_sigma_min(chain: &Chain, q: &[f64]) -> f64 {
+    let position = chain.jacobian(q).fixed_rows::<3>(3).into_owned();
+    position
+        .svd(false, false)
+        .singular_values
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_arm_follows_its_task_path_and_reports_true_numbers() {
+    let arm = paper_arm();
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 0.001 }).unwrap();
+    let track = track_closest(
+        &arm,
+        path.points(),
+        &PAPER_ARM_Q_START,
+        &ClosestSettings::reference(),
+    )
+    .unwrap();
+    assert_eq!(track.len(), 1048);
+    for (k, sample) in track.samples().iter().enumerate() {
+        assert_eq!(sample.status, SampleStatus::Reached, "sample {k}");
+        let q = track.joints(k);
+        let tool = arm.forward_kinematics(q).translation.vector;
+        assert_eq!(sample.error_m, (path.points()[k].coords - tool).norm());
+        assert!(sample.error_m < 1e-9);
+        let reference = reference_sigma_min(&arm, q);
+        // Gram eigenvalues: relative accuracy better than 1e-7.
+        assert!(
+            (sample.sigma_min - reference).abs() <= 1e-7 * reference,
+            "sample {k}"
+        );
+    }
+}
+
+#[test]
+fn singular_values_of_one_two_and_rank_deficient_chains_are_exact() {
+    let chains = [
+        chain(vec![slide([1.0, 0.0, 0.0], None)]),
+        chain(vec![
+            hinge([0.0, 0.0, 1.0]),
+            link(0.5, 0.0, 0.0),
+            slide([0.0, 1.0, 1.0], None),
+        ]),
+        // Two parallel slides and a third: rank 2, σ_min = 0.
+        chain(vec![
+            slide([1.0, 0.0, 0.0], None),
+            slide([1.0, 0.0, 0.0], None),
+            slide([0.0, 0.0, 1.0], None),
+        ]),
+        // Nearly parallel slides: σ_min ≈ 1e-6, where the Gram matrix loses it.
+        chain(vec![
+            slide([1.0, 0.0, 0.0], None),
+            slide([1.0, 1e-6, 0.0], None),
+            hinge([0.0, 1.0, 0.0]),
+            link(0.3, 0.0, 0.0),
+        ]),
+    ];
+    for (c, chain) in chains.iter().enumerate() {
+        let q = vec![0.1; chain.dof()];
+        let tool = chain.forward_kinematics(&q).translation.vector;
+        let targets = [
+            Point3::from(tool),
+            Point3::from(tool + Vector3::new(0.01, 0.02, -0.01)),
+        ];
+        let track = track_closest(chain, &targets, &q, &ClosestSettings::reference()).unwrap();
+        for (k, sample) in track.samples().iter().enumerate() {
+            let reference = reference_sigma_min(chain, track.joints(k));
+            // Closed forms and faer's SVD: to rounding of σ_max.
+            assert!(
+                (sample.sigma_min - reference).abs() <= 16.0 * f64::EPSILON * (1.0 + reference),
+                "chain {c} sample {k}: {} vs {reference}",
+                sample.sigma_min
+            );
+        }
+    }
+}
+
+#[test]
+fn a_target_off_a_slide_s_line_is_met_at_its_closest_point() {
+    // One slide along x within [0, 1]: the closest point to (2, 0.3, 0) is
+    // the end of the range at x = 1, at distance √(1 + 0.09).
+    let chain = chain(vec![slide([1.0, 0.0, 0.0], Some([0.0, 1.0]))]);
+    let targets = [
+        Point3::new(0.5, 0.3, 0.0),
+        Point3::new(2.0, 0.3, 0.0),
+        Point3::new(-1.0, 0.0, 0.4),
+    ];
+    let track = track_closest(&chain, &targets, &[0.0], &ClosestSettings::reference()).unwrap();
+    let expected = [
+        (0.5, 0.3),
+        (1.0, (1.0f64 + 0.09).sqrt()),
+        (0.0, (1.0f64 + 0.16).sqrt()),
+    ];
+    for (k, (sample, (x, distance))) in track.samples().iter().zip(expected).enumerate() {
+        assert_eq!(sample.status, SampleStatus::Closest, "sample {k}");
+        assert!(
+            (track.joints(k)[0] - x).abs() <= tol::REPLAY,
+            "sample {k}: {:?}",
+            track.joints(k)
+        );
+        assert!(
+            (sample.error_m - distance).abs() <= tol::REPLAY,
+            "sample {k}: {}",
+            sample.error_m
+        );
+    }
+    // A range held the slide at samples 1 and 2, off their targets.
+    assert_eq!(track.limited_samples(), [1, 2]);
+}
+
+#[test]
+fn every_joint_stays_in_its_range() {
+    // A planar two-link arm with its elbow limited to [0, 0.5] rad, asked to
+    // go round a circle that needs the elbow far beyond.
+    let chain = chain(vec![
+        hinge([0.0, 0.0, 1.0]),
+        link(0.5, 0.0, 0.0),
+        ChainElement::Revolute {
+            name: "elbow".into(),
+            axis: [0.0, 0.0, 1.0],
+            limits_rad: Some([0.0, 0.5]),
+        },
+        link(0.4, 0.0, 0.0),
+    ]);
+    let targets: Vec<Point3<f64>> = (0..50)
+        .map(|k| {
+            let t = k as f64 / 49.0 * std::f64::consts::PI;
+            Point3::new(0.9 - 0.6 * (1.0 - t.cos()), 0.6 * t.sin(), 0.0)
+        })
+        .collect();
+    let track =
+        track_closest(&chain, &targets, &[0.0, 0.0], &ClosestSettings::reference()).unwrap();
+    for k in 0..track.len() {
+        let q = track.joints(k);
+        assert!((0.0..=0.5).contains(&q[1]), "sample {k}: elbow {}", q[1]);
+        let tool = chain.forward_kinematics(q).translation.vector;
+        assert_eq!(
+            track.samples()[k].error_m,
+            (targets[k].coords - tool).norm()
+        );
+    }
+    assert!(!track.limited_samples().is_empty());
+}
+
+#[test]
+fn bad_starts_and_targets_are_typed_errors() {
+    let chain = chain(vec![slide([1.0, 0.0, 0.0], Some([0.0, 1.0]))]);
+    let settings = ClosestSettings::reference();
+    let target = [Point3::new(0.5, 0.0, 0.0)];
+    let error = track_closest(&chain, &target, &[2.0], &settings).unwrap_err();
+    assert!(
+        matches!(error, Error::JointLimit { joint: 0, value, .. } if value == 2.0),
+        "{error}"
+    );
+    let error = track_closest(
+        &chain,
+        &[Point3::new(f64::NAN, 0.0, 0.0)],
+        &[0.0],
+        &settings,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(error, Error::NonFiniteTarget { sample: 0, .. }),
+        "{error}"
+    );
+    let error = track_closest(&chain, &target, &[0.0, 0.0], &settings).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            Error::DofMismatch {
+                expected: 1,
+                found: 2
+            }
+        ),
+        "{error}"
+    );
+    let bad = ClosestSettings {
+        position_tol_m: 0.0,
+        ..settings
+    };
+    assert!(matches!(
+        track_closest(&chain, &target, &[0.0], &bad),
+        Err(Error::InvalidConfig { .. })
+    ));
+}
