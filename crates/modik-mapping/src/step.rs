@@ -394,8 +394,9 @@ impl Gram {
         }
         let mut lambda: [f64; 3] = matrix.symmetric_eigenvalues().into();
         lambda.sort_by(|a, b| b.total_cmp(a));
-        // Written so that NaN eigenvalues also refuse.
-        if !(lambda[2] > GRAM_MIN_EIGENVALUE_RATIO * lambda[0]) {
+        // NaN eigenvalues refuse too.
+        let trusted = lambda[2] > GRAM_MIN_EIGENVALUE_RATIO * lambda[0];
+        if !trusted {
             return None;
         }
         Some(Self {
@@ -543,7 +544,8 @@ mod tests {
             let mut delta = vec![0.0; n];
             let gram = gram_step(&j, &rhs, &config, &mut delta);
             let position = DMatrix::from_fn(3, n, |r, k| j[(3 + r, k)]);
-            let svd = solve_linearised(&position, &DVector::from_column_slice(rhs.as_slice()), None, &config).unwrap();
+            let svd = solve_linearised(&position, &DVector::from_column_slice(rhs.as_slice()), None, &config)
+                .expect("faer's SVD of a finite full-rank matrix converges");
             let kappa = svd.condition_number();
             // The eigenvalues of J Jᵀ are exact to ≈ 3ε λ_max, so σ_i to
             // ≈ 1.5ε σ_max²/σ_i, and the solve to ≈ ε κ² relative.

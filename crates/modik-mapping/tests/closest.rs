@@ -12,7 +12,6 @@ use modik_mapping::{
 use modik_path::{Path, Sampling};
 use modik_testkit::tol;
 
-
 fn chain(elements: Vec<ChainElement>) -> Chain {
     Chain::try_from(ChainDescription { elements }).unwrap()
 }
