@@ -176,14 +176,11 @@ fn every_joint_stays_in_its_range() {
         .collect();
     let track =
         track_closest(&chain, &targets, &[0.0, 0.0], &ClosestSettings::reference()).unwrap();
-    for k in 0..track.len() {
+    for (k, target) in targets.iter().enumerate() {
         let q = track.joints(k);
         assert!((0.0..=0.5).contains(&q[1]), "sample {k}: elbow {}", q[1]);
         let tool = chain.forward_kinematics(q).translation.vector;
-        assert_eq!(
-            track.samples()[k].error_m,
-            (targets[k].coords - tool).norm()
-        );
+        assert_eq!(track.samples()[k].error_m, (target.coords - tool).norm());
     }
     assert!(!track.limited_samples().is_empty());
 }
