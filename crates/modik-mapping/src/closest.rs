@@ -557,7 +557,7 @@ impl<'a> Solver<'a> {
     /// `σ₁² + σ₂² = |a|² + |b|²`, both to rounding); else faer's SVD.
     fn sigma_min(&self) -> Result<f64> {
         if let Some(gram) = Gram::of(&self.jacobian) {
-            return Ok(gram.sigma[2]);
+            return Ok(gram.singular_values()[2]);
         }
         let dof = self.q.len();
         match dof {

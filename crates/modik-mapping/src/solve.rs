@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::arm::{ReachBound, reach_bound_m};
 use crate::config::{MappingConfig, StepSolver, TrackingMode};
 use crate::error::{Error, Result};
-use crate::step::{Damping, gram_step, normal_equations_step, solve_linearised};
+use crate::step::{Damping, Gram, gram_step, normal_equations_step, solve_linearised};
 use crate::task::{Target, check_joints};
 
 /// What one linear step reported.
@@ -116,6 +116,8 @@ pub(crate) struct Engine<'a> {
     pose: Pose,
     delta: Vec<f64>,
     best_q: Vec<f64>,
+    /// The Gram matrix of the last step, when it was solved from it.
+    last_gram: Option<Gram>,
 }
 
 impl<'a> Engine<'a> {
@@ -140,6 +142,7 @@ impl<'a> Engine<'a> {
             pose,
             delta: vec![0.0; chain.dof()],
             best_q: q.to_vec(),
+            last_gram: None,
         })
     }
 
@@ -196,10 +199,21 @@ impl<'a> Engine<'a> {
         };
         let report = self.step(target, increment, true, q)?;
         self.evaluate(q);
-        Ok(SampleSteps {
+        Ok(self.with_singular_values(SampleSteps {
             iterations: 1,
             last_step: Some(report),
-        })
+        }))
+    }
+
+    /// `steps` with the singular values of its last step filled in from the
+    /// Gram matrix when that step was solved from it.
+    fn with_singular_values(&self, mut steps: SampleSteps) -> SampleSteps {
+        if let (Some(report), Some(gram)) = (steps.last_step.as_mut(), self.last_gram.as_ref()) {
+            let sigma = gram.singular_values();
+            report.sigma_max = Some(sigma[0]);
+            report.sigma_min = Some(sigma[2]);
+        }
+        steps
     }
 
     /// Newton's method at one target from `q` (the chain already evaluated
@@ -214,10 +228,10 @@ impl<'a> Engine<'a> {
             let residual_m = self.position_error_m(target);
             let angle_residual_rad = angle_error_rad(target, q);
             if residual_m < newton.position_tol_m && angle_residual_rad < newton.angle_tol_rad {
-                return Ok(SampleSteps {
+                return Ok(self.with_singular_values(SampleSteps {
                     iterations,
                     last_step,
-                });
+                }));
             }
             if residual_m < best_residual_m {
                 best_residual_m = residual_m;
@@ -276,11 +290,14 @@ impl<'a> Engine<'a> {
         }
         let rows = target.rows();
         // Position rows alone, without null-space motion: the SVD's step
-        // from the 3 × 3 Gram matrix where it is well conditioned.
+        // from the 3 × 3 Gram matrix where it is well conditioned; its
+        // singular values are computed once the sample's last step is known
+        // ([`Engine::with_singular_values`]).
         let secondary_active = with_secondary && self.config.secondary.is_active();
+        self.last_gram = None;
         if rows == 3
             && !secondary_active
-            && let Some(gram) = gram_step(
+            && let Some(step) = gram_step(
                 &self.jacobian6,
                 &position_rhs,
                 &self.config.step,
@@ -290,13 +307,14 @@ impl<'a> Engine<'a> {
             for (v, d) in q.iter_mut().zip(&self.delta) {
                 *v += d;
             }
+            self.last_gram = Some(step.gram);
             return Ok(StepReport {
                 rows: 3,
                 rank: Some(3),
-                sigma_max: Some(gram.sigma_max),
-                sigma_min: Some(gram.sigma_min),
-                damping_m: gram.damping_m,
-                linear_residual: Some(gram.residual),
+                sigma_max: None,
+                sigma_min: None,
+                damping_m: step.damping_m,
+                linear_residual: Some(step.residual),
             });
         }
         let dof = self.chain.dof();

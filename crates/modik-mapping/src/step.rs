@@ -1,7 +1,7 @@
 //! The linearised step of SPEC §6: minimum-norm solution of `J δ = Δ` by the
 //! SVD, the null-space basis, damping near singularity.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix3, Matrix6xX, U3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -356,33 +356,30 @@ pub fn solve_linearised(
     })
 }
 
-/// Smallest `λ_min / λ_max` of `G = J_c J_cᵀ` for which [`gram_step`] trusts
-/// its eigenvalues: they carry an absolute error of about `3ε·λ_max`, so the
-/// singular values `σ_i = √λ_i` keep a relative accuracy of `≈ 1.5ε/ratio`,
-/// better than 1e-7 above this ratio (`cond(J_c) ≤ 1e4`); below it faer's
-/// SVD is taken.
-const GRAM_MIN_EIGENVALUE_RATIO: f64 = 1e-8;
-
 /// The Gram matrix `G = J_c J_cᵀ` of the position rows `J_c` (rows 3–5) of
-/// a geometric Jacobian with at least three joints, and the singular values
-/// of `J_c` from its eigenvalues:
+/// a geometric Jacobian with at least three joints, conditioned well enough
+/// for its eigenvalues to give the singular values of `J_c`:
 ///
 /// ```text
 /// G = J_c J_cᵀ = U Λ Uᵀ   ⇒   J_c = U Σ Vᵀ,  σ_i = √λ_i
 /// ```
 ///
-/// `None` when `G` is too ill-conditioned for its eigenvalues to give the
-/// singular values ([`GRAM_MIN_EIGENVALUE_RATIO`]) or there are fewer than
-/// three joints: faer's SVD is then the one to take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Trusted when `det G / (tr G)³ ≥ 1e-8`, which implies `λ_min/λ_max ≥ 1e-8`
+/// (`det G / (tr G)³ ≤ λ₂λ₃/λ₁² ≤ λ₃/λ₁`), i.e. `cond(J_c) ≤ 1e4`: the
+/// eigenvalues carry an absolute error of about `3ε·λ_max`, so the singular
+/// values keep a relative accuracy better than 1e-7 there.
+#[derive(Debug, Clone)]
 pub(crate) struct Gram {
     /// `J_c J_cᵀ`.
     pub(crate) matrix: Matrix3<f64>,
-    /// The singular values of `J_c`, nonincreasing.
-    pub(crate) sigma: [f64; 3],
+    /// Its Cholesky factor.
+    cholesky: Cholesky<f64, U3>,
 }
 
 impl Gram {
+    /// The trusted Gram matrix of `jacobian6`'s position rows, or `None` (an
+    /// ill-conditioned one, or fewer than three joints: faer's SVD is then
+    /// the one to take).
     pub(crate) fn of(jacobian6: &Matrix6xX<f64>) -> Option<Self> {
         if jacobian6.ncols() < 3 {
             return None;
@@ -392,27 +389,28 @@ impl Gram {
             let c = column.fixed_rows::<3>(3);
             matrix += c * c.transpose();
         }
-        let mut lambda: [f64; 3] = matrix.symmetric_eigenvalues().into();
+        let cholesky = matrix.cholesky()?;
+        let trace = matrix.trace();
+        // NaN entries refuse too.
+        let trusted =
+            cholesky.determinant() >= NORMAL_EQUATIONS_MIN_DET_RATIO * trace * trace * trace;
+        trusted.then_some(Self { matrix, cholesky })
+    }
+
+    /// The singular values of `J_c`, nonincreasing: the square roots of the
+    /// eigenvalues of `G`.
+    pub(crate) fn singular_values(&self) -> [f64; 3] {
+        let mut lambda: [f64; 3] = self.matrix.symmetric_eigenvalues().into();
         lambda.sort_by(|a, b| b.total_cmp(a));
-        // NaN eigenvalues refuse too.
-        let trusted = lambda[2] > GRAM_MIN_EIGENVALUE_RATIO * lambda[0];
-        if !trusted {
-            return None;
-        }
-        Some(Self {
-            matrix,
-            sigma: lambda.map(f64::sqrt),
-        })
+        lambda.map(|l| l.max(0.0).sqrt())
     }
 }
 
 /// A position step solved by [`gram_step`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone)]
 pub(crate) struct GramStep {
-    /// Largest singular value.
-    pub(crate) sigma_max: f64,
-    /// Smallest singular value.
-    pub(crate) sigma_min: f64,
+    /// The Gram matrix, whose eigenvalues give the step's singular values.
+    pub(crate) gram: Gram,
     /// The damping λ applied.
     pub(crate) damping_m: f64,
     /// `|J_c δ − Δ|`.
@@ -420,35 +418,40 @@ pub(crate) struct GramStep {
 }
 
 /// The step of [`solve_linearised`] for the three position rows (3–5) of a
-/// geometric Jacobian, without a secondary objective, from [`Gram`] instead
-/// of an SVD of `J_c`: with full rank,
+/// geometric Jacobian, without a secondary objective and with the
+/// machine-precision rank cut-off, from the trusted [`Gram`] matrix instead
+/// of an SVD of `J_c`: with full rank (which the trust implies),
 ///
 /// ```text
 /// δ = Σ_i f(σ_i) v_i u_iᵀ Δ = J_cᵀ U (Λ + λ² I)⁻¹ Uᵀ Δ = J_cᵀ (G + λ² I)⁻¹ Δ
 /// ```
 ///
-/// solved by a Cholesky factorisation of `G + λ² I`: the same singular
-/// values, rank (3), damping and minimum-norm step. Writes δ into `delta`,
-/// or returns `None` (leaving `delta` untouched) where [`Gram::of`] declines
-/// or the rank under the cut-off is below 3, so that the caller takes faer's
-/// SVD.
+/// solved by a Cholesky factorisation: the same rank (3), damping and
+/// minimum-norm step. Writes δ into `delta`, or returns `None` (leaving
+/// `delta` untouched) where [`Gram::of`] declines or the cut-off is a custom
+/// one, so that the caller takes faer's SVD.
 pub(crate) fn gram_step(
     jacobian6: &Matrix6xX<f64>,
     rhs: &Vector3<f64>,
     config: &StepConfig,
     delta: &mut [f64],
 ) -> Option<GramStep> {
-    let Gram { matrix, sigma } = Gram::of(jacobian6)?;
-    let threshold = config.rank_cutoff.threshold(sigma[0], 3, jacobian6.ncols());
-    // A rank below 3 (only under a custom cut-off) is faer's to decide:
-    // consistent or not.
-    if sigma[2] <= threshold {
+    if config.rank_cutoff != RankCutoff::MachinePrecision {
         return None;
     }
-    let damping_m = config.damping.lambda(sigma[2]);
-    let y = (matrix + Matrix3::identity() * (damping_m * damping_m))
-        .cholesky()?
-        .solve(rhs);
+    let gram = Gram::of(jacobian6)?;
+    let damping_m = match config.damping {
+        Damping::None => 0.0,
+        Damping::Constant { lambda_m } => lambda_m,
+        Damping::Adaptive { .. } => config.damping.lambda(gram.singular_values()[2]),
+    };
+    let y = if damping_m == 0.0 {
+        gram.cholesky.solve(rhs)
+    } else {
+        (gram.matrix + Matrix3::identity() * (damping_m * damping_m))
+            .cholesky()?
+            .solve(rhs)
+    };
     let mut reached = Vector3::zeros();
     for (d, column) in delta.iter_mut().zip(jacobian6.column_iter()) {
         let c = column.fixed_rows::<3>(3);
@@ -456,8 +459,7 @@ pub(crate) fn gram_step(
         reached += c * *d;
     }
     Some(GramStep {
-        sigma_max: sigma[0],
-        sigma_min: sigma[2],
+        gram,
         damping_m,
         residual: (reached - rhs).norm(),
     })
@@ -550,11 +552,16 @@ mod tests {
             // The eigenvalues of J Jᵀ are exact to ≈ 3ε λ_max, so σ_i to
             // ≈ 1.5ε σ_max²/σ_i, and the solve to ≈ ε κ² relative.
             let tolerance = 64.0 * f64::EPSILON * kappa * kappa;
+            let sigma = &svd.singular_values;
+            let lambda = sigma.map(|s| s * s);
+            let det_ratio = lambda.iter().product::<f64>() / lambda.sum().powi(3);
             match gram {
                 Some(g) => {
                     prop_assert!(kappa <= 1.01e4, "trusted at κ = {kappa:e}");
-                    prop_assert!((g.sigma_max - svd.sigma_max()).abs() <= tolerance * svd.sigma_max());
-                    prop_assert!((g.sigma_min - svd.sigma_min()).abs() <= tolerance * svd.sigma_min(), "{} vs {}", g.sigma_min, svd.sigma_min());
+                    let ours = g.gram.singular_values();
+                    for (a, b) in ours.iter().zip(sigma.iter()) {
+                        prop_assert!((a - b).abs() <= tolerance * b, "σ {a} vs {b}");
+                    }
                     prop_assert_eq!(g.damping_m, svd.damping_m);
                     let scale = svd.delta.norm().max(1.0);
                     for (a, b) in delta.iter().zip(svd.delta.iter()) {
@@ -562,7 +569,7 @@ mod tests {
                     }
                     prop_assert!((g.residual - svd.constraint_residual).abs() <= tolerance * rhs.norm().max(1.0));
                 }
-                None => prop_assert!(kappa >= 0.99e4, "declined at κ = {kappa:e}"),
+                None => prop_assert!(det_ratio <= 1.01 * NORMAL_EQUATIONS_MIN_DET_RATIO, "declined at det/tr³ = {det_ratio:e}"),
             }
         }
     }

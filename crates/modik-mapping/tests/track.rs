@@ -172,3 +172,31 @@ fn modes_rank_as_newton_closed_open() {
         "{newton:e} {closed:e} {open:e}"
     );
 }
+
+#[test]
+fn default_step_diagnostics_are_the_singular_values_of_the_step_s_jacobian() {
+    // One step per sample: step k is taken at q_{k−1}, so its singular
+    // values are those of J_c(q_{k−1}) (nalgebra's SVD as the reference).
+    let arm = paper_arm();
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 0.01 }).unwrap();
+    let trajectory = track(
+        &arm,
+        &Task::from_path(&path),
+        &PAPER_ARM_Q_START,
+        &MappingConfig::reference_closed_loop(),
+    )
+    .unwrap();
+    for k in 1..trajectory.len() {
+        let position = arm
+            .jacobian(trajectory.joints(k - 1))
+            .fixed_rows::<3>(3)
+            .into_owned();
+        let sigma = position.svd(false, false).singular_values;
+        let step = &trajectory.steps()[k];
+        let (max, min) = (step.sigma_max.unwrap(), step.sigma_min.unwrap());
+        // The Gram path's accuracy, better than 1e-7 relative.
+        assert!((max - sigma.max()).abs() <= 1e-7 * sigma.max(), "sample {k}");
+        assert!((min - sigma.min()).abs() <= 1e-7 * sigma.min(), "sample {k}");
+        assert_eq!(step.rank, Some(3));
+    }
+}
