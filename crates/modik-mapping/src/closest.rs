@@ -155,14 +155,14 @@ const FIRST_DAMPING: f64 = 1e-9;
 const DAMPING_FACTOR: f64 = 10.0;
 
 /// Largest damping tried before a sample is declared stationary: the step
-/// is then shorter than `1e-12` of a gradient step, so no step within the
-/// ranges brings the tool closer.
-const MAX_DAMPING: f64 = 1e12;
+/// is then about `1e-6` of a gradient step, and still does not bring the
+/// tool closer.
+const MAX_DAMPING: f64 = 1e6;
 
 /// Largest cosine between the error and the reachable directions at which a
 /// sample counts as stationary: the distance can then still fall by about
-/// `c² |e|`, ≈ 1e-18 of the error.
-const STATIONARY_COSINE: f64 = 1e-9;
+/// `c² |e|`, ≈ 1e-12 of the error.
+const STATIONARY_COSINE: f64 = 1e-6;
 
 /// How far a revolute joint is nudged off a stall, rad: far enough that its
 /// column leaves the error's normal plane by a measurable amount (the
@@ -309,12 +309,16 @@ impl<'a> Solver<'a> {
     }
 
     /// Moves `q` to the closest point to `target` from where it is: the
-    /// descent of [`Solver::descend`], and where it stalls off the target,
-    /// the same descent again from each revolute joint nudged by
-    /// ±[`NUDGE_RAD`], the first that ends closer standing. The descent is first
-    /// order: at a revolute joint whose column is orthogonal to the error (a
-    /// singular value of the joint, e.g. an arm straight along the error's
-    /// normal) it stops on a saddle, which a nudge leaves.
+    /// descent of [`Solver::descend`], and where it stalls off the target
+    /// with revolute joints at an end of their range, the same descent
+    /// again from each of them nudged [`NUDGE_RAD`] into its range, the
+    /// first that ends closer standing. The descent sees first-order motion
+    /// only: a revolute joint at an end of its range whose column is
+    /// orthogonal to the error (a singular value of the joint, e.g. a disk
+    /// whose radius points along the error) stays there, though turning
+    /// it inwards brings the tool closer at second order; the nudge leaves
+    /// that saddle. (A free joint on such a saddle is not nudged: a
+    /// first-order method can stop there too.)
     fn solve(&mut self, target: &Point3<f64>, settings: &ClosestSettings) -> ClosestSample {
         let mut best = self.descend(target, settings, settings.max_iterations);
         if best.status != SampleStatus::Closest {
@@ -326,28 +330,31 @@ impl<'a> Solver<'a> {
         let mut iterations = best.iterations;
         for index in 0..self.revolute.len() {
             let j = self.revolute[index];
-            for sign in [1.0, -1.0] {
-                let budget = settings.max_iterations.saturating_sub(iterations);
-                if budget == 0 {
-                    break;
-                }
-                self.q.copy_from_slice(&self.stall_q);
-                let nudged = self.stall_q[j] + sign * NUDGE_RAD;
-                self.q[j] = self.limits[j].map_or(nudged, |l| nudged.clamp(l.lower, l.upper));
-                self.tool = self
-                    .chain
-                    .jacobian_into(&self.q, &mut self.jacobian)
-                    .translation
-                    .vector;
-                let outcome = self.descend(target, settings, budget);
-                iterations += outcome.iterations + 1;
-                // The first nudge that leaves the stall stands.
-                if outcome.error_m < best.error_m * (1.0 - NUDGE_GAIN) {
-                    return ClosestSample {
-                        iterations,
-                        ..outcome
-                    };
-                }
+            // Joints at an end of their range only, nudged inwards.
+            let q = self.stall_q[j];
+            let Some(l) = self.limits[j].filter(|l| q <= l.lower || q >= l.upper) else {
+                continue;
+            };
+            let budget = settings.max_iterations.saturating_sub(iterations);
+            if budget == 0 {
+                break;
+            }
+            let inward = if q <= l.lower { 1.0 } else { -1.0 };
+            self.q.copy_from_slice(&self.stall_q);
+            self.q[j] = (self.stall_q[j] + inward * NUDGE_RAD).clamp(l.lower, l.upper);
+            self.tool = self
+                .chain
+                .jacobian_into(&self.q, &mut self.jacobian)
+                .translation
+                .vector;
+            let outcome = self.descend(target, settings, budget);
+            iterations += outcome.iterations + 1;
+            // The first nudge that leaves the stall stands.
+            if outcome.error_m < best.error_m * (1.0 - NUDGE_GAIN) {
+                return ClosestSample {
+                    iterations,
+                    ..outcome
+                };
             }
         }
         self.q.copy_from_slice(&self.stall_q);

@@ -195,8 +195,14 @@ fn default_step_diagnostics_are_the_singular_values_of_the_step_s_jacobian() {
         let step = &trajectory.steps()[k];
         let (max, min) = (step.sigma_max.unwrap(), step.sigma_min.unwrap());
         // The Gram path's accuracy, better than 1e-7 relative.
-        assert!((max - sigma.max()).abs() <= 1e-7 * sigma.max(), "sample {k}");
-        assert!((min - sigma.min()).abs() <= 1e-7 * sigma.min(), "sample {k}");
+        assert!(
+            (max - sigma.max()).abs() <= 1e-7 * sigma.max(),
+            "sample {k}"
+        );
+        assert!(
+            (min - sigma.min()).abs() <= 1e-7 * sigma.min(),
+            "sample {k}"
+        );
         assert_eq!(step.rank, Some(3));
     }
 }
