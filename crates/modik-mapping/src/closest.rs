@@ -509,7 +509,6 @@ impl<'a> Solver<'a> {
         if free.is_empty() {
             return;
         }
-        let mut damping = damping;
         if free.len() >= 3 {
             // δ_F = J_Fᵀ (J_F J_Fᵀ + μ s I)⁻¹ e
             let mut normal = Matrix3::zeros();
@@ -517,12 +516,13 @@ impl<'a> Solver<'a> {
                 let c = self.column(j);
                 normal += c * c.transpose();
             }
-            let y = loop {
-                let shift = damping * normal.trace() / 3.0;
-                match (normal + Matrix3::identity() * shift).cholesky() {
-                    Some(factor) => break factor.solve(rhs),
-                    None => damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING),
-                }
+            let scale = normal.trace() / 3.0;
+            let Some(y) = damped_solve(scale, damping, |shift| {
+                (normal + Matrix3::identity() * shift)
+                    .cholesky()
+                    .map(|factor| factor.solve(rhs))
+            }) else {
+                return;
             };
             for &j in free {
                 self.delta[j] = self.column(j).dot(&y);
@@ -541,15 +541,14 @@ impl<'a> Solver<'a> {
             }
             let m = free.len();
             let scale = (0..m).map(|a| normal[(a, a)]).sum::<f64>() / m as f64;
-            let y = loop {
+            let Some(y) = damped_solve(scale, damping, |shift| {
                 let mut damped = normal;
                 for a in 0..m {
-                    damped[(a, a)] += damping * scale;
+                    damped[(a, a)] += shift;
                 }
-                match damped.cholesky() {
-                    Some(factor) => break factor.solve(&gradient),
-                    None => damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING),
-                }
+                damped.cholesky().map(|factor| factor.solve(&gradient))
+            }) else {
+                return;
             };
             for (a, &j) in free.iter().enumerate() {
                 self.delta[j] = y[a];
@@ -591,5 +590,31 @@ impl<'a> Solver<'a> {
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min))
+    }
+}
+
+/// `solve(μ s)` for the relative damping `μ` from `damping` up, raised by
+/// [`DAMPING_FACTOR`] while the damped normal matrix is not positive
+/// definite (a rank-deficient free set), at most up to [`MAX_DAMPING`].
+/// `None` when the free joints cannot move the tool (`s`, the mean diagonal
+/// of the normal matrix, is zero or not finite) or no damping makes the
+/// system definite: the step is then zero.
+fn damped_solve(
+    scale: f64,
+    damping: f64,
+    solve: impl Fn(f64) -> Option<Vector3<f64>>,
+) -> Option<Vector3<f64>> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    let mut damping = damping;
+    loop {
+        if let Some(y) = solve(damping * scale) {
+            return Some(y);
+        }
+        if damping >= MAX_DAMPING {
+            return None;
+        }
+        damping = (damping * DAMPING_FACTOR).max(FIRST_DAMPING);
     }
 }

@@ -226,3 +226,20 @@ fn bad_starts_and_targets_are_typed_errors() {
         Err(Error::InvalidConfig { .. })
     ));
 }
+
+#[test]
+fn joints_that_cannot_move_the_tool_leave_the_step_at_zero() {
+    // A slide along x limited to [0, 0.1], then a hinge about z with the
+    // tool on its axis (a zero column): a target beyond the slide's range
+    // bounds the slide, and the hinge left free cannot move the tool.
+    let chain = chain(vec![
+        slide([1.0, 0.0, 0.0], Some([0.0, 0.1])),
+        hinge([0.0, 0.0, 1.0]),
+    ]);
+    let targets = [Point3::new(0.5, 0.0, 0.0), Point3::new(0.5, 0.2, 0.0)];
+    let track =
+        track_closest(&chain, &targets, &[0.0, 0.0], &ClosestSettings::reference()).unwrap();
+    assert!((track.joints(1)[0] - 0.1).abs() <= tol::REPLAY);
+    assert!((track.samples()[0].error_m - 0.4).abs() <= tol::REPLAY);
+    assert!((track.samples()[1].error_m - (0.16f64 + 0.04).sqrt()).abs() <= tol::REPLAY);
+}
