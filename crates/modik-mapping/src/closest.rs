@@ -6,10 +6,12 @@ use modik_geometry::{Chain, JointKind, JointLimits};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::config::LimitPolicy;
 use crate::error::{Error, Result};
 use crate::step::{Gram, positive};
 use crate::svd::{SvdKind, svd};
 use crate::task::check_joints;
+use crate::track::check_limits;
 
 /// Settings of [`track_closest`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -216,19 +218,7 @@ pub fn track_closest(
         });
     }
     check_joints(q_start)?;
-    for (joint, (j, &value)) in chain.joints().iter().zip(q_start).enumerate() {
-        if let Some(l) = j.limits
-            && !l.contains(value)
-        {
-            return Err(Error::JointLimit {
-                joint,
-                name: j.name.clone(),
-                value,
-                lower: l.lower,
-                upper: l.upper,
-            });
-        }
-    }
+    check_limits(chain, LimitPolicy::Reject, q_start)?;
     for (sample, target) in targets.iter().enumerate() {
         if let Some(&value) = target.iter().find(|v| !v.is_finite()) {
             return Err(Error::NonFiniteTarget {

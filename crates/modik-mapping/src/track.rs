@@ -232,7 +232,9 @@ pub fn track(
     Ok(trajectory)
 }
 
-fn check_limits(chain: &Chain, policy: LimitPolicy, q: &[f64]) -> Result<()> {
+/// Under [`LimitPolicy::Reject`], [`Error::JointLimit`] for the first joint
+/// of `q` outside its limits.
+pub(crate) fn check_limits(chain: &Chain, policy: LimitPolicy, q: &[f64]) -> Result<()> {
     if policy == LimitPolicy::Report {
         return Ok(());
     }

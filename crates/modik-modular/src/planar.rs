@@ -120,21 +120,10 @@ pub fn follow_planar(
             }
         }
 
-        let rotated = chain.joint_frames_into(&q, &mut frames).translation.vector;
-        splitter.clear();
-        for (j, joint) in joints.iter().enumerate() {
-            if joint.kind == JointKind::Prismatic {
-                splitter.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
-            }
-        }
-        increments.iter_mut().for_each(|v| *v = 0.0);
-        clamped |= splitter.split_vector(&(goal.coords - rotated), &mut increments);
-        let reached = rotated + splitter.shift(&increments);
-        for (value, inc) in q.iter_mut().zip(&increments) {
-            *value += inc;
-        }
-        recorder.record(k, &q, reached.into(), &goal, clamped);
-        last = reached.into();
+        let (reached, cut) = splitter.translate(chain, &mut q, &goal, &mut frames, &mut increments);
+        clamped |= cut;
+        recorder.record(k, &q, reached, &goal, clamped);
+        last = reached;
     }
     Ok(recorder.finish(joints, &placed.targets))
 }

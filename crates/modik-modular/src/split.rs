@@ -5,8 +5,8 @@
 //! in proportion with the total amount of movement the joint is capable of"
 //! (Materials and methods); SPEC §4.
 
-use modik_geometry::JointLimits;
-use nalgebra::{Matrix3, Matrix3xX, Vector3};
+use modik_geometry::{Chain, JointKind, JointLimits, Pose};
+use nalgebra::{Matrix3, Matrix3xX, Point3, Vector3};
 
 /// Largest sine of the angle between two joint directions that still counts
 /// as "the same axis": such joints share one component of the motion. Far
@@ -93,6 +93,37 @@ impl Splitter {
             lo,
             hi,
         });
+    }
+
+    /// Moves the prismatic joints of `q` so that the tool of `chain` goes
+    /// from where it is at `q` towards `goal`: their world directions at `q`,
+    /// `goal − x` shared per direction in proportion to the ranges and
+    /// clamped. A prismatic joint translates everything after it and turns
+    /// nothing, so the tool reaches `x + Σ_j s_j w_j` exactly; returns that
+    /// point and whether a range cut an increment. `frames` and `increments`
+    /// are scratch space of one entry per joint.
+    pub(crate) fn translate(
+        &mut self,
+        chain: &Chain,
+        q: &mut [f64],
+        goal: &Point3<f64>,
+        frames: &mut [Pose],
+        increments: &mut [f64],
+    ) -> (Point3<f64>, bool) {
+        let from = chain.joint_frames_into(q, frames).translation.vector;
+        self.clear();
+        for (j, joint) in chain.joints().iter().enumerate() {
+            if joint.kind == JointKind::Prismatic {
+                self.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
+            }
+        }
+        increments.iter_mut().for_each(|v| *v = 0.0);
+        let clamped = self.split_vector(&(goal.coords - from), increments);
+        let reached = from + self.shift(increments);
+        for (value, inc) in q.iter_mut().zip(increments.iter()) {
+            *value += inc;
+        }
+        (reached.into(), clamped)
     }
 
     /// `Σ_j s_j w_j` over the pushed joints, with increments `s_j` from
