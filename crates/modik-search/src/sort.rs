@@ -11,7 +11,7 @@ use crate::evaluate::Evaluation;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SortKey {
-    /// The weighted cost [`Evaluation::cost`].
+    /// The weighted cost [`Metrics::cost`](crate::Metrics::cost).
     Cost,
     /// The actuation term.
     Actuation,
