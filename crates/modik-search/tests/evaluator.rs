@@ -4,8 +4,7 @@
 #![allow(clippy::unwrap_used)]
 
 use modik_modular::{
-    Catalog, CatalogDescription, Configuration, JointStart, ModularRobot, ModuleDescription,
-    SlotDescription,
+    Catalog, Configuration, JointStart, ModularRobot, ModuleDescription, SlotDescription,
 };
 use modik_path::nalgebra::{Point3, Vector3};
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
@@ -14,6 +13,9 @@ use modik_search::{
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
+
+mod common;
+use common::numbered_catalog;
 
 /// The tracker's tolerance: a sample is followed when its error is below it.
 const REACH_M: f64 = 1e-9;
@@ -62,22 +64,7 @@ fn catalog() -> impl Strategy<Value = Catalog> {
         prop::collection::vec(module_description(), 2..=4),
         prop::collection::vec(slot, 4),
     )
-        .prop_map(|(modules, slots)| {
-            let modules = modules
-                .into_iter()
-                .enumerate()
-                .map(|(i, m)| ModuleDescription {
-                    label: (i + 1).to_string(),
-                    ..m
-                })
-                .collect();
-            Catalog::from_description(CatalogDescription {
-                name: "random".to_owned(),
-                slots,
-                modules,
-            })
-            .unwrap()
-        })
+        .prop_map(|(modules, slots)| numbered_catalog(modules, slots))
 }
 
 /// Smallest singular value of the position Jacobian (the `min(3, n)`-th)

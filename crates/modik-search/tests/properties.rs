@@ -2,7 +2,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-use modik_modular::{Catalog, CatalogDescription, ModuleDescription, SlotDescription};
+use modik_modular::{Catalog, ModuleDescription, SlotDescription};
 use modik_path::nalgebra::Point3;
 use modik_path::{Interval, Path, PlanarSinusoid, Sampling};
 use std::collections::HashMap;
@@ -14,6 +14,9 @@ use modik_search::{
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
+
+mod common;
+use common::numbered_catalog;
 
 /// One module of a random pool: mostly translational (prismatic along
 /// signed basis axes), sometimes a tilted slide, a revolute joint about a
@@ -75,22 +78,7 @@ fn pool() -> impl Strategy<Value = Catalog> {
         proptest::collection::vec(module_description(), 1..=5),
         proptest::collection::vec(slot(), 0..=5),
     )
-        .prop_map(|(modules, slots)| {
-            let modules = modules
-                .into_iter()
-                .enumerate()
-                .map(|(i, m)| ModuleDescription {
-                    label: (i + 1).to_string(),
-                    ..m
-                })
-                .collect();
-            Catalog::from_description(CatalogDescription {
-                name: "random".to_owned(),
-                slots,
-                modules,
-            })
-            .unwrap()
-        })
+        .prop_map(|(modules, slots)| numbered_catalog(modules, slots))
 }
 
 /// A short planar sinusoid in the x–z plane away from the origin.
