@@ -50,6 +50,19 @@ const ERROR_TOLERANCE: Tolerance = Tolerance {
     ..Tolerance::DEFAULT
 };
 
+/// The error columns of the configurations table, in order (each compared
+/// with [`ERROR_TOLERANCE`]).
+const ERROR_COLUMNS: [&str; 8] = [
+    "mean_step_error_m",
+    "max_step_error_m",
+    "mean_error_m",
+    "max_error_m",
+    "to_target_mean_error_m",
+    "to_target_max_error_m",
+    "tracker_mean_error_m",
+    "tracker_max_error_m",
+];
+
 /// One configuration's run on the curved sinusoid.
 pub(super) struct Evaluated {
     /// Compact label, e.g. `(1234)`.
@@ -187,19 +200,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
          apart (one nalgebra isometry product = 34 mul + 27 add)",
     );
 
-    let mut table = Table::new(
-        "configurations",
-        &[
-            "configuration",
-            "links",
-            "mean_step_error_m",
-            "max_step_error_m",
-            "mean_error_m",
-            "max_error_m",
-            "to_target_mean_error_m",
-            "to_target_max_error_m",
-            "tracker_mean_error_m",
-            "tracker_max_error_m",
+    let columns: Vec<&str> = ["configuration", "links"]
+        .into_iter()
+        .chain(ERROR_COLUMNS)
+        .chain([
             "ik_multiplications",
             "ik_additions",
             "ik_divisions",
@@ -209,18 +213,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             "operations",
             "square_roots",
             "trigonometric",
-        ],
-    );
-    for column in [
-        "mean_step_error_m",
-        "max_step_error_m",
-        "mean_error_m",
-        "max_error_m",
-        "to_target_mean_error_m",
-        "to_target_max_error_m",
-        "tracker_mean_error_m",
-        "tracker_max_error_m",
-    ] {
+        ])
+        .collect();
+    let mut table = Table::new("configurations", &columns);
+    for column in ERROR_COLUMNS {
         table = table.with_tolerance(column, ERROR_TOLERANCE);
     }
     let count = |n: u64| usize::try_from(n).unwrap_or(usize::MAX).into();
