@@ -262,6 +262,8 @@ impl<'a> Engine<'a> {
         with_secondary: bool,
         q: &mut [f64],
     ) -> Result<StepReport> {
+        // Whichever path solves this step, it is the sample's last so far.
+        self.last_gram = None;
         let position_rhs: Vector3<f64> = match increment {
             Increment::Feedback => target.position_m - self.position_m(),
             Increment::From(previous) => target.position_m - previous.position_m,
@@ -294,7 +296,6 @@ impl<'a> Engine<'a> {
         // singular values are computed once the sample's last step is known
         // ([`Engine::with_singular_values`]).
         let secondary_active = with_secondary && self.config.secondary.is_active();
-        self.last_gram = None;
         if rows == 3
             && !secondary_active
             && let Some(step) = gram_step(
