@@ -4,7 +4,7 @@
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use modik_geometry::nalgebra::{UnitQuaternion, Vector3};
-use modik_geometry::{Twist, compose, exp, log, subproblem2, subproblem2_smallest};
+use modik_geometry::{Twist, compose, exp, log, subproblem2};
 use modik_testkit::SeededRng;
 use std::hint::black_box;
 
@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
         )
     });
     // The simple robot's case (axes z then x, a small step p → q), both
-    // branches and the smallest one, over 1000 seeded pairs per iteration.
+    // the smallest solution, over 1000 seeded pairs per iteration.
     let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = (0..1000)
         .map(|_| {
             let p = rng.vector(1.0);
@@ -55,26 +55,17 @@ fn bench(c: &mut Criterion) {
         })
         .collect();
     let (z, x) = (Vector3::z_axis(), Vector3::x_axis());
-    group.bench_function("subproblem2_zx_x1000", |b| {
-        b.iter(|| {
-            pairs
-                .iter()
-                .filter_map(|(p, q)| subproblem2(&z, &x, black_box(p), black_box(q)).ok())
-                .map(|s| s.plus.theta_1)
-                .sum::<f64>()
-        })
-    });
     group.bench_function("subproblem2_smallest_zx_x1000", |b| {
         b.iter(|| {
             pairs
                 .iter()
-                .filter_map(|(p, q)| subproblem2_smallest(&z, &x, black_box(p), black_box(q)).ok())
-                .map(|s| s.angles.theta_1)
+                .filter_map(|(p, q)| subproblem2(&z, &x, black_box(p), black_box(q)).ok())
+                .map(|s| s.smallest().angles.theta_1)
                 .sum::<f64>()
         })
     });
     // Floors: the libm calls the kernels above cannot avoid (subproblem 2
-    // needs four atan2, the path map one per point, a revolute joint one
+    // needs up to four atan2, the path map one per point, a revolute joint one
     // sin_cos), measured so docs/performance.md can compare against them.
     group.bench_function("floor/atan2", |b| {
         b.iter_batched(

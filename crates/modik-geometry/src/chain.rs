@@ -3,10 +3,10 @@
 //! configuration of modules, the 6-DOF arm, anything the search verifies) is
 //! one of these.
 
-use nalgebra::{Isometry3, Matrix6xX, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::angle::HalfAngle;
+use crate::axis::Axis;
 use crate::error::{Error, Result};
 use crate::se3::Pose;
 use crate::so3::exp_so3;
@@ -81,39 +81,35 @@ impl Joint {
 
 /// A serial chain `T(q) = Π_i (parent_from_joint_i · J_i(q_i)) · last_from_tool`.
 ///
-/// Forward kinematics and Jacobians are evaluated without allocating.
+/// [`Chain::new`] compiles the joints once: each fixed transform is
+/// classified (identity, pure translation or general) and each axis is
+/// kept as a signed coordinate axis where it is one, so the one walk behind
+/// forward kinematics, joint frames and the Jacobian does per joint only the
+/// products that are not exact zeros. Nothing is allocated per evaluation.
 /// Serialised as a list of [`ChainElement`]s (see [`ChainDescription`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "ChainDescription", into = "ChainDescription")]
 pub struct Chain {
     joints: Vec<Joint>,
     last_from_tool: Pose,
-    /// The shape of each joint's offset and axis, precomputed so the walk
-    /// does only the work it needs (module slots are often identities, arm
-    /// links pure translations, axes coordinate axes).
-    shapes: Vec<JointShape>,
-    /// The shape of `last_from_tool`.
+    /// The joints as the walk reads them.
+    compiled: Vec<CompiledJoint>,
+    /// `last_from_tool`, classified.
     tool: Offset,
-    /// How many leading joints come before the first revolute joint or
-    /// rotating offset: their frames keep the base's orientation.
-    straight: usize,
 }
 
-/// What a fixed offset does, for the specialised walk.
+/// A fixed transform, classified once.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Offset {
-    /// The identity: nothing to do.
+enum Offset {
     Identity,
-    /// A pure translation: move the frame, no rotation product.
     Translation(Vector3<f64>),
-    /// Anything else: a full isometry product.
-    General,
+    General(Pose),
 }
 
 impl Offset {
-    pub(crate) fn of(pose: &Pose) -> Self {
+    fn of(pose: &Pose) -> Self {
         if pose.rotation != UnitQuaternion::identity() {
-            Self::General
+            Self::General(*pose)
         } else if pose.translation.vector == Vector3::zeros() {
             Self::Identity
         } else {
@@ -121,116 +117,22 @@ impl Offset {
         }
     }
 
-    /// `frame · pose`, doing only the work this shape needs.
-    #[inline(always)]
-    fn apply<'a>(self, frame: &mut Pose, pose: impl FnOnce() -> &'a Pose) {
+    /// `frame ← frame · offset`.
+    fn apply(&self, frame: &mut Pose) {
         match self {
-            Offset::Identity => {}
-            Offset::Translation(t) => frame.translation.vector += frame.rotation * t,
-            Offset::General => *frame *= pose(),
+            Self::Identity => {}
+            Self::Translation(t) => frame.translation.vector += frame.rotation * t,
+            Self::General(pose) => *frame *= pose,
         }
     }
 }
 
-/// A joint axis, for the specialised walk.
+/// One joint as the walk reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum AxisShape {
-    /// `sign · e_index`, a coordinate axis: rotations about it and the
-    /// rotated axis take a fraction of the general products.
-    Coordinate { index: usize, sign: f64 },
-    /// Any other unit axis.
-    General(Vector3<f64>),
-}
-
-impl AxisShape {
-    pub(crate) fn of(axis: &Unit<Vector3<f64>>) -> Self {
-        (0..3)
-            .find_map(|index| {
-                let mut e = Vector3::zeros();
-                e[index] = 1.0;
-                [1.0, -1.0]
-                    .into_iter()
-                    .find(|&sign| axis.into_inner() == e * sign)
-                    .map(|sign| Self::Coordinate { index, sign })
-            })
-            .unwrap_or(Self::General(axis.into_inner()))
-    }
-
-    /// The unit axis itself.
-    #[inline(always)]
-    fn vector(self) -> Vector3<f64> {
-        match self {
-            AxisShape::Coordinate { index, sign } => {
-                let mut e = Vector3::zeros();
-                e[index] = sign;
-                e
-            }
-            AxisShape::General(axis) => axis,
-        }
-    }
-
-    /// `rotation · axis`.
-    #[inline(always)]
-    fn rotated(self, rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
-        match self {
-            // Column `index` of the rotation matrix of a unit quaternion.
-            AxisShape::Coordinate { index, sign } => {
-                let (w, v) = (rotation.w, rotation.imag());
-                let (x, y, z) = (v.x, v.y, v.z);
-                let column = match index {
-                    0 => Vector3::new(
-                        1.0 - 2.0 * (y * y + z * z),
-                        2.0 * (x * y + w * z),
-                        2.0 * (x * z - w * y),
-                    ),
-                    1 => Vector3::new(
-                        2.0 * (x * y - w * z),
-                        1.0 - 2.0 * (x * x + z * z),
-                        2.0 * (y * z + w * x),
-                    ),
-                    _ => Vector3::new(
-                        2.0 * (x * z + w * y),
-                        2.0 * (y * z - w * x),
-                        1.0 - 2.0 * (x * x + y * y),
-                    ),
-                };
-                column * sign
-            }
-            AxisShape::General(axis) => rotation * axis,
-        }
-    }
-
-    /// `rotation · R(axis, angle)` from the angle's [`HalfAngle`] (the same
-    /// quaternion as [`UnitQuaternion::from_axis_angle`], to rounding).
-    #[inline(always)]
-    fn turn(self, rotation: &mut UnitQuaternion<f64>, half: HalfAngle) {
-        let (s, c) = (half.sin, half.cos);
-        match self {
-            // (w, v) · (c, s e_k) = (w c − s v_k, c v + s (w e_k + v × e_k)).
-            AxisShape::Coordinate { index, sign } => {
-                let s = s * sign;
-                let (w, v) = (rotation.w, rotation.imag());
-                let (x, y, z) = (v.x, v.y, v.z);
-                let (w, x, y, z) = match index {
-                    0 => (w * c - x * s, c * x + w * s, c * y + z * s, c * z - y * s),
-                    1 => (w * c - y * s, c * x - z * s, c * y + w * s, c * z + x * s),
-                    _ => (w * c - z * s, c * x + y * s, c * y - x * s, c * z + w * s),
-                };
-                *rotation = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z));
-            }
-            AxisShape::General(axis) => {
-                *rotation *= UnitQuaternion::new_unchecked(Quaternion::from_parts(c, axis * s));
-            }
-        }
-    }
-}
-
-/// The precomputed shape of one joint.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct JointShape {
+struct CompiledJoint {
     kind: JointKind,
     offset: Offset,
-    axis: AxisShape,
+    axis: Axis,
 }
 
 impl Chain {
@@ -256,24 +158,19 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
-        let shapes: Vec<JointShape> = joints
+        let compiled = joints
             .iter()
-            .map(|j| JointShape {
+            .map(|j| CompiledJoint {
                 kind: j.kind,
                 offset: Offset::of(&j.parent_from_joint),
-                axis: AxisShape::of(&j.axis),
+                axis: Axis::of(&j.axis),
             })
             .collect();
-        let straight = shapes
-            .iter()
-            .position(|s| s.kind == JointKind::Revolute || s.offset == Offset::General)
-            .unwrap_or(shapes.len());
         Ok(Self {
             joints,
             tool: Offset::of(&last_from_tool),
             last_from_tool,
-            shapes,
-            straight,
+            compiled,
         })
     }
 
@@ -305,44 +202,22 @@ impl Chain {
             "joint vector length must equal the chain's dof"
         );
         let mut base_from_frame = Pose::identity();
-        for (i, (shape, &value)) in self.shapes.iter().zip(q).enumerate() {
-            if i < self.straight {
-                // Up to the first revolute joint or rotating offset the frame
-                // keeps the base's orientation: offsets and prismatic axes
-                // add as they are (what the general step below computes with
-                // the identity, to the bit).
-                if let Offset::Translation(t) = shape.offset {
-                    base_from_frame.translation.vector += t;
-                }
-                if value != 0.0 {
-                    base_from_frame.translation.vector += shape.axis.vector() * value;
-                }
-            } else {
-                // The walk reads the compact shapes; the joints' fixed
-                // offsets only when they are general.
-                shape
-                    .offset
-                    .apply(&mut base_from_frame, || &self.joints[i].parent_from_joint);
-                // The joint's motion, specialised: a rotation only turns the
-                // frame, a translation only moves it, a zero value does
-                // nothing (the same as composing `joint.motion(value)`, at a
-                // fraction of the cost).
-                if value != 0.0 {
-                    match shape.kind {
-                        JointKind::Revolute => shape
-                            .axis
-                            .turn(&mut base_from_frame.rotation, HalfAngle::of(value)),
-                        JointKind::Prismatic => {
-                            base_from_frame.translation.vector +=
-                                shape.axis.rotated(&base_from_frame.rotation) * value;
-                        }
+        for (i, (joint, &value)) in self.compiled.iter().zip(q).enumerate() {
+            joint.offset.apply(&mut base_from_frame);
+            // The joint's motion J(q): a rotation only turns the frame, a
+            // translation only moves it, a zero value does nothing.
+            if value != 0.0 {
+                match joint.kind {
+                    JointKind::Revolute => joint.axis.turn(&mut base_from_frame.rotation, value),
+                    JointKind::Prismatic => {
+                        base_from_frame.translation.vector +=
+                            joint.axis.rotated(&base_from_frame.rotation) * value;
                     }
                 }
             }
             visit(i, &base_from_frame);
         }
-        self.tool
-            .apply(&mut base_from_frame, || &self.last_from_tool);
+        self.tool.apply(&mut base_from_frame);
         base_from_frame
     }
 
@@ -354,7 +229,7 @@ impl Chain {
     #[inline]
     #[track_caller]
     pub fn world_axis(&self, i: usize, base_from_joint: &Pose) -> Vector3<f64> {
-        self.shapes[i].axis.rotated(&base_from_joint.rotation)
+        self.compiled[i].axis.rotated(&base_from_joint.rotation)
     }
 
     /// Forward kinematics `base_from_tool = T(q)`.
@@ -403,7 +278,7 @@ impl Chain {
         );
         // First pass: rows 0–2 get the world axis w_i, rows 3–5 the joint origin o_i.
         let tool = self.for_each_frame(q, |i, frame| {
-            let w = self.shapes[i].axis.rotated(&frame.rotation);
+            let w = self.compiled[i].axis.rotated(&frame.rotation);
             let mut column = jacobian.column_mut(i);
             column.fixed_rows_mut::<3>(0).copy_from(&w);
             column

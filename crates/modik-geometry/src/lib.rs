@@ -1,23 +1,23 @@
 #![doc = include_str!("../README.md")]
 
 mod angle;
+mod axis;
 mod chain;
 mod error;
 mod se3;
 mod so3;
 mod subproblem;
 
-pub use angle::{HalfAngle, angle_between, atan2, signed_angle};
+pub use angle::{angle_between, signed_angle};
 pub use chain::{Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits};
 pub use error::{Error, Result};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,
     translation, vee_se3,
 };
-pub use so3::{exp_so3, hat, log_so3, rot_about, rot_x, rot_y, rot_z, small_angle_threshold, vee};
+pub use so3::{exp_so3, hat, log_so3, rot_about, rot_x, rot_y, rot_z, vee};
 pub use subproblem::{
-    AnglePair, Subproblem2, Subproblem2Branch, Subproblem2Kind, Subproblem2Smallest, subproblem1,
-    subproblem2, subproblem2_smallest,
+    AnglePair, Branch, Solution, Subproblem2, Subproblem2Kind, subproblem1, subproblem2,
 };
 
 pub use nalgebra;

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Matrix4, Matrix6, Point3, Translation3, Vector3, Vector6};
 
-use crate::so3::{exp_so3, hat, log_so3, small_angle_threshold, vee};
+use crate::so3::{exp_so3, hat, log_so3, sinc, vee};
 
 /// A rigid body pose, `a_from_b` maps coordinates in frame b to frame a.
 pub type Pose = Isometry3<f64>;
@@ -101,24 +101,28 @@ pub fn vee_se3(m: &Matrix4<f64>) -> Twist {
     Twist::new(vee(&w), m.fixed_view::<3, 1>(0, 3).into_owned())
 }
 
+/// Below this rotation angle (rad) the coefficients `C` and `D`, whose
+/// closed forms cancel, are taken from their Taylor series through `θ⁸`.
+///
+/// The closed forms `C = (θ − sin θ)/θ³` and `D = (1 − A/(2B))/θ²` lose a few
+/// ε to the cancellation before dividing by θ² (θ³ for a numerator of size
+/// θ), an absolute error of about `ε/θ²`: ≈ 3.6e-15 at the switch. The series
+/// truncated after `θ⁸` leave about `θ¹⁰/13!` (C) and `θ¹⁰/1.9e9` (D):
+/// ≈ 5e-16 at the switch. `A = sinc θ` and `B = ½ sinc²(θ/2)` do not cancel.
+const SERIES_BELOW_RAD: f64 = 0.25;
+
 /// Coefficients `A = sin θ/θ`, `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³` of
-/// the SE(3) exponential, with series below [`small_angle_threshold`].
+/// the SE(3) exponential.
 fn exp_coefficients(theta: f64) -> (f64, f64, f64) {
-    if theta < small_angle_threshold() {
+    let a = sinc(theta);
+    let b = 0.5 * sinc(0.5 * theta).powi(2);
+    let c = if theta < SERIES_BELOW_RAD {
         let t2 = theta * theta;
-        (
-            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
-            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
-            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
-        )
+        1.0 / 6.0 - t2 / 120.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0)))
     } else {
-        let (s, c) = theta.sin_cos();
-        (
-            s / theta,
-            (1.0 - c) / (theta * theta),
-            (theta - s) / (theta * theta * theta),
-        )
-    }
+        (theta - theta.sin()) / (theta * theta * theta)
+    };
+    (a, b, c)
 }
 
 /// `exp: se(3) → SE(3)`: rotation `exp(ω)`, translation `V v` with
@@ -133,13 +137,16 @@ pub fn exp(xi: &Twist) -> Pose {
 
 /// `log: SE(3) → se(3)`, the inverse of [`exp`] for rotations of angle below
 /// π: `ω = log(R)`, `v = V⁻¹ t`,
-/// `V⁻¹ = I − ½[ω]× + D[ω]×²`, `D = (1 − A/(2B))/θ²`.
+/// `V⁻¹ = I − ½[ω]× + D[ω]×²`, `D = (1 − A/(2B))/θ²`
+/// (series `1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160` below
+/// the switch).
 pub fn log(pose: &Pose) -> Twist {
     let omega = log_so3(&pose.rotation);
     let theta = omega.norm();
-    let d = if theta < small_angle_threshold() {
+    let d = if theta < SERIES_BELOW_RAD {
         let t2 = theta * theta;
-        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+        1.0 / 12.0
+            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
     } else {
         let (a, b, _) = exp_coefficients(theta);
         (1.0 - a / (2.0 * b)) / (theta * theta)

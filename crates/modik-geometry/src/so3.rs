@@ -2,15 +2,9 @@
 
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 
-/// Below this rotation angle (rad) the closed forms lose digits to
-/// cancellation, and the Taylor series are used instead.
-///
-/// The closed forms of `(1 − cos θ)/θ²` and `(θ − sin θ)/θ³` carry an absolute
-/// rounding error of about `ε/θ²`; their Taylor series truncated after the
-/// `θ⁴` term carry a truncation error of about `θ⁶/40320`. The two are equal
-/// near `θ = ε^(1/8) ≈ 0.011`, where both are below `1e-16`.
-pub fn small_angle_threshold() -> f64 {
-    f64::EPSILON.powf(0.125)
+/// `sin x / x`, 1 at 0: accurate to a few ulps everywhere (no cancellation).
+pub(crate) fn sinc(x: f64) -> f64 {
+    if x == 0.0 { 1.0 } else { x.sin() / x }
 }
 
 /// Rotation by `angle` (rad) about the x axis, `R_x`.
@@ -50,23 +44,20 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// `exp: so(3) → SO(3)`, the rotation by `|ω|` about `ω/|ω|`
-/// (Rodrigues' formula, MLS94 §2.2).
+/// (Rodrigues' formula, MLS94 §2.2): the unit quaternion
+/// `(cos θ/2, ½ sinc(θ/2) ω)`.
 pub fn exp_so3(omega: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let theta = omega.norm();
-    let half = 0.5 * theta;
-    // sin(θ/2)/θ, with its series below the threshold.
-    let k = if theta < small_angle_threshold() {
-        let t2 = theta * theta;
-        0.5 - t2 / 48.0 + t2 * t2 / 3840.0
-    } else {
-        half.sin() / theta
-    };
-    UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(half.cos(), omega * k))
+    let half = 0.5 * omega.norm();
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(
+        half.cos(),
+        omega * (0.5 * sinc(half)),
+    ))
 }
 
 /// `log: SO(3) → so(3)`, the rotation vector `θ·u` with `θ ∈ [0, π]`.
 ///
-/// Computed from the unit quaternion (sign fixed to `w ≥ 0`), so it stays
+/// Computed from the unit quaternion `(w, v)` (sign fixed to `w ≥ 0`):
+/// `θ = 2 atan2(|v|, w)` and `θ u = v · 2 / sinc(θ/2)` (as `|v| = sin θ/2`),
 /// accurate near the identity and near `π`.
 pub fn log_so3(rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
     let q = rotation.quaternion();
@@ -75,15 +66,6 @@ pub fn log_so3(rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
     } else {
         (q.w, q.imag())
     };
-    let s = v.norm();
-    let theta = 2.0 * s.atan2(w);
-    // θ / sin(θ/2) with sin(θ/2) = s.
-    let k = if theta < small_angle_threshold() {
-        // 2 atan(s/w)/s = (2/w)(1 − s²/(3w²) + s⁴/(5w⁴))
-        let r2 = (s / w).powi(2);
-        (2.0 / w) * (1.0 - r2 / 3.0 + r2 * r2 / 5.0)
-    } else {
-        theta / s
-    };
-    v * k
+    let half = v.norm().atan2(w);
+    v * (2.0 / sinc(half))
 }

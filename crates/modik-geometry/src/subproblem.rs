@@ -1,15 +1,14 @@
 //! Paden–Kahan subproblems 1 and 2 (MLS94, §3.2).
 
-use std::cmp::Ordering;
-
 use nalgebra::{Unit, Vector3};
 
-use crate::angle::{HalfAngle, atan2};
+use crate::axis::Axis;
 use crate::error::{Error, Result};
 
-/// Relative size below which a projected vector or an axis cross product is
-/// treated as zero: a few hundred ulps of the input's magnitude, well above
-/// rounding noise and far below any geometry worth solving.
+/// Relative size below which a projected vector, an axis cross product or a
+/// difference of squared lengths is treated as zero: a few hundred ulps of
+/// the input's magnitude, well above rounding noise and far below any
+/// geometry worth solving.
 const DEGENERACY_RELATIVE_TOL: f64 = 256.0 * f64::EPSILON;
 
 fn array(v: &Vector3<f64>) -> [f64; 3] {
@@ -29,49 +28,40 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
 /// axis and any angle serves).
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
-    subproblem1_arguments(AnyAxis(axis), u, v).map(|(y, x)| atan2(y, x))
+    Arguments::of(Axis::of(axis), u, v).map(Arguments::angle)
 }
 
-/// The `atan2` arguments `(⟨ω, u'×v'⟩, ⟨u', v'⟩)` of [`subproblem1`], after
-/// its degeneracy checks.
-#[inline(always)]
-fn subproblem1_arguments(
-    axis: impl Axis,
-    u: &Vector3<f64>,
-    v: &Vector3<f64>,
-) -> Result<(f64, f64)> {
-    let (up, vp) = (axis.reject(u), axis.reject(v));
-    if projection_vanishes(u, &up) || projection_vanishes(v, &vp) {
-        return Err(zero_projection(axis, u, v));
+/// The `atan2` arguments `(y, x) = (⟨ω, u'×v'⟩, ⟨u', v'⟩)` of one
+/// subproblem 1, after its degeneracy checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Arguments {
+    y: f64,
+    x: f64,
+}
+
+impl Arguments {
+    fn of(axis: Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<Self> {
+        let (up, vp) = (axis.reject(u), axis.reject(v));
+        for (original, projected) in [(u, &up), (v, &vp)] {
+            let norm_sq = projected.norm_squared();
+            let floor_sq =
+                DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
+            if norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE) {
+                return Err(Error::ZeroProjection {
+                    axis: array(&axis.unit()),
+                    vector: array(original),
+                    projected_norm: norm_sq.sqrt(),
+                });
+            }
+        }
+        Ok(Self {
+            y: axis.triple(&up, &vp),
+            x: up.dot(&vp),
+        })
     }
-    Ok((axis.triple(&up, &vp), up.dot(&vp)))
-}
 
-/// Whether `projected`, the part of `original` normal to an axis, is zero
-/// to rounding (or not a number). Squared norms: no square root on the hot
-/// path.
-#[inline]
-fn projection_vanishes(original: &Vector3<f64>, projected: &Vector3<f64>) -> bool {
-    let norm_sq = projected.norm_squared();
-    let floor_sq = DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
-    norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE)
-}
-
-/// The error of a subproblem 1 whose `u` or `v` lies on the axis, built out
-/// of the hot path.
-#[cold]
-#[inline(never)]
-fn zero_projection(axis: impl Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Error {
-    let up = axis.reject(u);
-    let (original, projected) = if projection_vanishes(u, &up) {
-        (u, up)
-    } else {
-        (v, axis.reject(v))
-    };
-    Error::ZeroProjection {
-        axis: array(&axis.unit()),
-        vector: array(original),
-        projected_norm: projected.norm(),
+    fn angle(self) -> f64 {
+        self.y.atan2(self.x)
     }
 }
 
@@ -89,53 +79,118 @@ impl AnglePair {
     pub fn magnitude(&self) -> f64 {
         self.theta_1.abs() + self.theta_2.abs()
     }
+
+    /// `|θ₁ − θ₁'| + |θ₂ − θ₂'|`, the distance used to keep to a branch.
+    pub fn distance(&self, other: &AnglePair) -> f64 {
+        (self.theta_1 - other.theta_1).abs() + (self.theta_2 - other.theta_2).abs()
+    }
+}
+
+/// Which of subproblem 2's intersection points `c = α a₁ + β a₂ ± γ a₃` a
+/// solution goes through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Branch {
+    /// `+γ` (also the only one when `γ = 0`).
+    Plus,
+    /// `−γ`.
+    Minus,
 }
 
 /// How subproblem 2 was solved.
+///
+/// The circles of subproblem 2 meet where `γ² ≥ 0`, but a meeting point `c`
+/// is only a solution when `|p| = |q|` too (`c` lies on `p`'s circle about
+/// `a₂`, so `|c| = |p|`, and a turn about `a₁` maps `c` onto `q` only if
+/// `|c| = |q|`). Both tests use the relative tolerance `256 ε` of the
+/// larger squared length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Subproblem2Kind {
-    /// Two exact solutions (`γ² > 0`).
+    /// Two exact solutions: `γ² > 0` and `|p| = |q|`.
     TwoSolutions,
-    /// One exact solution (`γ² = 0` to rounding, both branches coincide).
+    /// One exact solution: `γ² = 0` and `|p| = |q|` (both branches coincide).
     OneSolution,
-    /// No exact rotation exists (`γ² < 0`, e.g. `|p| ≠ |q|`): `γ = 0` gives
-    /// the least-squares rotation, and the caller carries the residual.
-    LeastSquares {
-        /// The negative `γ²` (m²) that ruled out an exact solution.
+    /// No rotation maps `p` onto `q`: `γ² < 0` (then `γ = 0` is used) or
+    /// `|p| ≠ |q|`. Each branch turns `p` onto its point `c` and `c` as
+    /// close to `q` as a turn about `a₁` can (subproblem 1's least-squares
+    /// angle); the caller carries the residual.
+    Approximate {
+        /// `γ²` (m²); negative when the circles miss.
         gamma_squared: f64,
+        /// `|q|² − |p|²` (m²).
+        norm_squared_gap: f64,
     },
 }
 
-/// Result of subproblem 2: both branches (equal unless
-/// [`Subproblem2Kind::TwoSolutions`]) and how they were found.
+/// One solution of subproblem 2 and the branch it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// The branch.
+    pub branch: Branch,
+    /// Its angles.
+    pub angles: AnglePair,
+}
+
+/// Result of subproblem 2: both branches, whose angles are computed when
+/// asked for, and how they were found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Subproblem2 {
-    /// The branch with `+γ`.
-    pub plus: AnglePair,
-    /// The branch with `−γ`.
-    pub minus: AnglePair,
-    /// Exact (one or two solutions) or least squares.
-    pub kind: Subproblem2Kind,
+    plus: [Arguments; 2],
+    /// `None` when `γ = 0`: both branches go through the one point `c`.
+    minus: Option<[Arguments; 2]>,
+    kind: Subproblem2Kind,
 }
 
 impl Subproblem2 {
-    /// Both branches, `+γ` first.
-    pub fn branches(&self) -> [AnglePair; 2] {
-        [self.plus, self.minus]
+    /// How the branches were found.
+    pub fn kind(&self) -> Subproblem2Kind {
+        self.kind
     }
 
-    /// The branch with the smaller `|θ₁| + |θ₂|` (the `+γ` branch on a tie).
-    pub fn smallest(&self) -> AnglePair {
-        if self.minus.magnitude() < self.plus.magnitude() {
-            self.minus
-        } else {
-            self.plus
+    /// Whether `R(a₁, θ₁) R(a₂, θ₂) p = q` holds (to the tolerance) on the
+    /// branches: [`Subproblem2Kind::TwoSolutions`] or
+    /// [`Subproblem2Kind::OneSolution`].
+    pub fn is_exact(&self) -> bool {
+        !matches!(self.kind, Subproblem2Kind::Approximate { .. })
+    }
+
+    /// The angles of `branch`: `θ₂ = SP1(a₂, p → c)`, `θ₁ = SP1(a₁, c → q)`.
+    pub fn angles(&self, branch: Branch) -> AnglePair {
+        let [theta_1, theta_2] = match branch {
+            Branch::Plus => self.plus,
+            Branch::Minus => self.minus.unwrap_or(self.plus),
+        };
+        AnglePair {
+            theta_1: theta_1.angle(),
+            theta_2: theta_2.angle(),
         }
     }
 
-    /// Whether an exact solution exists.
-    pub fn is_exact(&self) -> bool {
-        !matches!(self.kind, Subproblem2Kind::LeastSquares { .. })
+    /// Both solutions, `+γ` first (the same angles twice when `γ = 0`).
+    pub fn solutions(&self) -> [Solution; 2] {
+        [Branch::Plus, Branch::Minus].map(|branch| Solution {
+            branch,
+            angles: self.angles(branch),
+        })
+    }
+
+    /// The solution with the smaller `|θ₁| + |θ₂|` (`+γ` on a tie).
+    pub fn smallest(&self) -> Solution {
+        self.best_by(AnglePair::magnitude)
+    }
+
+    /// The solution closest (in `|Δθ₁| + |Δθ₂|`) to `previous` (`+γ` on a
+    /// tie).
+    pub fn closest_to(&self, previous: &AnglePair) -> Solution {
+        self.best_by(|angles| angles.distance(previous))
+    }
+
+    fn best_by(&self, size: impl Fn(&AnglePair) -> f64) -> Solution {
+        let [plus, minus] = self.solutions();
+        if self.minus.is_some() && size(&minus.angles) < size(&plus.angles) {
+            minus
+        } else {
+            plus
+        }
     }
 }
 
@@ -161,359 +216,52 @@ pub fn subproblem2(
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2> {
-    let branches = Branches::on(a1, a2, p, q)?;
-    let plus = branches.plus.angles();
-    let minus = branches.minus.map_or(plus, |minus| minus.angles());
-    Ok(Subproblem2 {
-        plus,
-        minus,
-        kind: branches.kind,
-    })
-}
-
-/// Which of subproblem 2's solutions [`subproblem2_smallest`] took.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Subproblem2Branch {
-    /// `c = α a1 + β a2 + γ a3` (also the only one when `γ = 0`).
-    Plus,
-    /// `c = α a1 + β a2 − γ a3`.
-    Minus,
-}
-
-/// The solution of subproblem 2 with the smaller `|θ₁| + |θ₂|`, with the
-/// half angles of its rotations.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Subproblem2Smallest {
-    /// The angles.
-    pub angles: AnglePair,
-    /// Half angles of `θ₁` and `θ₂`: the rotations `R(a₁, θ₁)`, `R(a₂, θ₂)`
-    /// without a `sin`/`cos`.
-    pub half_angles: [HalfAngle; 2],
-    /// The branch taken.
-    pub branch: Subproblem2Branch,
-    /// Exact (one or two solutions) or least squares.
-    pub kind: Subproblem2Kind,
-}
-
-/// [`subproblem2`]'s smaller solution ([`Subproblem2::smallest`]) with two
-/// `atan2` instead of four: the branches are compared by
-/// `|θ₁| + |θ₂| = arg((x₁ + i|y₁|)(x₂ + i|y₂|)) ∈ [0, 2π]` (θ = atan2(y, x)),
-/// decided by the half plane and the sign of a cross product, and only the
-/// smaller one's angles are computed. Branches whose magnitudes agree to
-/// rounding may be ordered differently from the `atan2` sums (either is
-/// then the smaller one); an exact tie takes the `+γ` branch.
-///
-/// Paper: Eqs. (11)–(19); MLS94 §3.2.
-///
-/// # Errors
-/// Those of [`subproblem2`].
-#[inline]
-pub fn subproblem2_smallest(
-    a1: &Unit<Vector3<f64>>,
-    a2: &Unit<Vector3<f64>>,
-    p: &Vector3<f64>,
-    q: &Vector3<f64>,
-) -> Result<Subproblem2Smallest> {
-    let branches = Branches::on(a1, a2, p, q)?;
-    let (chosen, branch) = match branches.minus {
-        Some(minus) if minus.magnitude().is_less_than(&branches.plus.magnitude()) => {
-            (minus, Subproblem2Branch::Minus)
+    let (a1, a2) = (Axis::of(a1), Axis::of(a2));
+    let (u1, u2) = (a1.unit(), a2.unit());
+    let a3 = u1.cross(&u2);
+    let a3_sq = a3.norm_squared();
+    if a3_sq.is_nan() || a3_sq <= DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL {
+        return Err(Error::ParallelAxes {
+            first: array(&u1),
+            second: array(&u2),
+            cross_norm: a3_sq.sqrt(),
+        });
+    }
+    let c12 = a1.dot(&u2);
+    let denominator = c12 * c12 - 1.0;
+    let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
+    let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
+    let (p_sq, q_sq) = (p.norm_squared(), q.norm_squared());
+    let gamma_squared = (p_sq - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) / a3_sq;
+    let zero = DEGENERACY_RELATIVE_TOL * p_sq.max(q_sq).max(f64::MIN_POSITIVE);
+    let norm_squared_gap = q_sq - p_sq;
+    let kind = if norm_squared_gap.abs() > zero || gamma_squared < -zero {
+        Subproblem2Kind::Approximate {
+            gamma_squared,
+            norm_squared_gap,
         }
-        _ => (branches.plus, Subproblem2Branch::Plus),
+    } else if gamma_squared > zero {
+        Subproblem2Kind::TwoSolutions
+    } else {
+        Subproblem2Kind::OneSolution
     };
-    Ok(Subproblem2Smallest {
-        angles: chosen.angles(),
-        half_angles: [
-            HalfAngle::of_atan2(chosen.theta_1.0, chosen.theta_1.1),
-            HalfAngle::of_atan2(chosen.theta_2.0, chosen.theta_2.1),
-        ],
-        branch,
-        kind: branches.kind,
-    })
-}
-
-/// Both solutions of subproblem 2 as `atan2` arguments: the `−γ` one is
-/// `None` when `γ = 0` (both are the same point c, solved once).
-struct Branches {
-    plus: BranchArguments,
-    minus: Option<BranchArguments>,
-    kind: Subproblem2Kind,
-}
-
-impl Branches {
-    /// The branches for `a1`, `a2`: through a coordinate-axis path when both
-    /// are distinct `+e_k` (the simple robot's z and x), the general one
-    /// otherwise.
-    #[inline(always)]
-    fn on(
-        a1: &Unit<Vector3<f64>>,
-        a2: &Unit<Vector3<f64>>,
-        p: &Vector3<f64>,
-        q: &Vector3<f64>,
-    ) -> Result<Self> {
-        let basis_index = |a: &Unit<Vector3<f64>>| match (a.x, a.y, a.z) {
-            (1.0, 0.0, 0.0) => Some(0),
-            (0.0, 1.0, 0.0) => Some(1),
-            (0.0, 0.0, 1.0) => Some(2),
-            _ => None,
-        };
-        match (basis_index(a1), basis_index(a2)) {
-            (Some(0), Some(1)) => Self::of(Basis::<0>, Basis::<1>, p, q),
-            (Some(0), Some(2)) => Self::of(Basis::<0>, Basis::<2>, p, q),
-            (Some(1), Some(0)) => Self::of(Basis::<1>, Basis::<0>, p, q),
-            (Some(1), Some(2)) => Self::of(Basis::<1>, Basis::<2>, p, q),
-            (Some(2), Some(0)) => Self::of(Basis::<2>, Basis::<0>, p, q),
-            (Some(2), Some(1)) => Self::of(Basis::<2>, Basis::<1>, p, q),
-            _ => Self::of(AnyAxis(a1), AnyAxis(a2), p, q),
-        }
-    }
-
-    #[inline(always)]
-    fn of(a1: impl Axis, a2: impl Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<Self> {
-        let meet = Intersection::of(a1, a2, p, q)?;
-        let plus = BranchArguments::of(a1, a2, p, q, &(meet.base + meet.offset))?;
-        let minus = if meet.offset == Vector3::zeros() {
-            None
-        } else {
-            Some(BranchArguments::of(
-                a1,
-                a2,
-                p,
-                q,
-                &(meet.base - meet.offset),
-            )?)
-        };
-        Ok(Self {
-            plus,
-            minus,
-            kind: meet.kind,
-        })
-    }
-}
-
-/// The points `c = base ± offset` where the circles of subproblem 2 meet
-/// (`offset = γ a3`, zero when they touch or miss).
-struct Intersection {
-    base: Vector3<f64>,
-    offset: Vector3<f64>,
-    kind: Subproblem2Kind,
-}
-
-impl Intersection {
-    #[inline(always)]
-    fn of(a1: impl Axis, a2: impl Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<Self> {
-        let (u1, u2) = (a1.unit(), a2.unit());
-        let a3 = u1.cross(&u2);
-        let a3_sq = a3.norm_squared();
-        if a3_sq.is_nan() || a3_sq <= DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL {
-            return Err(Error::ParallelAxes {
-                first: array(&u1),
-                second: array(&u2),
-                cross_norm: a3_sq.sqrt(),
-            });
-        }
-        let c12 = a1.dot(&u2);
-        let denominator = c12 * c12 - 1.0;
-        let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
-        let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
-        let gamma_squared =
-            (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) / a3_sq;
-        let scale = p
-            .norm_squared()
-            .max(q.norm_squared())
-            .max(f64::MIN_POSITIVE);
-        let (gamma, kind) = if gamma_squared > DEGENERACY_RELATIVE_TOL * scale {
-            (gamma_squared.sqrt(), Subproblem2Kind::TwoSolutions)
-        } else if gamma_squared >= -DEGENERACY_RELATIVE_TOL * scale {
-            (0.0, Subproblem2Kind::OneSolution)
-        } else {
-            (0.0, Subproblem2Kind::LeastSquares { gamma_squared })
-        };
-        Ok(Self {
-            base: u1 * alpha + u2 * beta,
-            offset: a3 * gamma,
+    let through = |c: &Vector3<f64>| -> Result<[Arguments; 2]> {
+        let theta_2 = Arguments::of(a2, p, c)?;
+        Ok([Arguments::of(a1, c, q)?, theta_2])
+    };
+    let base = u1 * alpha + u2 * beta;
+    if gamma_squared > zero {
+        let offset = a3 * gamma_squared.sqrt();
+        Ok(Subproblem2 {
+            plus: through(&(base + offset))?,
+            minus: Some(through(&(base - offset))?),
             kind,
         })
-    }
-}
-
-/// One branch of subproblem 2 through `c`: the `atan2` arguments `(y, x)`
-/// of `θ₁ = SP1(a1, c → q)` and `θ₂ = SP1(a2, p → c)`.
-#[derive(Debug, Clone, Copy)]
-struct BranchArguments {
-    theta_1: (f64, f64),
-    theta_2: (f64, f64),
-}
-
-impl BranchArguments {
-    #[inline(always)]
-    fn of(
-        a1: impl Axis,
-        a2: impl Axis,
-        p: &Vector3<f64>,
-        q: &Vector3<f64>,
-        c: &Vector3<f64>,
-    ) -> Result<Self> {
-        Ok(Self {
-            theta_2: subproblem1_arguments(a2, p, c)?,
-            theta_1: subproblem1_arguments(a1, c, q)?,
+    } else {
+        Ok(Subproblem2 {
+            plus: through(&base)?,
+            minus: None,
+            kind,
         })
-    }
-
-    fn angles(&self) -> AnglePair {
-        AnglePair {
-            theta_1: atan2(self.theta_1.0, self.theta_1.1),
-            theta_2: atan2(self.theta_2.0, self.theta_2.1),
-        }
-    }
-
-    /// `|θ₁| + |θ₂|` as `arg` of the product `(x₁ + i|y₁|)(x₂ + i|y₂|)`.
-    fn magnitude(&self) -> Magnitude {
-        let ((y1, x1), (y2, x2)) = (self.theta_1, self.theta_2);
-        let (y1, y2) = (y1.abs(), y2.abs());
-        let half_turn = |y: f64, x: f64| y == 0.0 && x < 0.0;
-        Magnitude {
-            re: x1 * x2 - y1 * y2,
-            im: x1 * y2 + x2 * y1,
-            full_turn: half_turn(y1, x1) && half_turn(y2, x2),
-        }
-    }
-}
-
-/// An angle in `[0, 2π]` as the point `(re, im)` at that argument, with
-/// `2π` itself (both angles exactly π) flagged since its point is that of 0.
-#[derive(Debug, Clone, Copy)]
-struct Magnitude {
-    re: f64,
-    im: f64,
-    full_turn: bool,
-}
-
-impl Magnitude {
-    /// 0 for `[0, π)`, 1 for `[π, 2π)`, 2 for `2π`.
-    fn half(&self) -> u8 {
-        if self.full_turn {
-            2
-        } else if self.im > 0.0 || (self.im == 0.0 && self.re > 0.0) {
-            0
-        } else {
-            1
-        }
-    }
-
-    /// Whether this angle is smaller than `other`: by half, then (within a
-    /// half, where the two differ by less than π) by the sign of the cross
-    /// product.
-    fn is_less_than(&self, other: &Self) -> bool {
-        match self.half().cmp(&other.half()) {
-            Ordering::Less => true,
-            Ordering::Greater => false,
-            Ordering::Equal => self.half() != 2 && self.re * other.im - self.im * other.re > 0.0,
-        }
-    }
-}
-
-/// A rotation axis through the origin, as the subproblems use it: any unit
-/// vector, or a coordinate axis whose products skip the zero components. The
-/// skipped terms are exact zeros, so both give the same values (to the sign
-/// of a zero).
-trait Axis: Copy {
-    /// The unit vector.
-    fn unit(self) -> Vector3<f64>;
-    /// `⟨a, v⟩`.
-    fn dot(self, v: &Vector3<f64>) -> f64;
-    /// `v − a⟨a, v⟩`, the part of `v` normal to the axis.
-    fn reject(self, v: &Vector3<f64>) -> Vector3<f64>;
-    /// `⟨a, u × v⟩`.
-    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64;
-}
-
-/// Any unit axis.
-#[derive(Clone, Copy)]
-struct AnyAxis<'a>(&'a Unit<Vector3<f64>>);
-
-impl Axis for AnyAxis<'_> {
-    fn unit(self) -> Vector3<f64> {
-        self.0.into_inner()
-    }
-
-    fn dot(self, v: &Vector3<f64>) -> f64 {
-        self.0.dot(v)
-    }
-
-    fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
-        v - self.0.into_inner() * self.0.dot(v)
-    }
-
-    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
-        self.0.dot(&u.cross(v))
-    }
-}
-
-/// The coordinate axis `e_K`.
-#[derive(Clone, Copy)]
-struct Basis<const K: usize>;
-
-impl<const K: usize> Axis for Basis<K> {
-    fn unit(self) -> Vector3<f64> {
-        let mut e = Vector3::zeros();
-        e[K] = 1.0;
-        e
-    }
-
-    fn dot(self, v: &Vector3<f64>) -> f64 {
-        v[K]
-    }
-
-    fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
-        let mut r = *v;
-        r[K] = 0.0;
-        r
-    }
-
-    fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
-        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-        u[i] * v[j] - u[j] * v[i]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #![allow(clippy::unwrap_used)]
-    use super::*;
-    use modik_testkit::SeededRng;
-
-    /// The coordinate-axis path gives the general path's values: the terms
-    /// it skips are exact zeros.
-    #[test]
-    fn coordinate_axes_give_the_general_values() {
-        let mut rng = SeededRng::new(2);
-        let e = |k: usize| {
-            let mut v = Vector3::zeros();
-            v[k] = 1.0;
-            Unit::new_unchecked(v)
-        };
-        let (x, y, z) = (e(0), e(1), e(2));
-        for _ in 0..200 {
-            let (p, q) = (rng.vector(2.0), rng.vector(2.0));
-            let pairs = [
-                (Branches::of(Basis::<2>, Basis::<0>, &p, &q), (&z, &x)),
-                (Branches::of(Basis::<0>, Basis::<1>, &p, &q), (&x, &y)),
-                (Branches::of(Basis::<1>, Basis::<2>, &p, &q), (&y, &z)),
-            ];
-            for (special, (a1, a2)) in pairs {
-                let general = Branches::of(AnyAxis(a1), AnyAxis(a2), &p, &q).unwrap();
-                let special = special.unwrap();
-                assert_eq!(special.kind, general.kind);
-                let arguments = |b: &Branches| {
-                    (
-                        b.plus.theta_1,
-                        b.plus.theta_2,
-                        b.minus.map(|m| (m.theta_1, m.theta_2)),
-                    )
-                };
-                assert_eq!(arguments(&special), arguments(&general));
-            }
-        }
     }
 }

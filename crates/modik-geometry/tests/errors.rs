@@ -34,7 +34,7 @@ fn subproblem2_parallel_axes_is_an_error() {
 }
 
 #[test]
-fn subproblem2_without_exact_rotation_is_least_squares() {
+fn subproblem2_without_exact_rotation_is_approximate() {
     // A rotation of p cannot keep both its x component (0.6, fixed by R_x) and
     // reach q's z component (0.9, fixed by R_z): 0.6² + 0.9² > |p|² = 1.
     let s = subproblem2(
@@ -45,10 +45,11 @@ fn subproblem2_without_exact_rotation_is_least_squares() {
     )
     .unwrap();
     assert!(
-        matches!(s.kind, Subproblem2Kind::LeastSquares { gamma_squared } if gamma_squared < 0.0),
+        matches!(s.kind(), Subproblem2Kind::Approximate { gamma_squared, .. } if gamma_squared < 0.0),
         "{s:?}"
     );
-    assert_eq!(s.plus, s.minus);
+    let [plus, minus] = s.solutions();
+    assert_eq!(plus.angles, minus.angles);
 }
 
 #[test]

@@ -3,9 +3,8 @@
 
 use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, HalfAngle, Subproblem2Branch, Subproblem2Kind, Twist,
-    act, adjoint, compose, exp, exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2,
-    subproblem2_smallest, vee_se3,
+    Chain, ChainDescription, ChainElement, Subproblem2Kind, Twist, act, adjoint, compose, exp,
+    exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2, vee_se3,
 };
 use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
 use proptest::prelude::*;
@@ -118,82 +117,68 @@ proptest! {
         prop_assume!(p.cross(&a2).norm() > 1e-2 && q.cross(&a1).norm() > 1e-2);
         let s = subproblem2(&a1, &a2, &p, &q).unwrap();
         prop_assert!(s.is_exact());
-        for b in s.branches() {
+        for b in s.solutions().map(|s| s.angles) {
             let got = rot(&a1, b.theta_1) * rot(&a2, b.theta_2) * p;
             prop_assert!((got - q).norm() <= tol::SUBPROBLEM * q.norm().max(1.0), "{got} vs {q}");
         }
     }
 
-    /// The two-atan2 smallest solution is the smaller of both branches:
-    /// the same angles bit for bit (they come from the same `atan2`
-    /// arguments) unless the branches' magnitudes agree to rounding, where
-    /// either is the smallest; its half angles are those of its angles.
+    /// Exact means exact: whenever subproblem 2 reports an exact kind, both
+    /// branches map p onto q, for any p and q (most pairs have no exact
+    /// rotation, since |p| ≠ |q|, and must say so).
     #[test]
-    fn subproblem2_smallest_is_the_smaller_branch(
+    fn subproblem2_is_exact_only_when_its_branches_solve(
         a1 in joint_axis(),
         a2 in joint_axis(),
         p in vector(5.0),
         q in vector(5.0),
     ) {
         prop_assume!(a1.cross(&a2).norm() > 0.1);
-        let (Ok(both), Ok(smallest)) =
-            (subproblem2(&a1, &a2, &p, &q), subproblem2_smallest(&a1, &a2, &p, &q))
-        else {
+        let Ok(s) = subproblem2(&a1, &a2, &p, &q) else {
             return Err(TestCaseError::reject("degenerate"));
         };
-        prop_assert_eq!(smallest.kind, both.kind);
-        let near_tie = (both.plus.magnitude() - both.minus.magnitude()).abs() <= tol::COMPOSE;
-        if near_tie {
-            prop_assert!(both.branches().contains(&smallest.angles));
+        let rot = |a: &Unit<Vector3<f64>>, t: f64| exp_so3(&(a.into_inner() * t));
+        let worst = s
+            .solutions()
+            .iter()
+            .map(|s| (rot(&a1, s.angles.theta_1) * rot(&a2, s.angles.theta_2) * p - q).norm())
+            .fold(0.0, f64::max);
+        if s.is_exact() {
+            prop_assert!(worst <= tol::SUBPROBLEM * q.norm().max(1.0), "{s:?}: residual {worst}");
         } else {
-            prop_assert_eq!(smallest.angles, both.smallest());
-            let took_minus = both.kind == Subproblem2Kind::TwoSolutions
-                && both.minus.magnitude() < both.plus.magnitude();
-            let expected = if took_minus {
-                Subproblem2Branch::Minus
-            } else {
-                Subproblem2Branch::Plus
+            let Subproblem2Kind::Approximate { gamma_squared, norm_squared_gap } = s.kind() else {
+                unreachable!("not exact means approximate");
             };
-            prop_assert_eq!(smallest.branch, expected);
-        }
-        for (half, angle) in smallest.half_angles.iter().zip([smallest.angles.theta_1, smallest.angles.theta_2]) {
-            let reference = HalfAngle::of(angle);
-            prop_assert!((half.sin - reference.sin).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
-            prop_assert!((half.cos - reference.cos).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+            prop_assert!(gamma_squared < 0.0 || norm_squared_gap != 0.0, "{s:?}");
         }
     }
 
-    /// modik's `atan2` is the library's to a few ε in every quadrant and on
-    /// the axes.
+    /// `smallest` and `closest_to` pick, of the two solutions, the one with
+    /// the smaller magnitude and the one nearer the previous angles.
     #[test]
-    fn atan2_agrees_with_the_library(
-        angle in prop_oneof![
-            -std::f64::consts::PI..std::f64::consts::PI,
-            Just(std::f64::consts::FRAC_PI_4), Just(-3.0 * std::f64::consts::FRAC_PI_4),
-            Just(std::f64::consts::FRAC_PI_2), Just(std::f64::consts::PI),
-        ],
-        radius in prop_oneof![1e-300..1e-290f64, 1e-3..1e3f64, 1e290..1e300f64],
+    fn subproblem2_picks_the_smaller_and_the_closer_branch(
+        a1 in joint_axis(),
+        a2 in joint_axis(),
+        p in vector(5.0),
+        t1 in -3.1..3.1f64,
+        t2 in -3.1..3.1f64,
+        previous in (-3.1..3.1f64, -3.1..3.1f64),
     ) {
-        let (y, x) = (radius * angle.sin(), radius * angle.cos());
-        let (ours, library) = (modik_geometry::atan2(y, x), y.atan2(x));
-        prop_assert!((ours - library).abs() <= tol::ATAN2, "atan2({y}, {x}): {ours} vs {library}");
-    }
-
-    /// Half angles from `atan2`'s arguments in every quadrant and on the
-    /// axes, signed zeros included.
-    #[test]
-    fn half_angle_of_atan2_arguments(
-        angle in prop_oneof![
-            -std::f64::consts::PI..std::f64::consts::PI,
-            Just(0.0), Just(std::f64::consts::FRAC_PI_2), Just(-std::f64::consts::FRAC_PI_2),
-        ],
-        radius in 1e-3..1e3f64,
-    ) {
-        let (y, x) = (radius * angle.sin(), radius * angle.cos());
-        let half = HalfAngle::of_atan2(y, x);
-        let reference = HalfAngle::of(y.atan2(x));
-        prop_assert!((half.sin - reference.sin).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
-        prop_assert!((half.cos - reference.cos).abs() <= tol::HALF_ANGLE, "{half:?} vs {reference:?}");
+        prop_assume!(a1.cross(&a2).norm() > 0.1);
+        let rot = |a: &Unit<Vector3<f64>>, t: f64| exp_so3(&(a.into_inner() * t));
+        let q = rot(&a1, t1) * rot(&a2, t2) * p;
+        let Ok(s) = subproblem2(&a1, &a2, &p, &q) else {
+            return Err(TestCaseError::reject("degenerate"));
+        };
+        let previous = modik_geometry::AnglePair { theta_1: previous.0, theta_2: previous.1 };
+        let (smallest, closest) = (s.smallest(), s.closest_to(&previous));
+        for other in s.solutions() {
+            prop_assert!(smallest.angles.magnitude() <= other.angles.magnitude());
+            prop_assert!(closest.angles.distance(&previous) <= other.angles.distance(&previous));
+            if other.branch == smallest.branch {
+                prop_assert_eq!(other.angles, smallest.angles);
+            }
+        }
     }
 
     #[test]
@@ -303,37 +288,6 @@ fn random_chain_of_kinds(
         rotation_vector_rad: [0.4, 0.0, 0.0],
     });
     Chain::try_from(ChainDescription { elements }).unwrap()
-}
-
-/// At every signed zero modik's `atan2` is the library's, bit for bit.
-#[test]
-fn atan2_at_signed_zeros_is_the_library_s() {
-    for (y, x) in [
-        (0.0, 0.0),
-        (-0.0, 0.0),
-        (0.0, -0.0),
-        (-0.0, -0.0),
-        (0.0, -1.0),
-        (-0.0, -1.0),
-        (1.0, 0.0),
-        (-1.0, 0.0),
-        (1.0, -0.0),
-        (0.0, 1.0),
-        (-0.0, 1.0),
-    ] {
-        let (ours, library) = (modik_geometry::atan2(y, x), f64::atan2(y, x));
-        assert_eq!(ours.to_bits(), library.to_bits(), "atan2({y}, {x})");
-    }
-}
-
-/// On the negative x axis atan2 gives ±π by the sign of the zero: so do the
-/// half angles.
-#[test]
-fn half_angle_of_a_half_turn_follows_the_sign_of_zero() {
-    for (y, sin) in [(0.0, 1.0), (-0.0, -1.0)] {
-        let half = HalfAngle::of_atan2(y, -2.0);
-        assert_eq!((half.sin, half.cos), (sin, 0.0));
-    }
 }
 
 #[test]

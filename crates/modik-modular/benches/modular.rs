@@ -70,7 +70,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             pairs
                 .iter()
-                .map(|(p, q)| ik_step(black_box(p), black_box(q), None, &settings).theta_z)
+                .map(|(p, q)| ik_step(black_box(p), black_box(q), None, &settings).theta_z())
                 .sum::<f64>()
         })
     });

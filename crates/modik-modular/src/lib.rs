@@ -16,12 +16,12 @@ pub use catalog::{Catalog, CatalogDescription, SlotDescription};
 pub use configuration::{Configuration, Configurations, LabelStyle, configuration_count};
 pub use error::{Error, Format, Location, Result};
 pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
-pub use ops::{OpCount, StepOperations, count_step_operations};
+pub use ops::{OpCount, ReferenceOperations, StepOperations};
 pub use placement::{Placed, Placement};
 pub use planar::{follow_planar, planar_applies};
 pub use robot::ModularRobot;
 pub use run::{Aim, ConfigurationRun, JointJump, JointStart, JointTrajectory};
 pub use simple::{
-    Branch, BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, follow_simple, ik_step,
+    BranchRule, IkStep, SimpleIkMap, SimpleIkSettings, StepStatus, follow_simple, ik_step,
     simple_ik, simple_ik_applies,
 };

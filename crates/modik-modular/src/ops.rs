@@ -1,30 +1,36 @@
-//! Counting the arithmetic of one step (SPEC §4, Table 4's "computational
-//! operations").
+//! A reference operation count of one step in the paper's dense
+//! formulation (SPEC §4, Table 4's "computational operations").
 //!
-//! The counts come from running code: a counting variant of the step, in
-//! which every `f64` is a [`Counted`] number that tallies each operation it
-//! takes part in. The variant performs the same operations in the same order
-//! as modik's own code — the geometry crate's chain walk and subproblems and
-//! nalgebra 0.35's unit-quaternion isometries underneath them — and a test
-//! checks that it also gives the same numbers.
+//! This is not a count of what modik runs: modik's chain walk is
+//! specialised per joint (identity offsets, coordinate axes) and its
+//! subproblems skip zero products, so what it runs depends on the catalog's
+//! numbers. The reference is the formulation the paper counts:
+//!
+//! - the IK step: subproblem 2 by its formulas (SPEC §4: `α`, `β`, `γ`, the
+//!   points `c = α a₁ + β a₂ ± γ a₃`, subproblem 1 on both branches, the
+//!   smaller one), the rotation matrices `R_z(θ_z)`, `R_x(θ_x)` from their
+//!   sines and cosines, their product and `d = q − R p`;
+//! - forward kinematics as Eq. (50) writes it: one dense 4 × 4 homogeneous
+//!   product per joint (the joint's transform `parent_from_joint · J(q)`
+//!   taken in closed form, its sine and cosine counted apart), then the
+//!   product's action on the homogeneous tool point.
+//!
+//! The tallies come from running these formulas on counting numbers (tests
+//! check that they compute what modik computes). They depend only on the
+//! number of joints of each kind, so [`ReferenceOperations::count`] runs
+//! the counting once and [`ReferenceOperations::step`] adds per joint.
 //!
 //! Convention: one multiplication per `*`, one addition per `+` or `−`, one
 //! division per `/`; square roots and trigonometric calls (`sin_cos`,
-//! `atan2`) are counted apart; negations, comparisons, `abs` and `max` are
-//! not counted. In this convention nalgebra's isometry product costs
-//! 34 multiplications + 27 additions (a quaternion product 16 + 12, rotating
-//! the translation 18 + 12, adding it 3), against 36 + 27 for a rigid
-//! transform in rotation-matrix form and 64 + 48 for a dense 4×4 product.
+//! `atan2`) are counted apart; negations, comparisons and `abs` are not
+//! counted. A dense 4 × 4 product costs 64 multiplications + 48 additions.
 
 use std::cell::Cell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use modik_geometry::{JointKind, Pose};
+use modik_geometry::JointKind;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
-
-use crate::robot::ModularRobot;
-use crate::simple::SimpleIkSettings;
 
 /// Tallies of floating-point operations.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -63,7 +69,8 @@ impl Add for OpCount {
     }
 }
 
-/// The operations of one step of a configuration.
+/// The reference operations of one step of a configuration (see the
+/// module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct StepOperations {
     /// The simple robot's IK step ([`ik_step`](crate::ik_step)): subproblem
@@ -180,268 +187,187 @@ impl Neg for Counted {
     }
 }
 
-/// The geometry crate's degeneracy threshold (its `DEGENERACY_RELATIVE_TOL`),
-/// needed here only to count the multiplications of its tests.
-const DEGENERACY_RELATIVE_TOL: f64 = 256.0 * f64::EPSILON;
-
 const fn c(v: f64) -> Counted {
     Counted(v)
 }
 
-/// A 3-vector of counted numbers with nalgebra 0.35's operation order.
+/// A 3-vector of counted numbers.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct V3 {
-    x: Counted,
-    y: Counted,
-    z: Counted,
-}
+struct V3([Counted; 3]);
 
 impl V3 {
     fn from(v: &Vector3<f64>) -> Self {
-        V3 {
-            x: c(v.x),
-            y: c(v.y),
-            z: c(v.z),
-        }
+        V3([c(v.x), c(v.y), c(v.z)])
     }
     fn value(&self) -> Vector3<f64> {
-        Vector3::new(self.x.0, self.y.0, self.z.0)
+        Vector3::new(self.0[0].0, self.0[1].0, self.0[2].0)
+    }
+    fn zip(self, o: V3, f: impl Fn(Counted, Counted) -> Counted) -> V3 {
+        V3([
+            f(self.0[0], o.0[0]),
+            f(self.0[1], o.0[1]),
+            f(self.0[2], o.0[2]),
+        ])
     }
     fn add(self, o: V3) -> V3 {
-        V3 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
+        self.zip(o, |a, b| a + b)
     }
     fn sub(self, o: V3) -> V3 {
-        V3 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
+        self.zip(o, |a, b| a - b)
     }
     fn scale(self, s: Counted) -> V3 {
-        V3 {
-            x: self.x * s,
-            y: self.y * s,
-            z: self.z * s,
-        }
+        V3(self.0.map(|a| a * s))
     }
     fn dot(self, o: V3) -> Counted {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    /// `Matrix::norm_squared` accumulates from zero.
-    fn norm_squared(self) -> Counted {
-        c(0.0) + self.dot(self)
-    }
-    fn norm(self) -> Counted {
-        self.norm_squared().sqrt()
+        self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
     fn cross(self, b: V3) -> V3 {
-        V3 {
-            x: self.y * b.z - self.z * b.y,
-            y: self.z * b.x - self.x * b.z,
-            z: self.x * b.y - self.y * b.x,
-        }
+        let [x, y, z] = self.0;
+        let [bx, by, bz] = b.0;
+        V3([y * bz - z * by, z * bx - x * bz, x * by - y * bx])
     }
 }
 
-/// A unit quaternion `(w; v)` of counted numbers.
+/// A dense `N × N` matrix of counted numbers.
 #[derive(Debug, Clone, Copy)]
-struct Quat {
-    w: Counted,
-    v: V3,
-}
+struct Dense<const N: usize>([[Counted; N]; N]);
 
-impl Quat {
-    fn from(q: &nalgebra::UnitQuaternion<f64>) -> Self {
-        Quat {
-            w: c(q.w),
-            v: V3 {
-                x: c(q.i),
-                y: c(q.j),
-                z: c(q.k),
-            },
-        }
+impl<const N: usize> Dense<N> {
+    /// The dense product: `N` multiplications and `N − 1` additions per entry.
+    fn mul(&self, o: &Self) -> Self {
+        Dense(std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                (1..N).fold(self.0[i][0] * o.0[0][j], |sum, k| {
+                    sum + self.0[i][k] * o.0[k][j]
+                })
+            })
+        }))
     }
-    /// `UnitQuaternion::from_axis_angle`.
-    fn from_axis_angle(axis: V3, angle: Counted) -> Self {
-        let (s, cos) = (angle / c(2.0)).sin_cos();
-        Quat {
-            w: cos,
-            v: axis.scale(s),
-        }
-    }
-    /// `Quaternion * Quaternion` (nalgebra's component formula).
-    fn mul(self, r: Quat) -> Quat {
-        let (a, b) = (self, r);
-        Quat {
-            w: a.w * b.w - a.v.x * b.v.x - a.v.y * b.v.y - a.v.z * b.v.z,
-            v: V3 {
-                x: a.w * b.v.x + a.v.x * b.w + a.v.y * b.v.z - a.v.z * b.v.y,
-                y: a.w * b.v.y - a.v.x * b.v.z + a.v.y * b.w + a.v.z * b.v.x,
-                z: a.w * b.v.z + a.v.x * b.v.y - a.v.y * b.v.x + a.v.z * b.w,
-            },
-        }
-    }
-    /// `UnitQuaternion * Vector3`: `t = 2 v × x`, `x + w t + v × t`.
-    fn rotate(self, x: V3) -> V3 {
-        let t = self.v.cross(x).scale(c(2.0));
-        let cross = self.v.cross(t);
-        t.scale(self.w).add(cross).add(x)
-    }
-    #[cfg(test)]
-    fn value(&self) -> nalgebra::UnitQuaternion<f64> {
-        nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
-            self.w.0, self.v.x.0, self.v.y.0, self.v.z.0,
-        ))
+    /// The product with a vector.
+    fn apply(&self, v: [Counted; N]) -> [Counted; N] {
+        std::array::from_fn(|i| {
+            (1..N).fold(self.0[i][0] * v[0], |sum, k| sum + self.0[i][k] * v[k])
+        })
     }
 }
 
-/// An isometry of counted numbers.
-#[derive(Debug, Clone, Copy)]
-struct Iso {
-    rotation: Quat,
-    translation: V3,
-}
-
-impl Iso {
-    fn from(p: &Pose) -> Self {
-        Iso {
-            rotation: Quat::from(&p.rotation),
-            translation: V3::from(&p.translation.vector),
-        }
-    }
-    /// `Isometry * Isometry`.
-    fn mul(self, r: Iso) -> Iso {
-        let shift = self.rotation.rotate(r.translation);
-        Iso {
-            translation: self.translation.add(shift),
-            rotation: self.rotation.mul(r.rotation),
-        }
-    }
-    /// `Isometry * Point3`.
-    fn act(self, p: V3) -> V3 {
-        self.rotation.rotate(p).add(self.translation)
-    }
-    #[cfg(test)]
-    fn value(&self) -> Pose {
-        Pose::from_parts(self.translation.value().into(), self.rotation.value())
-    }
-}
-
-/// The counting variant of `Chain::forward_kinematics` (the geometry
-/// crate's walk `base ← base · parent_from_joint · J(q)`, then the tool).
-fn forward_kinematics_counted(robot: &ModularRobot, q: &[f64]) -> Iso {
-    let chain = robot.chain();
-    let mut base = Iso::from(&Pose::identity());
-    for (joint, &value) in chain.joints().iter().zip(q) {
-        let axis = V3::from(&joint.axis.into_inner());
-        let motion = match joint.kind {
-            JointKind::Revolute => Iso {
-                rotation: Quat::from_axis_angle(axis, c(value)),
-                translation: V3::from(&Vector3::zeros()),
-            },
-            JointKind::Prismatic => Iso {
-                rotation: Quat::from(&nalgebra::UnitQuaternion::identity()),
-                translation: axis.scale(c(value)),
-            },
-        };
-        base = base.mul(Iso::from(&joint.parent_from_joint)).mul(motion);
-    }
-    base.mul(Iso::from(chain.last_from_tool()))
-}
-
-/// Subproblem 1 as the geometry crate computes it, degeneracy checks
-/// included.
+/// Subproblem 1 by its formula: `atan2(⟨ω, u'×v'⟩, ⟨u', v'⟩)`.
 fn subproblem1_counted(axis: V3, u: V3, v: V3) -> Counted {
     let up = u.sub(axis.scale(axis.dot(u)));
     let vp = v.sub(axis.scale(axis.dot(v)));
-    // The degeneracy test `|u'| ≤ tol · |u|` (its arithmetic is counted; the
-    // comparison is not).
-    for (original, projected) in [(u, up), (v, vp)] {
-        let _ = (
-            projected.norm(),
-            c(DEGENERACY_RELATIVE_TOL) * original.norm(),
-        );
-    }
     axis.dot(up.cross(vp)).atan2(up.dot(vp))
 }
 
-/// The counting variant of [`crate::ik_step`] on a step with two solutions
-/// (the common case; the least-squares case skips one square root).
-fn ik_step_counted(
-    p: &Point3<f64>,
-    q: &Point3<f64>,
-    settings: &SimpleIkSettings,
-) -> (f64, f64, Vector3<f64>) {
-    let r = V3::from(&settings.rotary_centre_m.coords);
-    let (pr, qr) = (V3::from(&p.coords).sub(r), V3::from(&q.coords).sub(r));
-    let a1 = V3::from(&Vector3::z());
-    let a2 = V3::from(&Vector3::x());
-    // geometry::subproblem2
+/// The rotation matrix about a coordinate axis from its sine and cosine.
+fn elementary_rotation(index: usize, angle: Counted) -> Dense<3> {
+    let (s, cos) = angle.sin_cos();
+    let (i, j) = ((index + 1) % 3, (index + 2) % 3);
+    let mut m = [[c(0.0); 3]; 3];
+    m[index][index] = c(1.0);
+    m[i][i] = cos;
+    m[j][j] = cos;
+    m[i][j] = -s;
+    m[j][i] = s;
+    Dense(m)
+}
+
+/// The reference IK step `p → q` about the origin on a step with two
+/// solutions: `(θ_z, θ_x, d)`.
+fn ik_step_counted(p: &Point3<f64>, q: &Point3<f64>) -> (f64, f64, Vector3<f64>) {
+    let (p, q) = (V3::from(&p.coords), V3::from(&q.coords));
+    let (a1, a2) = (V3::from(&Vector3::z()), V3::from(&Vector3::x()));
     let a3 = a1.cross(a2);
-    let a3_sq = a3.norm_squared();
-    // The parallel-axes test `|a3| ≤ tol`.
-    let _ = a3_sq.sqrt();
     let c12 = a1.dot(a2);
     let denominator = c12 * c12 - c(1.0);
-    let alpha = (c12 * a2.dot(pr) - a1.dot(qr)) / denominator;
-    let beta = (c12 * a1.dot(qr) - a2.dot(pr)) / denominator;
+    let alpha = (c12 * a2.dot(p) - a1.dot(q)) / denominator;
+    let beta = (c12 * a1.dot(q) - a2.dot(p)) / denominator;
     let gamma_squared =
-        (pr.norm_squared() - alpha * alpha - beta * beta - c(2.0) * alpha * beta * c12) / a3_sq;
-    let (p_sq, q_sq) = (pr.norm_squared(), qr.norm_squared());
-    let scale = if p_sq > q_sq { p_sq } else { q_sq };
-    let exact = gamma_squared > c(DEGENERACY_RELATIVE_TOL) * scale;
-    let gamma = if exact { gamma_squared.sqrt() } else { c(0.0) };
+        (p.dot(p) - alpha * alpha - beta * beta - c(2.0) * alpha * beta * c12) / a3.dot(a3);
+    let gamma = if gamma_squared > c(0.0) {
+        gamma_squared.sqrt()
+    } else {
+        c(0.0)
+    };
     let base = a1.scale(alpha).add(a2.scale(beta));
-    let solve = |cv: V3| {
+    let solve = |point: V3| {
         (
-            subproblem1_counted(a1, cv, qr),
-            subproblem1_counted(a2, pr, cv),
+            subproblem1_counted(a1, point, q),
+            subproblem1_counted(a2, p, point),
         )
     };
     let plus = solve(base.add(a3.scale(gamma)));
     let minus = solve(base.sub(a3.scale(gamma)));
-    // Subproblem2::smallest / the branch rule
     let magnitude = |(t1, t2): (Counted, Counted)| t1.abs() + t2.abs();
     let (theta_z, theta_x) = if magnitude(minus) < magnitude(plus) {
         minus
     } else {
         plus
     };
-    // simple::ik_step
-    let rotation = Quat::from_axis_angle(a1, theta_z).mul(Quat::from_axis_angle(a2, theta_x));
-    let translation = qr.sub(rotation.rotate(pr));
-    (theta_z.0, theta_x.0, translation.value())
+    let rotation = elementary_rotation(2, theta_z).mul(&elementary_rotation(0, theta_x));
+    let d = q.sub(V3(rotation.apply(p.0)));
+    (theta_z.0, theta_x.0, d.value())
 }
 
-/// Counts the operations of one step `p → q` of `robot` at joint increments
-/// `increments` (see the module docs for the convention).
-///
-/// # Panics
-/// If `increments.len() != robot.dof()`.
-#[track_caller]
-pub fn count_step_operations(
-    robot: &ModularRobot,
-    p: &Point3<f64>,
-    q: &Point3<f64>,
-    increments: &[f64],
-    settings: &SimpleIkSettings,
-) -> StepOperations {
-    assert_eq!(
-        increments.len(),
-        robot.dof(),
-        "increments must have one value per joint"
-    );
-    let (_, ik_step) = counting(|| ik_step_counted(p, q, settings));
-    let (_, forward_kinematics) =
-        counting(|| forward_kinematics_counted(robot, increments).act(V3::from(&p.coords)));
-    StepOperations {
-        ik_step,
-        forward_kinematics,
-        total: ik_step + forward_kinematics,
+/// The reference counts of one step, counted once.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct ReferenceOperations {
+    /// The IK step (subproblem 2, the rotation and `d`).
+    pub ik_step: OpCount,
+    /// One joint's dense 4 × 4 product.
+    pub prismatic_joint: OpCount,
+    /// One joint's dense product and its sine and cosine.
+    pub revolute_joint: OpCount,
+    /// The product's action on the homogeneous tool point.
+    pub tool_point: OpCount,
+}
+
+impl ReferenceOperations {
+    /// Runs the counting formulations once.
+    pub fn count() -> Self {
+        let (p, q) = (Point3::new(0.5, 0.86, 0.3), Point3::new(0.49, 0.87, 0.31));
+        let ik_step = counting(|| ik_step_counted(&p, &q)).1;
+        let identity = Dense::<4>(std::array::from_fn(|i| {
+            std::array::from_fn(|j| c(if i == j { 1.0 } else { 0.0 }))
+        }));
+        let product = counting(|| identity.mul(&identity)).1;
+        let trigonometric = counting(|| c(0.0).sin_cos()).1;
+        let tool_point = counting(|| identity.apply([c(0.0); 4])).1;
+        Self {
+            ik_step,
+            prismatic_joint: product,
+            revolute_joint: product + trigonometric,
+            tool_point,
+        }
+    }
+
+    /// The counts of one step of a chain with joints of `kinds`: the IK
+    /// step, one product per joint after the first (whose transform starts
+    /// the product) and the action on the tool point.
+    pub fn step(&self, kinds: impl IntoIterator<Item = JointKind>) -> StepOperations {
+        let mut forward_kinematics = OpCount::default();
+        for (index, kind) in kinds.into_iter().enumerate() {
+            let joint = match kind {
+                JointKind::Revolute => self.revolute_joint,
+                JointKind::Prismatic => self.prismatic_joint,
+            };
+            forward_kinematics = forward_kinematics
+                + if index == 0 {
+                    // The first transform is taken as it is: only its
+                    // trigonometric call.
+                    OpCount {
+                        trigonometric: joint.trigonometric,
+                        ..OpCount::default()
+                    }
+                } else {
+                    joint
+                };
+        }
+        forward_kinematics = forward_kinematics + self.tool_point;
+        StepOperations {
+            ik_step: self.ik_step,
+            forward_kinematics,
+            total: self.ik_step + forward_kinematics,
+        }
     }
 }
 
@@ -449,36 +375,73 @@ pub fn count_step_operations(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::{Catalog, Configuration, ik_step};
+    use crate::{Catalog, Configuration, ModularRobot, SimpleIkSettings, ik_step};
+    use modik_geometry::{Chain, Pose};
     use modik_testkit::tol;
 
+    /// The 4 × 4 homogeneous matrix of a pose, entries as given (not counted).
+    fn homogeneous(pose: &Pose) -> Dense<4> {
+        let m = pose.to_homogeneous();
+        Dense(std::array::from_fn(|i| {
+            std::array::from_fn(|j| c(m[(i, j)]))
+        }))
+    }
+
+    /// The reference forward kinematics of `chain` at `q` applied to the
+    /// origin of the tool frame: `T_1(q_1) ⋯ T_n(q_n) · last_from_tool`'s
+    /// translation, by one dense product per joint and one action on the tool
+    /// point (in the last joint frame).
+    fn forward_kinematics_counted(chain: &Chain, q: &[f64]) -> Vector3<f64> {
+        let mut product: Option<Dense<4>> = None;
+        for (joint, &value) in chain.joints().iter().zip(q) {
+            if joint.kind == JointKind::Revolute {
+                // The joint's closed-form transform needs its sine and cosine.
+                let _ = c(value).sin_cos();
+            }
+            let link = homogeneous(&(joint.parent_from_joint * joint.motion(value)));
+            product = Some(match product {
+                None => link,
+                Some(p) => p.mul(&link),
+            });
+        }
+        let tool = chain.last_from_tool().translation.vector;
+        let point = [c(tool.x), c(tool.y), c(tool.z), c(1.0)];
+        let moved = match product {
+            Some(p) => p.apply(point),
+            None => point,
+        };
+        Vector3::new(moved[0].0, moved[1].0, moved[2].0)
+    }
+
     #[test]
-    fn the_counting_fk_computes_what_the_chain_computes() {
+    fn the_reference_fk_computes_what_the_chain_computes_and_counts_what_step_says() {
         let catalog = Catalog::three_stage_robot();
-        let configuration = Configuration::parse(&catalog, "3-1-2").unwrap();
-        let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-        let q = [0.7, 0.3, 0.05, 0.1];
-        let counted = forward_kinematics_counted(&robot, &q).value();
-        let direct = robot.chain().forward_kinematics(&q);
-        assert!((counted.translation.vector - direct.translation.vector).norm() <= tol::COMPOSE);
-        assert!(counted.rotation.angle_to(&direct.rotation) <= tol::COMPOSE);
+        let reference = ReferenceOperations::count();
+        for label in ["3-1-2", "1", "2-3"] {
+            let configuration = Configuration::parse(&catalog, label).unwrap();
+            let robot = ModularRobot::new(&catalog, &configuration).unwrap();
+            let q: Vec<f64> = (0..robot.dof()).map(|j| 0.1 + 0.2 * j as f64).collect();
+            let (point, count) = counting(|| forward_kinematics_counted(robot.chain(), &q));
+            let direct = robot.chain().forward_kinematics(&q).translation.vector;
+            assert!((point - direct).norm() <= tol::COMPOSE, "{label}");
+            let kinds = robot.chain().joints().iter().map(|j| j.kind);
+            assert_eq!(count, reference.step(kinds).forward_kinematics, "{label}");
+        }
     }
 
     #[test]
-    fn the_counting_ik_step_computes_what_ik_step_computes() {
-        let settings = SimpleIkSettings::paper();
+    fn the_reference_ik_step_computes_what_ik_step_computes() {
         let (p, q) = (Point3::new(0.5, 0.86, 0.3), Point3::new(0.49, 0.87, 0.31));
-        let (theta_z, theta_x, d) = ik_step_counted(&p, &q, &settings);
-        let step = ik_step(&p, &q, None, &settings);
-        assert!((theta_z - step.theta_z).abs() <= tol::COMPOSE);
-        assert!((theta_x - step.theta_x).abs() <= tol::COMPOSE);
-        assert!((d - step.translation).norm() <= tol::COMPOSE);
+        let (theta_z, theta_x, d) = ik_step_counted(&p, &q);
+        let step = ik_step(&p, &q, None, &SimpleIkSettings::paper());
+        assert!((theta_z - step.theta_z()).abs() <= tol::COMPOSE);
+        assert!((theta_x - step.theta_x()).abs() <= tol::COMPOSE);
+        assert!((d - step.translation()).norm() <= tol::COMPOSE);
     }
 
     #[test]
-    fn an_isometry_product_costs_34_multiplications_and_27_additions() {
-        let a = Iso::from(&Pose::identity());
-        let (_, count) = counting(|| a.mul(a));
-        assert_eq!((count.multiplications, count.additions), (34, 27));
+    fn a_dense_product_costs_64_multiplications_and_48_additions() {
+        let count = ReferenceOperations::count().prismatic_joint;
+        assert_eq!((count.multiplications, count.additions), (64, 48));
     }
 }

@@ -2,12 +2,9 @@
 //! §4): the path's global increments, and the step that follows a placed
 //! path with any configuration that has the rotary module.
 
-use modik_geometry::{
-    AnglePair, HalfAngle, JointKind, Pose, Subproblem2, Subproblem2Branch, Subproblem2Kind,
-    Subproblem2Smallest, subproblem2, subproblem2_smallest,
-};
+use modik_geometry::{AnglePair, Branch, JointKind, Pose, Solution, Subproblem2Kind, subproblem2};
 use modik_path::Path;
-use nalgebra::{Point3, Quaternion, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -25,6 +22,20 @@ pub enum BranchRule {
     /// The solution closest (in `|Δθ_z| + |Δθ_x|`) to the previous step's
     /// increments; the smallest one at the first step.
     ClosestToPrevious,
+}
+
+impl BranchRule {
+    /// The solution of `solved` this rule takes after `previous`.
+    fn choose(
+        self,
+        solved: &modik_geometry::Subproblem2,
+        previous: Option<&AnglePair>,
+    ) -> Solution {
+        match (self, previous) {
+            (BranchRule::ClosestToPrevious, Some(previous)) => solved.closest_to(previous),
+            _ => solved.smallest(),
+        }
+    }
 }
 
 /// Settings of [`simple_ik`].
@@ -47,35 +58,15 @@ impl SimpleIkSettings {
     }
 }
 
-/// Subproblem 2's `+γ` or `−γ` solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Branch {
-    /// `c = α a1 + β a2 + γ a3`.
-    Plus,
-    /// `c = α a1 + β a2 − γ a3`.
-    Minus,
-}
-
 /// How a step's rotation was found.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum StepStatus {
-    /// Two exact rotations (`γ² > 0`); the branch rule chose one.
-    TwoSolutions,
-    /// One exact rotation (`γ² = 0` to rounding).
-    OneSolution,
-    /// No rotation takes `p` exactly to `q` (`γ² < 0`): `γ = 0` gives the
-    /// least-squares rotation and the translation takes the rest.
-    LeastSquares {
-        /// The negative `γ²`, m².
-        gamma_squared_m2: f64,
-    },
+    /// Subproblem 2 gave the rotation, exactly or approximately.
+    Solved(Subproblem2Kind),
     /// `p` lies on the x axis or `q` on the z axis through the rotary
     /// centre, so an angle is undetermined: the step does not rotate and the
     /// translation takes it all.
-    Degenerate {
-        /// What subproblem 2 reported (boxed, so that a step stays small).
-        reason: Box<str>,
-    },
+    Degenerate(modik_geometry::Error),
 }
 
 /// One step `p → q` of the simple robot: rotation increments, the
@@ -86,143 +77,108 @@ pub enum StepStatus {
 /// `d = (q − r) − R (p − r)` takes `p` exactly to `q`.
 ///
 /// Paper: Eqs. (11)–(22).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct IkStep {
-    /// Rotation increment about z, rad.
-    pub theta_z: f64,
-    /// Rotation increment about the local x axis, rad.
-    pub theta_x: f64,
-    /// Translation increment `d`, m.
-    pub translation: Vector3<f64>,
-    /// Sine and cosine of `θ_z / 2`: `R_z(θ_z)`, kept so that replays turn
-    /// every configuration's rotary joint without recomputing them.
-    pub half_angle_z: HalfAngle,
-    /// Sine and cosine of `θ_x / 2`.
-    pub half_angle_x: HalfAngle,
-    /// The solution taken (`Plus` when both coincide).
-    pub branch: Branch,
-    /// How the rotation was found.
-    pub status: StepStatus,
+    angles: AnglePair,
+    translation: Vector3<f64>,
+    branch: Branch,
+    status: StepStatus,
 }
 
 impl IkStep {
-    /// `R = R_z(θ_z) R_x(θ_x)`, in closed form from the half angles:
-    /// `(c_z, s_z e_z)(c_x, s_x e_x) = (c_z c_x, c_z s_x, s_z s_x, s_z c_x)`.
-    #[inline]
+    /// Rotation increment about z, rad.
+    pub fn theta_z(&self) -> f64 {
+        self.angles.theta_1
+    }
+
+    /// Rotation increment about the local x axis, rad.
+    pub fn theta_x(&self) -> f64 {
+        self.angles.theta_2
+    }
+
+    /// Both rotation increments, `(θ_z, θ_x)` as `(θ₁, θ₂)`.
+    pub fn angles(&self) -> AnglePair {
+        self.angles
+    }
+
+    /// Translation increment `d`, m.
+    pub fn translation(&self) -> Vector3<f64> {
+        self.translation
+    }
+
+    /// The solution taken (`Plus` when both coincide or none was found).
+    pub fn branch(&self) -> Branch {
+        self.branch
+    }
+
+    /// How the rotation was found.
+    pub fn status(&self) -> &StepStatus {
+        &self.status
+    }
+
+    /// `R = R_z(θ_z) R_x(θ_x)`.
     pub fn rotation(&self) -> UnitQuaternion<f64> {
-        rotation_zx(self.half_angle_z, self.half_angle_x)
+        rotation_zx(&self.angles)
     }
 
     /// The full simple robot's step motion `x ↦ R x + (d + r − R r)`.
     pub fn motion(&self, rotary_centre_m: &Point3<f64>) -> Pose {
         let r = rotary_centre_m.coords;
         let rotation = self.rotation();
-        // About the origin (the paper's centre) the rotation moves no centre.
-        let translation = if r == Vector3::zeros() {
-            self.translation
-        } else {
-            self.translation + r - rotation * r
-        };
-        Pose::from_parts(translation.into(), rotation)
+        Pose::from_parts((self.translation + r - rotation * r).into(), rotation)
     }
 }
 
-/// `R_z(θ_z) R_x(θ_x)` from the half angles.
-#[inline]
-fn rotation_zx(z: HalfAngle, x: HalfAngle) -> UnitQuaternion<f64> {
-    UnitQuaternion::new_unchecked(Quaternion::new(
-        z.cos * x.cos,
-        z.cos * x.sin,
-        z.sin * x.sin,
-        z.sin * x.cos,
-    ))
+/// `R_z(θ₁) R_x(θ₂)`.
+fn rotation_zx(angles: &AnglePair) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angles.theta_1)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angles.theta_2)
 }
 
 /// One step of the simple robot's inverse kinematics: subproblem 2 with
-/// `a1 = z`, `a2 = x` through the rotary centre, then `d = q − R p`.
+/// `a1 = z`, `a2 = x` through the rotary centre, then `d = q − R p`;
+/// `previous` is the last step's angles, for [`BranchRule::ClosestToPrevious`].
 ///
 /// Paper: Eqs. (11)–(22); SPEC §4.
 pub fn ik_step(
     p: &Point3<f64>,
     q: &Point3<f64>,
-    previous: Option<&IkStep>,
+    previous: Option<&AnglePair>,
     settings: &SimpleIkSettings,
 ) -> IkStep {
     let r = settings.rotary_centre_m;
     let (pr, qr) = (p - r, q - r);
-    let (z, x) = (Vector3::z_axis(), Vector3::x_axis());
-    let solved = match (settings.branch_rule, previous) {
-        (BranchRule::ClosestToPrevious, Some(prev)) => {
-            subproblem2(&z, &x, &pr, &qr).map(|solution| closest_to(&solution, prev))
-        }
-        _ => subproblem2_smallest(&z, &x, &pr, &qr),
-    };
-    match solved {
-        Ok(solution) => {
-            let AnglePair { theta_1, theta_2 } = solution.angles;
-            let [half_z, half_x] = solution.half_angles;
+    match subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &pr, &qr) {
+        Ok(solved) => {
+            let Solution { branch, angles } = settings.branch_rule.choose(&solved, previous);
             IkStep {
-                theta_z: theta_1,
-                theta_x: theta_2,
+                angles,
                 // d = (q − r) − R (p − r).
-                translation: qr - rotation_zx(half_z, half_x) * pr,
-                half_angle_z: half_z,
-                half_angle_x: half_x,
-                branch: match solution.branch {
-                    Subproblem2Branch::Plus => Branch::Plus,
-                    Subproblem2Branch::Minus => Branch::Minus,
-                },
-                status: match solution.kind {
-                    Subproblem2Kind::TwoSolutions => StepStatus::TwoSolutions,
-                    Subproblem2Kind::OneSolution => StepStatus::OneSolution,
-                    Subproblem2Kind::LeastSquares { gamma_squared } => StepStatus::LeastSquares {
-                        gamma_squared_m2: gamma_squared,
-                    },
-                },
+                translation: qr - rotation_zx(&angles) * pr,
+                branch,
+                status: StepStatus::Solved(solved.kind()),
             }
         }
         Err(reason) => IkStep {
-            theta_z: 0.0,
-            theta_x: 0.0,
-            translation: q - p,
-            half_angle_z: HalfAngle::of(0.0),
-            half_angle_x: HalfAngle::of(0.0),
-            branch: Branch::Plus,
-            status: StepStatus::Degenerate {
-                reason: reason.to_string().into(),
+            angles: AnglePair {
+                theta_1: 0.0,
+                theta_2: 0.0,
             },
+            translation: q - p,
+            branch: Branch::Plus,
+            status: StepStatus::Degenerate(reason),
         },
-    }
-}
-
-/// The solution of `solution` closest (in `|Δθ_z| + |Δθ_x|`) to the previous
-/// step's increments, in the form [`subproblem2_smallest`] gives.
-fn closest_to(solution: &Subproblem2, previous: &IkStep) -> Subproblem2Smallest {
-    let distance =
-        |a: &AnglePair| (a.theta_1 - previous.theta_z).abs() + (a.theta_2 - previous.theta_x).abs();
-    let take_minus = solution.kind == Subproblem2Kind::TwoSolutions
-        && distance(&solution.minus) < distance(&solution.plus);
-    let (angles, branch) = if take_minus {
-        (solution.minus, Subproblem2Branch::Minus)
-    } else {
-        (solution.plus, Subproblem2Branch::Plus)
-    };
-    Subproblem2Smallest {
-        angles,
-        half_angles: [HalfAngle::of(angles.theta_1), HalfAngle::of(angles.theta_2)],
-        branch,
-        kind: solution.kind,
     }
 }
 
 /// The simple robot's inverse kinematic map of a path: one [`IkStep`] per
 /// segment, with the steps that needed attention listed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SimpleIkMap {
     path: Path,
     settings: SimpleIkSettings,
     steps: Vec<IkStep>,
-    least_squares_steps: Vec<usize>,
+    approximate_steps: Vec<usize>,
     degenerate_steps: Vec<usize>,
     branch_flips: Vec<usize>,
 }
@@ -243,9 +199,11 @@ impl SimpleIkMap {
         &self.steps
     }
 
-    /// Steps without an exact rotation (`γ² < 0`).
-    pub fn least_squares_steps(&self) -> &[usize] {
-        &self.least_squares_steps
+    /// Steps without an exact rotation ([`Subproblem2Kind::Approximate`]:
+    /// the circles miss, or `|p − r| ≠ |q − r|`); the translation takes the
+    /// rest.
+    pub fn approximate_steps(&self) -> &[usize] {
+        &self.approximate_steps
     }
 
     /// Steps where an angle was undetermined (a point on an axis).
@@ -273,22 +231,23 @@ pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap
     }
     let points = path.points();
     let mut steps: Vec<IkStep> = Vec::with_capacity(points.len() - 1);
-    let (mut least_squares_steps, mut degenerate_steps, mut branch_flips) =
+    let (mut approximate_steps, mut degenerate_steps, mut branch_flips) =
         (Vec::new(), Vec::new(), Vec::new());
     for (k, w) in points.windows(2).enumerate() {
-        let step = ik_step(&w[0], &w[1], steps.last(), settings);
+        let step = ik_step(&w[0], &w[1], steps.last().map(|s| &s.angles), settings);
+        let two = StepStatus::Solved(Subproblem2Kind::TwoSolutions);
         match step.status {
-            StepStatus::LeastSquares { .. } => least_squares_steps.push(k),
-            StepStatus::Degenerate { .. } => degenerate_steps.push(k),
-            StepStatus::TwoSolutions => {
+            StepStatus::Solved(Subproblem2Kind::Approximate { .. }) => approximate_steps.push(k),
+            StepStatus::Degenerate(_) => degenerate_steps.push(k),
+            StepStatus::Solved(Subproblem2Kind::TwoSolutions) => {
                 if let Some(prev) = steps.last()
-                    && prev.status == StepStatus::TwoSolutions
+                    && prev.status == two
                     && prev.branch != step.branch
                 {
                     branch_flips.push(k);
                 }
             }
-            StepStatus::OneSolution => {}
+            StepStatus::Solved(Subproblem2Kind::OneSolution) => {}
         }
         steps.push(step);
     }
@@ -296,7 +255,7 @@ pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap
         path: path.clone(),
         settings: *settings,
         steps,
-        least_squares_steps,
+        approximate_steps,
         degenerate_steps,
         branch_flips,
     })
@@ -404,18 +363,15 @@ pub fn follow_simple(
             let a1 = Unit::new_unchecked(chain.world_axis(jz, &frames[jz]));
             let a2 = Unit::new_unchecked(chain.world_axis(jx, &frames[jx]));
             let (p, to) = (tool - centre, goal.coords - centre);
-            let solved = match (branch_rule, previous) {
-                (BranchRule::ClosestToPrevious, Some(prev)) => {
-                    subproblem2(&a1, &a2, &p, &to).map(|s| closest_pair(&s, &prev))
-                }
-                _ => subproblem2_smallest(&a1, &a2, &p, &to).map(|s| s.angles),
-            };
             // An undetermined angle (the tool on an axis through c) turns
             // nothing: the translation takes the step.
-            let angles = solved.unwrap_or(AnglePair {
-                theta_1: 0.0,
-                theta_2: 0.0,
-            });
+            let angles = subproblem2(&a1, &a2, &p, &to).map_or(
+                AnglePair {
+                    theta_1: 0.0,
+                    theta_2: 0.0,
+                },
+                |solved| branch_rule.choose(&solved, previous.as_ref()).angles,
+            );
             previous = Some(angles);
             for (j, angle) in [(jz, angles.theta_1), (jx, angles.theta_2)] {
                 let (granted, cut) = clamp_increment(angle, joints[j].limits, q[j]);
@@ -430,15 +386,4 @@ pub fn follow_simple(
         last = reached;
     }
     Ok(recorder.finish(joints, &placed.targets))
-}
-
-/// The branch of `solution` closest (in `|Δθ₁| + |Δθ₂|`) to `previous`.
-fn closest_pair(solution: &Subproblem2, previous: &AnglePair) -> AnglePair {
-    let distance =
-        |a: &AnglePair| (a.theta_1 - previous.theta_1).abs() + (a.theta_2 - previous.theta_2).abs();
-    if distance(&solution.minus) < distance(&solution.plus) {
-        solution.minus
-    } else {
-        solution.plus
-    }
 }

@@ -4,9 +4,25 @@
 //! Paper: "the amount of rotation and translation is divided among the joints
 //! in proportion with the total amount of movement the joint is capable of"
 //! (Materials and methods); SPEC §4.
+//!
+//! A translation is divided in two stages: joints along parallel directions
+//! form a group sharing one component (in proportion to their ranges,
+//! clamped), and the groups' components are the minimum-norm least-squares
+//! solution of `Σ_g c_g u_g ≈ t`, by one method for every case
+//! ([`least_squares_components`]):
+//!
+//! | group directions                          | rank r | components                                 |
+//! |-------------------------------------------|--------|--------------------------------------------|
+//! | none                                      | 0      | none                                       |
+//! | 1–3 independent (orthonormal or not)      | g      | the least-squares ones (exact when r = 3)   |
+//! | coplanar, collinear, or more than three   | < g    | the minimum-norm least-squares ones        |
+//!
+//! The search's equivalence of reordered prismatic runs relies on the first
+//! row for orthonormal directions: there `Q = U` to rounding and `c = Uᵀ t`,
+//! whatever the joints' order.
 
 use modik_geometry::{Chain, JointKind, JointLimits, Pose};
-use nalgebra::{Matrix3, Matrix3xX, Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 
 /// Largest sine of the angle between two joint directions that still counts
 /// as "the same axis": such joints share one component of the motion. Far
@@ -16,25 +32,13 @@ pub(crate) const PARALLEL_AXIS_SINE: f64 = 1e-9;
 
 const PARALLEL_AXIS_SINE_SQUARED: f64 = PARALLEL_AXIS_SINE * PARALLEL_AXIS_SINE;
 
-/// Singular values of the direction matrix at or below this are treated as
-/// zero in the least-squares fallback (directions are unit vectors, so the
-/// largest singular value is at least 1).
-const DIRECTION_RANK_TOL: f64 = 1e-12;
-
-/// Largest |⟨u_a, u_b⟩| of two distinct unit directions that still counts as
-/// orthogonal: a few ulps, what rotating orthogonal axes by the same rotation
-/// leaves. Treating such directions as orthonormal changes a component by at
-/// most this times the target's size (≈ 1e-15 relative), far below any
-/// tolerance on a path.
-const ORTHOGONAL_DOT: f64 = 8.0 * f64::EPSILON;
-
-/// Smallest Gram determinant (the squared volume spanned by the unit
-/// directions, in [0, 1]) for which the normal equations are solved.
-/// Above it the smallest singular value of the directions is at
-/// least √(1e-12 / 9) ≈ 3e-7, far above [`DIRECTION_RANK_TOL`], so both
-/// solvers give the same least-squares components; below it the SVD decides
-/// the rank.
-const GRAM_DETERMINANT_TOL: f64 = 1e-12;
+/// Smallest part of a group direction outside the span of the directions
+/// before it (directions are unit vectors, so this is the sine of its angle
+/// to that span) for it to add a dimension. A direction closer to the span
+/// could move the tool out of it only with increments 10⁶ times the motion:
+/// it counts as in the span. This also bounds the condition number of the
+/// normal matrix `B Bᵀ` by about 10¹², so its Cholesky factor exists.
+const RANK_SINE: f64 = 1e-6;
 
 /// A joint as pushed: where it moves and how far it may.
 #[derive(Debug, Clone, Copy)]
@@ -67,7 +71,7 @@ pub(crate) struct Splitter {
     entries: Vec<Entry>,
     members: Vec<Member>,
     groups: Vec<Vector3<f64>>,
-    coefficients: Vec<f64>,
+    components: Vec<f64>,
 }
 
 impl Splitter {
@@ -186,31 +190,11 @@ impl Splitter {
         if self.entries.is_empty() {
             return false;
         }
-        // Up to three independent directions (the common case): every joint
-        // is its own group, so its share is its component, clamped. This is
-        // what the grouping below computes, without building the groups.
-        if self.entries.len() <= 3 {
-            let direction = |a: usize| {
-                self.entries
-                    .get(a)
-                    .map_or_else(Vector3::zeros, |e| e.direction)
-            };
-            let directions = [direction(0), direction(1), direction(2)];
-            if let Some(c) = independent_components(&directions, self.entries.len(), target) {
-                let mut clamped = false;
-                for (e, &c) in self.entries.iter().zip(&c) {
-                    let granted = c.clamp(e.lo, e.hi);
-                    clamped |= granted != c;
-                    out[e.joint] = granted;
-                }
-                return clamped;
-            }
-        }
         self.group();
-        self.solve_components(target);
+        least_squares_components(&self.groups, target, &mut self.components);
         let mut clamped = false;
         for group in 0..self.groups.len() {
-            clamped |= self.distribute(group, self.coefficients[group]);
+            clamped |= self.distribute(group, self.components[group]);
         }
         self.write(out);
         clamped
@@ -243,43 +227,6 @@ impl Splitter {
         for m in &self.members {
             out[m.joint] = m.sign * m.contribution;
         }
-    }
-
-    /// Least-squares `c` with `Σ_g c_g u_g ≈ target` along the groups'
-    /// directions, minimum-norm when they do not span space:
-    /// [`independent_components`] for up to three independent directions,
-    /// `c = Uᵀ (U Uᵀ)⁻¹ t` (the pseudo-inverse of a full-rank `U`) for more
-    /// that span space, the SVD's minimum-norm solution otherwise.
-    fn solve_components(&mut self, target: &Vector3<f64>) {
-        let g = self.groups.len();
-        self.coefficients.clear();
-        if g <= 3 {
-            let mut directions = [Vector3::zeros(); 3];
-            directions[..g].copy_from_slice(&self.groups);
-            if let Some(c) = independent_components(&directions, g, target) {
-                self.coefficients.extend(c.iter().take(g));
-                return;
-            }
-        } else {
-            // More directions than dimensions. When they span space (the
-            // determinant bound gives σ_min(U) ≥ 1e-6 / g, far above
-            // DIRECTION_RANK_TOL) the SVD's solution is U^T (U U^T)^-1 t.
-            let outer: Matrix3<f64> = self.groups.iter().map(|u| u * u.transpose()).sum();
-            if outer.determinant() > GRAM_DETERMINANT_TOL
-                && let Some(cholesky) = outer.cholesky()
-            {
-                let y = cholesky.solve(target);
-                self.coefficients
-                    .extend(self.groups.iter().map(|u| u.dot(&y)));
-                return;
-            }
-        }
-        let directions = Matrix3xX::from_columns(&self.groups);
-        let c = directions
-            .svd(true, true)
-            .solve(target, DIRECTION_RANK_TOL)
-            .unwrap_or_else(|_| nalgebra::DVector::zeros(g));
-        self.coefficients.extend(c.iter());
     }
 
     /// Shares `amount` among the members of `group` in proportion to their
@@ -337,60 +284,57 @@ impl Splitter {
     }
 }
 
-/// Least-squares components `c` with `Σ_a c_a u_a ≈ target` along up to
-/// three unit directions, when they are independent: the projections for
-/// orthonormal directions (prismatic joints that are turned together, or
-/// none turned), the normal equations for others whose Gram
-/// determinant exceeds [`GRAM_DETERMINANT_TOL`]. `None` for directions that
-/// are parallel or coplanar to rounding, which need the grouping and the SVD.
-#[inline(always)]
-fn independent_components(
-    directions: &[Vector3<f64>; 3],
-    g: usize,
+/// Writes into `components` the minimum-norm least-squares `c` with
+/// `Σ_g c_g u_g ≈ t` along unit directions `u_g` (the module's case table):
+///
+/// ```text
+/// Q = (q_1 … q_r)   orthonormal basis of span{u_g} by Gram–Schmidt in order;
+///                   a direction less than RANK_SINE out of the span so far adds none
+/// B = Qᵀ U          r × g, full row rank
+/// c = Uᵀ y,  y = Q z,  (B Bᵀ) z = Qᵀ t
+/// ```
+///
+/// `c = Bᵀ (B Bᵀ)⁻¹ Qᵀ t` is the pseudo-inverse solution: it lies in the row
+/// space of `U` and makes `U c` the projection of `t` onto the span.
+fn least_squares_components(
+    directions: &[Vector3<f64>],
     target: &Vector3<f64>,
-) -> Option<[f64; 3]> {
-    debug_assert!(g <= 3, "at most three directions");
-    debug_assert!(
-        directions[g..].iter().all(|d| *d == Vector3::zeros()),
-        "the missing directions are zero"
-    );
-    let [u0, u1, u2] = *directions;
-    let rhs = Vector3::new(u0.dot(target), u1.dot(target), u2.dot(target));
-    // Off-diagonal Gram entries (0 for missing directions). Unit directions
-    // are unit to rounding, so the diagonal is 1 and only these decide
-    // orthonormality.
-    let (d01, d02, d12) = (u0.dot(&u1), u0.dot(&u2), u1.dot(&u2));
-    if d01.abs() <= ORTHOGONAL_DOT && d02.abs() <= ORTHOGONAL_DOT && d12.abs() <= ORTHOGONAL_DOT {
-        return Some(rhs.into());
+    components: &mut Vec<f64>,
+) {
+    let mut basis = [Vector3::zeros(); 3];
+    let mut rank = 0;
+    for u in directions {
+        if rank == 3 {
+            break;
+        }
+        let mut outside = *u;
+        for q in &basis[..rank] {
+            outside -= q * q.dot(&outside);
+        }
+        let norm = outside.norm();
+        if norm > RANK_SINE {
+            basis[rank] = outside / norm;
+            rank += 1;
+        }
     }
-    // Missing directions get a unit diagonal, so the padded Gram matrix has
-    // the determinant of the g × g one.
-    let diagonal = |a: usize, u: &Vector3<f64>| if a < g { u.norm_squared() } else { 1.0 };
-    let (d00, d11, d22) = (diagonal(0, &u0), diagonal(1, &u1), diagonal(2, &u2));
-    // The symmetric Gram matrix's cofactors, hence its determinant and
-    // adjugate: G⁻¹ = adj(G) / det(G).
-    let c00 = d11 * d22 - d12 * d12;
-    let c01 = d02 * d12 - d01 * d22;
-    let c02 = d01 * d12 - d02 * d11;
-    let c11 = d00 * d22 - d02 * d02;
-    let c12 = d01 * d02 - d00 * d12;
-    let c22 = d00 * d11 - d01 * d01;
-    let determinant = d00 * c00 + d01 * c01 + d02 * c02;
-    // Only well-separated directions: directions that are coplanar in exact
-    // arithmetic (prismatic joints on either side of a rotation) leave a
-    // Gram determinant of round-off size, on which the normal equations
-    // give meaningless components. Above the bound the closed-form 3 × 3
-    // solve by the adjugate has the same κ(G)·ε error bound as a Cholesky
-    // solve, at a fraction of the cost (one division).
-    if determinant > GRAM_DETERMINANT_TOL {
-        let scale = 1.0 / determinant;
-        return Some([
-            (c00 * rhs.x + c01 * rhs.y + c02 * rhs.z) * scale,
-            (c01 * rhs.x + c11 * rhs.y + c12 * rhs.z) * scale,
-            (c02 * rhs.x + c12 * rhs.y + c22 * rhs.z) * scale,
-        ]);
+    // B Bᵀ, padded with the identity beyond the rank (so z is zero there).
+    let mut normal = Matrix3::identity();
+    for a in 0..rank {
+        for b in 0..rank {
+            normal[(a, b)] = directions
+                .iter()
+                .map(|u| basis[a].dot(u) * basis[b].dot(u))
+                .sum();
+        }
     }
-    None
+    let rhs = Vector3::from_fn(|a, _| if a < rank { basis[a].dot(target) } else { 0.0 });
+    // RANK_SINE keeps B Bᵀ positive definite; no factor means no motion.
+    let z = normal
+        .cholesky()
+        .map_or_else(Vector3::zeros, |factor| factor.solve(&rhs));
+    let y: Vector3<f64> = (0..rank).map(|a| basis[a] * z[a]).sum();
+    components.clear();
+    components.extend(directions.iter().map(|u| u.dot(&y)));
 }
 
 /// `value` clamped so that `current + value` stays within `limits`, and
@@ -505,11 +449,11 @@ mod tests {
     }
 
     /// The SVD's minimum-norm least-squares components of `target` along
-    /// `directions`, the reference the fast paths must equal.
+    /// `directions` (singular values below 1e-12 as zero), the reference.
     fn svd_components(directions: &[Vector3<f64>], target: &Vector3<f64>) -> Vec<f64> {
-        Matrix3xX::from_columns(directions)
+        nalgebra::Matrix3xX::from_columns(directions)
             .svd(true, true)
-            .solve(target, DIRECTION_RANK_TOL)
+            .solve(target, 1e-12)
             .unwrap()
             .iter()
             .copied()

@@ -1,54 +1,46 @@
-//! Operation counts (SPEC §4, Table 4).
+//! Reference operation counts of the paper's dense formulation (SPEC §4,
+//! Table 4).
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use modik_geometry::nalgebra::Point3;
-use modik_modular::{Catalog, ModularRobot, SimpleIkSettings, count_step_operations};
+use modik_geometry::JointKind;
+use modik_modular::{Catalog, ModularRobot, ReferenceOperations};
 
 #[test]
 fn counts_depend_on_the_modules_not_their_order() {
     let catalog = Catalog::simple_robot();
-    let (p, q) = (Point3::new(0.5, 0.866, 0.3), Point3::new(0.49, 0.87, 0.31));
+    let reference = ReferenceOperations::count();
     let mut by_set = std::collections::HashMap::new();
     for configuration in catalog.configurations() {
         let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-        let ops = count_step_operations(
-            &robot,
-            &p,
-            &q,
-            &vec![0.01; robot.dof()],
-            &SimpleIkSettings::paper(),
-        );
+        let ops = reference.step(robot.chain().joints().iter().map(|j| j.kind));
         let mut set = configuration.indices().to_vec();
         set.sort_unstable();
         let previous = by_set.insert(set, ops);
         assert!(previous.is_none_or(|o| o == ops), "{configuration:?}");
-        assert_eq!(
-            ops.total.arithmetic(),
-            ops.ik_step.arithmetic() + ops.forward_kinematics.arithmetic()
-        );
+        assert_eq!(ops.total, ops.ik_step + ops.forward_kinematics);
     }
 }
 
+/// Each joint after the first adds one dense 4 × 4 product (64
+/// multiplications, 48 additions); the tool point costs a 4 × 4 matrix times
+/// a vector (16, 12); only revolute joints call `sin_cos`.
 #[test]
-fn every_module_adds_to_the_chain_and_the_ik_step_is_shared() {
-    let catalog = Catalog::simple_robot();
-    let (p, q) = (Point3::new(0.5, 0.866, 0.3), Point3::new(0.49, 0.87, 0.31));
-    let count = |label: &str| {
-        let configuration = modik_modular::Configuration::parse(&catalog, label).unwrap();
-        let robot = ModularRobot::new(&catalog, &configuration).unwrap();
-        count_step_operations(
-            &robot,
-            &p,
-            &q,
-            &vec![0.01; robot.dof()],
-            &SimpleIkSettings::paper(),
-        )
-    };
-    let (one, two, four) = (count("(1)"), count("(12)"), count("(1234)"));
-    assert_eq!(one.ik_step, four.ik_step);
-    assert!(one.forward_kinematics.arithmetic() < two.forward_kinematics.arithmetic());
-    assert!(two.forward_kinematics.arithmetic() < four.forward_kinematics.arithmetic());
-    // Only revolute joints call sin_cos; the rotary module has two.
-    assert_eq!(count("(4)").forward_kinematics.trigonometric, 2);
-    assert_eq!(two.forward_kinematics.trigonometric, 0);
+fn every_joint_adds_one_dense_product() {
+    let reference = ReferenceOperations::count();
+    for kinds in [
+        vec![JointKind::Prismatic],
+        vec![JointKind::Prismatic, JointKind::Revolute],
+        vec![
+            JointKind::Revolute,
+            JointKind::Revolute,
+            JointKind::Prismatic,
+        ],
+    ] {
+        let revolute = kinds.iter().filter(|k| **k == JointKind::Revolute).count() as u64;
+        let later = kinds.len() as u64 - 1;
+        let fk = reference.step(kinds).forward_kinematics;
+        assert_eq!(fk.multiplications, 64 * later + 16);
+        assert_eq!(fk.additions, 48 * later + 12);
+        assert_eq!(fk.trigonometric, revolute);
+    }
 }

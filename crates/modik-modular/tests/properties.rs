@@ -147,7 +147,7 @@ proptest! {
         let step = ik_step(&p, &q, None, &settings);
         let reached = step.motion(&settings.rotary_centre_m) * p;
         prop_assert!((reached - q).norm() <= tol::SUBPROBLEM, "{}", (reached - q).norm());
-        let rotation = modik_geometry::rot_z(step.theta_z) * modik_geometry::rot_x(step.theta_x);
+        let rotation = modik_geometry::rot_z(step.theta_z()) * modik_geometry::rot_x(step.theta_x());
         prop_assert!(rotation.angle_to(&step.rotation()) <= tol::COMPOSE);
     }
 

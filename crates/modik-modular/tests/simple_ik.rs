@@ -3,10 +3,10 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use modik_geometry::nalgebra::{Point3, Vector3};
+use modik_geometry::{AnglePair, Branch, Subproblem2Kind};
 use modik_modular::{
-    Aim, Branch, BranchRule, Catalog, Configuration, ConfigurationRun, Error, JointStart,
-    ModularRobot, Placement, SimpleIkMap, SimpleIkSettings, StepStatus, follow_simple, ik_step,
-    simple_ik,
+    Aim, BranchRule, Catalog, Configuration, ConfigurationRun, Error, JointStart, ModularRobot,
+    Placement, SimpleIkMap, SimpleIkSettings, StepStatus, follow_simple, ik_step, simple_ik,
 };
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
 use modik_testkit::tol;
@@ -60,19 +60,50 @@ fn every_order_of_all_four_modules_reproduces_the_curved_sinusoid() {
 }
 
 #[test]
-fn on_the_curved_sinusoid_every_step_has_two_solutions_and_d_has_no_z() {
-    // γ² > 0 throughout, so c = (p_x, ±γ, q_z) and R p has z exactly q_z.
+fn on_the_curved_sinusoid_the_circles_always_meet_and_d_has_no_z() {
+    // γ² > 0 throughout, so c = (p_x, ±γ, q_z) and R p has z exactly q_z;
+    // but |p| ≠ |q| along the sinusoid, so no rotation alone is exact: d
+    // takes the radial rest.
     let map = paper_map(&curved_sinusoid());
-    assert!(map.least_squares_steps().is_empty());
+    assert_eq!(map.approximate_steps().len(), map.steps().len());
     assert!(map.degenerate_steps().is_empty());
+    for step in map.steps() {
+        assert!(
+            matches!(
+                step.status(),
+                StepStatus::Solved(Subproblem2Kind::Approximate { gamma_squared, .. })
+                    if *gamma_squared > 0.0
+            ),
+            "{:?}",
+            step.status()
+        );
+        assert!(
+            step.translation().z.abs() <= tol::COMPOSE,
+            "{}",
+            step.translation().z
+        );
+    }
+}
+
+#[test]
+fn on_a_circle_about_the_centre_every_step_is_exact() {
+    let curve = Parametric::new(Interval::new(0.0, 1.0), |t: f64| {
+        Point3::new(0.6 * t.cos(), 0.6 * t.sin(), 0.8)
+    });
+    let map = paper_map(&Path::from_curve(&curve, &Sampling::Count { n: 50 }).unwrap());
+    assert!(map.approximate_steps().is_empty());
     assert!(map.branch_flips().is_empty());
     for step in map.steps() {
-        assert_eq!(step.status, StepStatus::TwoSolutions);
+        // One solution where the step starts on the x-z plane (γ = 0).
         assert!(
-            step.translation.z.abs() <= tol::COMPOSE,
-            "{}",
-            step.translation.z
+            matches!(
+                step.status(),
+                StepStatus::Solved(Subproblem2Kind::TwoSolutions | Subproblem2Kind::OneSolution)
+            ),
+            "{:?}",
+            step.status()
         );
+        assert!(step.translation().norm() <= tol::SUBPROBLEM);
     }
 }
 
@@ -199,14 +230,15 @@ end_effector_m = [0.0, 0.05, 0.0]
 }
 
 #[test]
-fn an_unreachable_rotation_is_a_reported_least_squares_step() {
+fn an_unreachable_rotation_is_a_reported_approximate_step() {
     // |p|² < q_z² + p_x²: no rotation about z and x takes p to q.
     let path = Path::new(vec![Point3::new(0.5, 0.1, 0.0), Point3::new(0.1, 0.0, 1.0)]).unwrap();
     let map = paper_map(&path);
-    assert_eq!(map.least_squares_steps(), [0]);
-    assert!(
-        matches!(map.steps()[0].status, StepStatus::LeastSquares { gamma_squared_m2 } if gamma_squared_m2 < 0.0)
-    );
+    assert_eq!(map.approximate_steps(), [0]);
+    assert!(matches!(
+        map.steps()[0].status(),
+        StepStatus::Solved(Subproblem2Kind::Approximate { gamma_squared, .. }) if *gamma_squared < 0.0
+    ));
     let run = follow(&robot("(1234)"), &path, Placement::ToolAtPath, Aim::Target);
     assert!(run.error.max_m <= tol::COMPOSE);
 }
@@ -218,9 +250,9 @@ fn a_point_on_the_x_axis_is_a_reported_degenerate_step() {
     assert_eq!(map.degenerate_steps(), [0]);
     let step = &map.steps()[0];
     assert!(
-        matches!(&step.status, StepStatus::Degenerate { reason } if reason.contains("undetermined"))
+        matches!(step.status(), StepStatus::Degenerate(reason) if reason.to_string().contains("undetermined"))
     );
-    assert_eq!((step.theta_z, step.theta_x), (0.0, 0.0));
+    assert_eq!((step.theta_z(), step.theta_x()), (0.0, 0.0));
     let run = follow(&robot("(4321)"), &path, Placement::ToolAtPath, Aim::Target);
     assert!(run.error.max_m <= tol::COMPOSE);
 }
@@ -236,8 +268,8 @@ fn crossing_the_plane_y_0_flips_the_branch_and_reports_it() {
     let map = paper_map(&path);
     assert_eq!(map.branch_flips().len(), 1, "{:?}", map.branch_flips());
     let k = map.branch_flips()[0];
-    assert_ne!(map.steps()[k].branch, map.steps()[k - 1].branch);
-    let branches: Vec<Branch> = map.steps().iter().map(|s| s.branch).collect();
+    assert_ne!(map.steps()[k].branch(), map.steps()[k - 1].branch());
+    let branches: Vec<Branch> = map.steps().iter().map(|s| s.branch()).collect();
     assert_eq!(branches[0], Branch::Minus);
 }
 
@@ -254,22 +286,15 @@ fn the_closest_branch_rule_follows_the_previous_step() {
     let solution =
         modik_geometry::subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &p.coords, &q.coords)
             .unwrap();
-    let other = if small.branch == Branch::Plus {
-        solution.minus
+    let other_branch = if small.branch() == Branch::Plus {
+        Branch::Minus
     } else {
-        solution.plus
+        Branch::Plus
     };
-    let previous = modik_modular::IkStep {
-        theta_z: other.theta_1,
-        theta_x: other.theta_2,
-        ..small.clone()
-    };
-    let followed = ik_step(&p, &q, Some(&previous), &closest);
-    assert_ne!(followed.branch, small.branch);
-    assert_eq!(
-        (followed.theta_z, followed.theta_x),
-        (other.theta_1, other.theta_2)
-    );
+    let other: AnglePair = solution.angles(other_branch);
+    let followed = ik_step(&p, &q, Some(&other), &closest);
+    assert_ne!(followed.branch(), small.branch());
+    assert_eq!(followed.angles(), other);
     let reached = followed.motion(&Point3::origin()) * p;
     assert!((reached - q).norm() <= tol::SUBPROBLEM);
 }

@@ -4,8 +4,8 @@
 use modik_mapping::{ClosestSettings, track_closest};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
-    LabelStyle, ModularRobot, Placed, Placement, SimpleIkSettings, count_step_operations,
-    follow_planar, follow_simple, planar_applies, simple_ik_applies,
+    LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, follow_planar, follow_simple,
+    planar_applies, simple_ik_applies,
 };
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
@@ -211,9 +211,10 @@ pub struct Evaluation {
     #[serde(flatten)]
     pub screen: Metrics,
     /// Arithmetic operations (multiplications, additions, divisions) of one
-    /// step of the paper's simple-robot formulation, counted by running it
-    /// (the IK step and the configuration's forward kinematics); `None`
-    /// unless screened by [`Method::SimpleIk`].
+    /// step in the paper's dense formulation: a reference count of the IK
+    /// step and one dense 4 × 4 product per joint, not of what modik runs
+    /// ([`ReferenceOperations`]); `None` unless screened by
+    /// [`Method::SimpleIk`].
     pub operations_per_step: Option<u64>,
     /// The label of the configuration whose evaluation this is: its own, or
     /// that of a provably identical one evaluated in its place.
@@ -261,6 +262,8 @@ pub struct Evaluator<'a> {
     /// [`FollowMethod::Planar`]).
     planar: Option<PathMap>,
     tracker: ClosestSettings,
+    /// The reference operation counts, counted once.
+    operations: ReferenceOperations,
 }
 
 impl<'a> Evaluator<'a> {
@@ -292,6 +295,7 @@ impl<'a> Evaluator<'a> {
                 position_tol_m: settings.reach_tol_m.max(f64::MIN_POSITIVE),
                 ..ClosestSettings::reference()
             },
+            operations: ReferenceOperations::count(),
         })
     }
 
@@ -318,8 +322,10 @@ impl<'a> Evaluator<'a> {
     pub fn evaluate(&self, configuration: &Configuration) -> Result<Evaluation> {
         let label = configuration.label(self.catalog, self.settings.label_style);
         let followed = self.follow(configuration, None)?;
-        let operations_per_step =
-            (followed.method == Method::SimpleIk).then(|| step_operations(&followed));
+        let operations_per_step = (followed.method == Method::SimpleIk).then(|| {
+            let kinds = followed.robot.chain().joints().iter().map(|j| j.kind);
+            self.operations.step(kinds).total.arithmetic()
+        });
         Ok(Evaluation {
             index: enumeration_index(self.catalog.len(), configuration.indices()),
             configuration: configuration.clone(),
@@ -475,25 +481,6 @@ impl<'a> Evaluator<'a> {
 
 /// Operations of the paper's step from the first target to the second, at
 /// the increments the run took there.
-fn step_operations(followed: &Followed) -> u64 {
-    let run = &followed.run;
-    let targets = &followed.placed.targets;
-    let (before, after) = match run.trajectory.sample_count() {
-        0 | 1 => return 0,
-        _ => (run.trajectory.sample(0), run.trajectory.sample(1)),
-    };
-    let increments: Vec<f64> = after.iter().zip(before).map(|(a, b)| a - b).collect();
-    count_step_operations(
-        &followed.robot,
-        &targets[0],
-        &targets[1],
-        &increments,
-        &SimpleIkSettings::paper(),
-    )
-    .total
-    .arithmetic()
-}
-
 /// Evaluates one configuration of `catalog` on `path`: the pure function of
 /// SPEC §8. To evaluate many, build one [`Evaluator`].
 ///

@@ -17,20 +17,11 @@ pub mod tol {
     /// stays below 1e-12.
     pub const COMPOSE: f64 = 1e-12;
 
-    /// modik's `atan2` against `f64::atan2`: the library's `atan` (≤ 1 ulp)
-    /// of a rounded ratio (≤ ε/2 of angle), plus at most one rounded
-    /// addition of π/2 or π (≤ 1 ulp of π ≈ 2ε): 4ε absolute.
-    pub const ATAN2: f64 = 4.0 * f64::EPSILON;
-
-    /// A half angle's sine and cosine computed two ways (libm's `sincos` of
-    /// θ/2, ≤ 1 ulp, against the half-angle formulas from `atan2`'s
-    /// arguments: a norm, two square roots and two divisions, ≈ 0.5 ulp
-    /// each): a few ulps of values ≤ 1.
-    pub const HALF_ANGLE: f64 = 8.0 * f64::EPSILON;
-
-    /// `exp`/`log` round trips: closed forms lose about ε/θ² near the series
-    /// switch (θ ≈ 0.011), i.e. ≈ 2e-12, plus composition round-off.
-    pub const EXP_LOG: f64 = 1e-11;
+    /// `exp`/`log` round trips below π with translations ≤ 2√3 m: no
+    /// coefficient cancels by more than a few ε at any angle (series through
+    /// θ⁸ below 0.25 rad), so a round trip stays within a few ε of its
+    /// inputs; measured worst 1.9e-15 over 2·10⁵ angles from 1e-6 to 2.8 rad.
+    pub const EXP_LOG: f64 = 1e-14;
 
     /// `log` near π: the rotation vector's direction is determined by the
     /// quaternion's imaginary part of size ≈ 1, but the angle by
@@ -118,6 +109,8 @@ pub enum AngleRegime {
     Identity,
     /// Below 1e-6 rad: the series branches.
     NearIdentity,
+    /// 1e-3 to 0.5 rad: where closed forms that cancel meet their series.
+    Small,
     /// Within 1e-6 rad of π.
     NearPi,
     /// Anywhere in `[0, π)`.
@@ -125,9 +118,10 @@ pub enum AngleRegime {
 }
 
 /// Every regime, for suites that want to run each.
-pub const ALL_REGIMES: [AngleRegime; 4] = [
+pub const ALL_REGIMES: [AngleRegime; 5] = [
     AngleRegime::Identity,
     AngleRegime::NearIdentity,
+    AngleRegime::Small,
     AngleRegime::NearPi,
     AngleRegime::Generic,
 ];
@@ -145,6 +139,7 @@ pub fn angle(regime: AngleRegime) -> BoxedStrategy<f64> {
     match regime {
         AngleRegime::Identity => Just(0.0).boxed(),
         AngleRegime::NearIdentity => (1e-12..1e-6f64).boxed(),
+        AngleRegime::Small => (1e-3..0.5f64).boxed(),
         AngleRegime::NearPi => (1e-9..1e-6f64)
             .prop_map(|d| std::f64::consts::PI - d)
             .boxed(),

@@ -4,8 +4,8 @@
 //! configurations of equal size have equal error (SPEC §4).
 
 use modik_modular::{
-    Aim, Catalog, ConfigurationRun, JointStart, SimpleIkMap, SimpleIkSettings, StepOperations,
-    count_step_operations, follow_simple, simple_ik,
+    Aim, Catalog, ConfigurationRun, JointStart, ReferenceOperations, SimpleIkMap, SimpleIkSettings,
+    StepOperations, follow_simple, simple_ik,
 };
 use modik_path::{CurvedSinusoid, ErrorStats, Path, Sampling};
 use modik_search::{EvaluationSettings, Evaluator, Method, Metrics};
@@ -91,6 +91,7 @@ pub(super) fn evaluate() -> anyhow::Result<(SimpleIkMap, Vec<Evaluated>)> {
     let ik_settings = SimpleIkSettings::paper();
     let map = simple_ik(&path, &ik_settings)?;
     let evaluator = Evaluator::new(&catalog, &path, &EvaluationSettings::simple_robot())?;
+    let reference = ReferenceOperations::count();
     let evaluated = catalog
         .configurations()
         .map(|configuration| {
@@ -107,21 +108,7 @@ pub(super) fn evaluate() -> anyhow::Result<(SimpleIkMap, Vec<Evaluated>)> {
                 ik_settings.branch_rule,
                 Aim::Increment,
             )?;
-            let first_increments: Vec<f64> = run
-                .trajectory
-                .sample(1)
-                .iter()
-                .zip(run.trajectory.sample(0))
-                .map(|(after, before)| after - before)
-                .collect();
-            let targets = &followed.placed.targets;
-            let operations = count_step_operations(
-                &followed.robot,
-                &targets[0],
-                &targets[1],
-                &first_increments,
-                &ik_settings,
-            );
+            let operations = reference.step(followed.robot.chain().joints().iter().map(|j| j.kind));
             Ok(Evaluated {
                 label: verified.label,
                 links: configuration.len(),
@@ -176,7 +163,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.parameter("n_points", map.path().point_count());
     output.parameter("ik_settings", map.settings());
     output.parameter("joint_start", "lower (unlimited joints start at 0)");
-    output.parameter("least_squares_steps", map.least_squares_steps().len());
+    output.parameter("approximate_steps", map.approximate_steps().len());
     output.parameter("degenerate_steps", map.degenerate_steps().len());
     output.parameter("branch_flips", map.branch_flips().len());
     output.parameter(
@@ -194,10 +181,12 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     );
     output.parameter(
         "operation_convention",
-        "per step: the IK step (subproblem 2, rotation, d) plus the configuration's forward \
-         kinematics applied to the point, counted by running a counting variant of modik's \
-         code; multiplications + additions + divisions, square roots and trigonometric calls \
-         apart (one nalgebra isometry product = 34 mul + 27 add)",
+        "a reference count of the paper's dense formulation, not of what modik runs: per step \
+         the IK step (subproblem 2 by its formulas, R_z R_x as 3x3 matrices, d = q - R p) plus \
+         the configuration's forward kinematics as one dense 4x4 product per joint after the \
+         first and the product applied to the tool point, counted by running these formulas \
+         on counting numbers; multiplications + additions + divisions, square roots and \
+         trigonometric calls apart (a dense 4x4 product = 64 mul + 48 add)",
     );
 
     let columns: Vec<&str> = ["configuration", "links"]

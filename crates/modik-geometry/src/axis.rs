@@ -1,0 +1,162 @@
+//! The one axis type of the crate: a unit vector, remembered as a signed
+//! coordinate axis when it is one. Chain joints and the subproblems both use
+//! it; a coordinate axis skips products with components that are exact
+//! zeros, so both forms give the same values (to the sign of a zero).
+
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+
+/// A unit axis through the origin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Axis {
+    /// `sign · e_index`.
+    Coordinate { index: usize, sign: f64 },
+    /// Any other unit vector.
+    General(Vector3<f64>),
+}
+
+impl Axis {
+    /// The axis of a unit vector: a coordinate axis when it is exactly one.
+    pub(crate) fn of(axis: &Unit<Vector3<f64>>) -> Self {
+        let v = axis.into_inner();
+        (0..3)
+            .find_map(|index| {
+                let sign = v[index];
+                let others_zero = (0..3).all(|k| k == index || v[k] == 0.0);
+                (others_zero && sign.abs() == 1.0).then_some(Self::Coordinate { index, sign })
+            })
+            .unwrap_or(Self::General(v))
+    }
+
+    /// The unit vector.
+    pub(crate) fn unit(self) -> Vector3<f64> {
+        match self {
+            Self::Coordinate { index, sign } => {
+                let mut e = Vector3::zeros();
+                e[index] = sign;
+                e
+            }
+            Self::General(a) => a,
+        }
+    }
+
+    /// `⟨a, v⟩`.
+    pub(crate) fn dot(self, v: &Vector3<f64>) -> f64 {
+        match self {
+            Self::Coordinate { index, sign } => sign * v[index],
+            Self::General(a) => a.dot(v),
+        }
+    }
+
+    /// `v − a⟨a, v⟩`, the part of `v` normal to the axis.
+    pub(crate) fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Self::Coordinate { index, .. } => {
+                let mut r = *v;
+                r[index] = 0.0;
+                r
+            }
+            Self::General(a) => v - a * a.dot(v),
+        }
+    }
+
+    /// `⟨a, u × v⟩`.
+    pub(crate) fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
+        match self {
+            Self::Coordinate { index, sign } => {
+                let (i, j) = ((index + 1) % 3, (index + 2) % 3);
+                sign * (u[i] * v[j] - u[j] * v[i])
+            }
+            Self::General(a) => a.dot(&u.cross(v)),
+        }
+    }
+
+    /// `rotation · a`: for a coordinate axis, a column of the rotation
+    /// matrix of the unit quaternion.
+    pub(crate) fn rotated(self, rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            Self::Coordinate { index, sign } => {
+                let (w, x, y, z) = (rotation.w, rotation.i, rotation.j, rotation.k);
+                let column = match index {
+                    0 => Vector3::new(
+                        1.0 - 2.0 * (y * y + z * z),
+                        2.0 * (x * y + w * z),
+                        2.0 * (x * z - w * y),
+                    ),
+                    1 => Vector3::new(
+                        2.0 * (x * y - w * z),
+                        1.0 - 2.0 * (x * x + z * z),
+                        2.0 * (y * z + w * x),
+                    ),
+                    _ => Vector3::new(
+                        2.0 * (x * z + w * y),
+                        2.0 * (y * z - w * x),
+                        1.0 - 2.0 * (x * x + y * y),
+                    ),
+                };
+                column * sign
+            }
+            Self::General(a) => rotation * a,
+        }
+    }
+
+    /// `rotation ← rotation · R(a, angle)`, with `R(a, θ)` the unit
+    /// quaternion `(cos θ/2, sin θ/2 · a)`.
+    pub(crate) fn turn(self, rotation: &mut UnitQuaternion<f64>, angle: f64) {
+        let (s, c) = (0.5 * angle).sin_cos();
+        let turn = match self {
+            // (w, v) · (c, s e_k): the product with the zero components left out.
+            Self::Coordinate { index, sign } => {
+                let s = s * sign;
+                let (w, x, y, z) = (rotation.w, rotation.i, rotation.j, rotation.k);
+                let (w, x, y, z) = match index {
+                    0 => (w * c - x * s, c * x + w * s, c * y + z * s, c * z - y * s),
+                    1 => (w * c - y * s, c * x - z * s, c * y + w * s, c * z + x * s),
+                    _ => (w * c - z * s, c * x + y * s, c * y - x * s, c * z + w * s),
+                };
+                Quaternion::new(w, x, y, z)
+            }
+            Self::General(a) => rotation.quaternion() * Quaternion::from_parts(c, a * s),
+        };
+        *rotation = UnitQuaternion::new_unchecked(turn);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use modik_testkit::{SeededRng, tol};
+
+    /// Every signed coordinate axis gives the general form's values: the
+    /// products it skips are exact zeros.
+    #[test]
+    fn coordinate_axes_give_the_general_values() {
+        let mut rng = SeededRng::new(2);
+        for index in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut e = Vector3::zeros();
+                e[index] = sign;
+                let coordinate = Axis::of(&Unit::new_unchecked(e));
+                assert_eq!(coordinate, Axis::Coordinate { index, sign });
+                let general = Axis::General(e);
+                for _ in 0..50 {
+                    let (u, v) = (rng.vector(2.0), rng.vector(2.0));
+                    let rotation = rng.pose().rotation;
+                    assert_eq!(coordinate.dot(&u), general.dot(&u));
+                    assert_eq!(coordinate.reject(&u), general.reject(&u));
+                    assert!(
+                        (coordinate.triple(&u, &v) - general.triple(&u, &v)).abs() <= tol::COMPOSE
+                    );
+                    let (a, b) = (coordinate.rotated(&rotation), general.rotated(&rotation));
+                    assert!((a - b).norm() <= tol::COMPOSE);
+                    let (mut a, mut b) = (rotation, rotation);
+                    coordinate.turn(&mut a, u.x);
+                    general.turn(&mut b, u.x);
+                    assert!(a.angle_to(&b) <= tol::COMPOSE);
+                    let reference =
+                        rotation * UnitQuaternion::from_axis_angle(&Unit::new_unchecked(e), u.x);
+                    assert!(a.angle_to(&reference) <= tol::COMPOSE);
+                }
+            }
+        }
+    }
+}
