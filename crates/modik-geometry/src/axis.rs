@@ -28,6 +28,7 @@ impl Axis {
     }
 
     /// The unit vector.
+    #[inline]
     pub(crate) fn unit(self) -> Vector3<f64> {
         match self {
             Self::Coordinate { index, sign } => {
@@ -40,6 +41,7 @@ impl Axis {
     }
 
     /// `⟨a, v⟩`.
+    #[inline]
     pub(crate) fn dot(self, v: &Vector3<f64>) -> f64 {
         match self {
             Self::Coordinate { index, sign } => sign * v[index],
@@ -48,6 +50,7 @@ impl Axis {
     }
 
     /// `v − a⟨a, v⟩`, the part of `v` normal to the axis.
+    #[inline]
     pub(crate) fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
         match self {
             Self::Coordinate { index, .. } => {
@@ -60,6 +63,7 @@ impl Axis {
     }
 
     /// `⟨a, u × v⟩`.
+    #[inline]
     pub(crate) fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
         match self {
             Self::Coordinate { index, sign } => {
@@ -72,6 +76,7 @@ impl Axis {
 
     /// `rotation · a`: for a coordinate axis, a column of the rotation
     /// matrix of the unit quaternion.
+    #[inline]
     pub(crate) fn rotated(self, rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
         match self {
             Self::Coordinate { index, sign } => {
@@ -101,6 +106,7 @@ impl Axis {
 
     /// `rotation ← rotation · R(a, angle)`, with `R(a, θ)` the unit
     /// quaternion `(cos θ/2, sin θ/2 · a)`.
+    #[inline]
     pub(crate) fn turn(self, rotation: &mut UnitQuaternion<f64>, angle: f64) {
         let (s, c) = (0.5 * angle).sin_cos();
         let turn = match self {

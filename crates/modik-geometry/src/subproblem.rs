@@ -40,6 +40,7 @@ struct Arguments {
 }
 
 impl Arguments {
+    #[inline]
     fn of(axis: Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<Self> {
         let (up, vp) = (axis.reject(u), axis.reject(v));
         for (original, projected) in [(u, &up), (v, &vp)] {

@@ -37,7 +37,7 @@ const PARALLEL_AXIS_SINE_SQUARED: f64 = PARALLEL_AXIS_SINE * PARALLEL_AXIS_SINE;
 /// to that span) for it to add a dimension. A direction closer to the span
 /// could move the tool out of it only with increments 10⁶ times the motion:
 /// it counts as in the span. This also bounds the condition number of the
-/// normal matrix `B Bᵀ` by about 10¹², so its Cholesky factor exists.
+/// normal matrix `B Bᵀ` by about 10¹², so it is safely invertible.
 const RANK_SINE: f64 = 1e-6;
 
 /// A joint as pushed: where it moves and how far it may.
@@ -328,10 +328,10 @@ fn least_squares_components(
         }
     }
     let rhs = Vector3::from_fn(|a, _| if a < rank { basis[a].dot(target) } else { 0.0 });
-    // RANK_SINE keeps B Bᵀ positive definite; no factor means no motion.
+    // RANK_SINE keeps B Bᵀ invertible; no inverse means no motion.
     let z = normal
-        .cholesky()
-        .map_or_else(Vector3::zeros, |factor| factor.solve(&rhs));
+        .try_inverse()
+        .map_or_else(Vector3::zeros, |inverse| inverse * rhs);
     let y: Vector3<f64> = (0..rank).map(|a| basis[a] * z[a]).sum();
     components.clear();
     components.extend(directions.iter().map(|u| u.dot(&y)));
