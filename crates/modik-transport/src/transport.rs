@@ -67,10 +67,11 @@ impl RobotAlongPath {
     /// The start offset `ρ_R = p(0) − T_R(0) p̄` that re-aligns the robot's
     /// tool with the path's start, so that `ε_R(0) = 0`.
     ///
-    /// Paper: Eq. (38). SPEC §7 writes `ρ_R = T_R(0) p̄ − p(0)`, which with
-    /// `ε_R = q − ρ_R − T_R p̄` gives `ε_R(0) = 2 (p(0) − T_R(0) p̄)` instead
-    /// of 0; the sign is flipped here so that the error is re-aligned at the
-    /// start, as eqs. (9)–(10) do for the path map.
+    /// Paper: Eq. (38). The specification first wrote
+    /// `ρ_R = T_R(0) p̄ − p(0)`, which with `ε_R = q − ρ_R − T_R p̄` gives
+    /// `ε_R(0) = 2 (p(0) − T_R(0) p̄)` instead of 0; the sign is flipped here
+    /// so that the error is re-aligned at the start, as Eqs. (9)–(10) do for
+    /// the path map (SPEC §7 records the correction).
     pub fn start_offset(&self, path_start: &Vector3<f64>) -> Vector3<f64> {
         path_start - self.tool_position(0)
     }
