@@ -49,9 +49,9 @@ fn point() -> impl Strategy<Value = Point> {
 /// Which matrix to build.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Reading {
-    /// Eq 31 as printed, with the signs of the derivatives of eq 30.
+    /// Eq. (31) as printed, with the signs of the derivatives of eq 30.
     PrintedWithSigns,
-    /// Eq 31 as printed, every entry positive (as extracted).
+    /// Eq. (31) as printed, every entry positive (as extracted).
     PrintedAllPlus,
     /// The Jacobian of eq 30 re-derived in `(d2, d3, d4, λ1, λ2, λ3, λ4)`:
     /// eq 31 has `l5 sin d5`, `l5 cos d5` in the λ1 column of rows 4–5, where
@@ -59,7 +59,7 @@ enum Reading {
     Rederived,
 }
 
-/// Eq 31 at `p`. Rows f1..f7 of eq 30, columns `(d2, d3, d4, λ1, λ2, λ3, λ4)`.
+/// Eq. (31) at `p`. Rows f1..f7 of eq 30, columns `(d2, d3, d4, λ1, λ2, λ3, λ4)`.
 /// Paper: Eqs. (30)–(31).
 fn eq31(p: Point, reading: Reading) -> DMatrix<f64> {
     let [_, l2, l3, _, l5, _] = PAPER_ARM_LINK_LENGTHS_M;

@@ -63,7 +63,7 @@ pub fn planar_applies(robot: &ModularRobot, q_start: &[f64], normal: &Vector3<f6
 ///
 /// The rotation follows the path's tangent as the map prescribes; the
 /// translation is what the rotation leaves, as `d = q − R p` is for the
-/// simple robot (Eqs. 20–22). Each step aims at the next target from where
+/// simple robot (Eqs. (20)–(22)). Each step aims at the next target from where
 /// the tool is, so a stretch that a range forbids costs error only while it
 /// lasts.
 ///

@@ -147,7 +147,7 @@ pub struct ConfigurationRun {
     pub trajectory: JointTrajectory,
     /// The tool's position per sample, m.
     pub generated: Vec<Point3<f64>>,
-    /// `|target_k − generated_k|` and its statistics (Eq. 10's mean, the
+    /// `|target_k − generated_k|` and its statistics (Eq. (10)'s mean, the
     /// 1-norm of Tables 2–3), m.
     pub error: ErrorStats,
     /// What each step missed of what it aimed at, `|aim_k − generated_k|`

@@ -1,5 +1,5 @@
-//! The simple robot's inverse kinematics by Paden–Kahan subproblem 2 (SPEC
-//! §4): the path's global increments, and the step that follows a placed
+//! The simple robot's inverse kinematics by Paden–Kahan subproblem 2
+//! (SPEC §4): the path's global increments, and the step that follows a placed
 //! path with any configuration that has the rotary module.
 
 use modik_geometry::{
@@ -38,7 +38,7 @@ pub struct SimpleIkSettings {
 
 impl SimpleIkSettings {
     /// The paper's reading: the rotary centre at the origin
-    /// (`r = [0, 0, 0, 1]ᵀ`, Eq. 13 context), the smaller solution.
+    /// (`r = [0, 0, 0, 1]ᵀ`, Eq. (13) context), the smaller solution.
     pub fn paper() -> Self {
         Self {
             rotary_centre_m: Point3::origin(),

@@ -41,7 +41,7 @@ fn follow(robot: &ModularRobot, start: JointStart, path: &Path) -> Configuration
     run
 }
 
-/// The sinusoid through the robot's start (Eq. 52's insertion point), followed.
+/// The sinusoid through the robot's start (Eq. (52)'s insertion point), followed.
 fn run(robot: &ModularRobot, start: JointStart, n: usize) -> (Path, ConfigurationRun) {
     let q0 = start.resolve(robot).unwrap();
     let p1 = Point3::from(robot.chain().forward_kinematics(&q0).translation.vector);

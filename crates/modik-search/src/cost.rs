@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 /// How the cost terms are weighted into one number.
 ///
 /// The terms have different units (kg m², kg m² rad², m²); the paper adds
-/// them unweighted (Eq. 41), which is [`CostWeights::paper`].
+/// them unweighted (Eq. (41)), which is [`CostWeights::paper`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CostWeights {
     /// Weight of the actuation term, per kg m².
@@ -68,10 +68,10 @@ impl CostWeights {
 ///   mass.
 /// - `θ̃_k(t)` is joint k's angular displacement from its start value.
 /// - `E(t)` is the tool's error against its placed target at sample t,
-///   `target_t − FK(q(t))` (Eqs. 45–48; see `modik_modular::Placement`).
+///   `target_t − FK(q(t))` (Eqs. (45)–(48); see `modik_modular::Placement`).
 ///
 /// Paper: Eqs. (41)–(48), with the parallel-axis reading of Eq. (44) of
-/// SPEC §5 (the paper's Eq. 44 weights each joint's own θ, which is zero for
+/// SPEC §5 (the paper's Eq. (44) weights each joint's own θ, which is zero for
 /// prismatic joints).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CostTerms {

@@ -36,7 +36,7 @@ pub enum FollowMethod {
 impl FollowMethod {
     /// Map settings for the planar method: the normal fitted to within
     /// 1 nm, d = 1 m. Only the rotation increments of the map are used, and
-    /// they do not depend on d (any d > 0 gives the same θ_k, Eq. 8).
+    /// they do not depend on d (any d > 0 gives the same θ_k, Eq. (8)).
     pub fn planar_map() -> MapSettings {
         MapSettings {
             com_distance_m: 1.0,
@@ -113,7 +113,7 @@ impl EvaluationSettings {
     }
 
     /// The paper's three-stage robot on the planar sinusoid (Table 3):
-    /// every joint at the lower end of its range (the home of Eq. 50), the
+    /// every joint at the lower end of its range (the home of Eq. (50)), the
     /// path inserted at the tool ([`Placement::PathAtTool`]), the unweighted
     /// cost, dashed labels `(1-2-3)`.
     pub fn three_stage_robot() -> Self {
@@ -168,7 +168,7 @@ pub struct Metrics {
     pub cost: f64,
     /// The cost terms, unweighted.
     pub cost_terms: CostTerms,
-    /// Mean of `|target_k − p̂_k|` over all samples (Eq. 10), m.
+    /// Mean of `|target_k − p̂_k|` over all samples (Eq. (10)), m.
     pub mean_error_m: f64,
     /// Largest `|target_k − p̂_k|`, m.
     pub max_error_m: f64,

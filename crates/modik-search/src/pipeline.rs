@@ -48,7 +48,7 @@ impl ArmMapping {
 }
 
 /// The arm's revolute joints about their local z and local y axes: the
-/// joints whose sums take the simple robot's `θ_z` and `θ_x` (Paper: Eq. 28,
+/// joints whose sums take the simple robot's `θ_z` and `θ_x` (Paper: Eq. (28),
 /// `A = δ2 + δ3 + δ5`, `B = δ1 + δ4 + δ6` for the SPEC §6 arm).
 fn angle_sum_joints(arm: &Chain) -> Result<(Vec<usize>, Vec<usize>)> {
     let about = |axis: Vector3<f64>| -> Vec<usize> {

@@ -19,7 +19,7 @@ pub enum SortKey {
     Inertia,
     /// The path-error term of the cost.
     Error,
-    /// The mean path error (Eq. 10).
+    /// The mean path error (Eq. (10)).
     MeanError,
     /// The largest path error.
     MaxError,

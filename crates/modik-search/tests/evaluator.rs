@@ -318,7 +318,7 @@ fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
     for (target, point) in run.task.targets().iter().zip(path.points()) {
         assert!((target.position_m - point).norm() <= tol::REPLAY);
     }
-    // Eq 28: Σ of the z joints moves by θ_z, Σ of the y joints by θ_x, to
+    // Eq. (28): Σ of the z joints moves by θ_z, Σ of the y joints by θ_x, to
     // the accuracy each sample reports.
     let simple = &followed.run.trajectory;
     for k in 0..trajectory.len() {

@@ -8,8 +8,8 @@
 use serde::Serialize;
 
 /// Relative tolerance for comparing modik with a number printed in the paper:
-/// the paper's numbers come from a loosely specified method (SPEC §2, §4, §5
-/// each fix a reading), so agreement to 5 % is taken as reproduction. Applied
+/// the paper's numbers come from a loosely specified method (SPEC §2,
+/// SPEC §4 and SPEC §5 each fix a reading), so agreement to 5 % is taken as reproduction. Applied
 /// uniformly to every paper number; never adjusted per quantity.
 pub const PAPER_REL_TOL: f64 = 0.05;
 

@@ -91,7 +91,7 @@ fn start(robot: &ModularRobot, variant: Variant) -> anyhow::Result<Vec<f64>> {
 }
 
 /// The three-stage robot in 1-2-3 along the planar sinusoid through its
-/// start (Eqs. 51–52), `n` points over [`X_RANGE_M`] of x.
+/// start (Eqs. (51)–(52)), `n` points over [`X_RANGE_M`] of x.
 pub(super) fn follow(variant: Variant, n: usize) -> anyhow::Result<Followed> {
     let catalog = Catalog::three_stage_robot();
     let robot = ModularRobot::new(&catalog, &Configuration::parse(&catalog, CONFIGURATION)?)?;

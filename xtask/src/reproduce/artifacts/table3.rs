@@ -34,8 +34,8 @@ const PAPER_GROUPS: [(&str, &str); 7] = [
 /// The number of path points: Table 2's largest, also the independent
 /// prototype's (SPEC §5). The paper does not state it for Table 3.
 const POINTS: usize = 100;
-/// The configuration whose home (every joint at its lower limit, Eq. 50)
-/// is the insertion point of the sinusoid (Eq. 52). Every configuration
+/// The configuration whose home (every joint at its lower limit, Eq. (50))
+/// is the insertion point of the sinusoid (Eq. (52)). Every configuration
 /// follows the path moved to its own start, so only the shape matters.
 const INSERTION_CONFIGURATION: &str = "1-2-3";
 /// Label of the 44.1 kg part.
