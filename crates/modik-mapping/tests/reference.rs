@@ -9,7 +9,13 @@ use modik_mapping::{
     paper_arm_task_curve, track,
 };
 use modik_path::{Curve, LogLogFit, Path, Sampling};
-use modik_testkit::{peer, tol};
+use modik_testkit::tol;
+
+#[allow(
+    dead_code,
+    reason = "CLOSED_LOOP_MEAN_FINE_M is checked by `cargo xtask reproduce arm_convergence` only"
+)]
+mod peer;
 
 fn task(dt: f64) -> Task {
     Task::from_path(&Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt }).unwrap())

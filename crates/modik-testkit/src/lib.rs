@@ -261,34 +261,3 @@ impl SeededRng {
         )
     }
 }
-
-/// Reference numbers of the peer benchmarks on the SPEC §6 arm and task
-/// path at dt = 0.001 (1048 samples, warm-started from `q_start`), for
-/// conformance tests and the `arm_convergence` reproduction.
-pub mod peer {
-    /// Min-norm Newton's joint values after sample 1 (reached in 2 steps), rad.
-    pub const NEWTON_Q_SAMPLE_1: [f64; 6] = [
-        -0.15938084326773172,
-        -0.835376179841858,
-        1.404408120697522,
-        0.4747951784968069,
-        -0.3055860829860112,
-        0.27946196586210587,
-    ];
-
-    /// Min-norm Newton's joint values at sample 1047, rad.
-    pub const NEWTON_Q_SAMPLE_1047: [f64; 6] = [
-        -0.3640723518874929,
-        -1.1373032477248881,
-        1.9083405793247858,
-        0.8145544357249074,
-        -0.20734778143662483,
-        0.3697004273962242,
-    ];
-
-    /// Mean error of one closed-loop damped step per sample (λ = 1e-4), m.
-    pub const CLOSED_LOOP_MEAN_M: f64 = 6.57e-6;
-
-    /// Mean error of one open-loop damped step per sample (λ = 1e-4), m.
-    pub const OPEN_LOOP_MEAN_M: f64 = 3.23e-3;
-}

@@ -7,7 +7,11 @@ use modik_mapping::{
     MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, paper_arm, paper_arm_task_curve, track,
 };
 use modik_path::{LogLogFit, Path, Sampling};
-use modik_testkit::peer;
+
+/// The peer benchmarks' reference numbers (SPEC §6): one copy, kept beside
+/// the mapping crate's conformance test that checks them too.
+#[path = "../../../../crates/modik-mapping/tests/peer/mod.rs"]
+mod peer;
 
 use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
@@ -41,11 +45,10 @@ const MODES: [(&str, ModeSettings); 3] = [
     ("newton", MappingConfig::reference),
 ];
 
-/// SPEC §6: the peer benchmarks' mean errors at dt = 0.001 and the issue's
-/// acceptance (10 %).
-/// SPEC §6: closed loop at dt = 1e-4.
-const PEER_CLOSED_LOOP_MEAN_FINE_M: f64 = 6.6e-8;
+/// The step of the peer benchmarks' fine closed-loop figure
+/// ([`peer::CLOSED_LOOP_MEAN_FINE_M`]).
 const FINE_DT: f64 = 1e-4;
+/// The acceptance of the peer benchmarks' mean errors: 10 %.
 const PEER_RELATIVE_TOLERANCE: f64 = 0.1;
 /// Fitted orders: 1 (open) and 2 (closed), within 0.1.
 const ORDER_TOLERANCE: f64 = 0.1;
@@ -234,8 +237,8 @@ fn run(context: &Context) -> anyhow::Result<Output> {
             &format!("closed_loop_mean_error_dt_{FINE_DT}"),
             "m",
             mean,
-            PEER_CLOSED_LOOP_MEAN_FINE_M,
-            PEER_RELATIVE_TOLERANCE * PEER_CLOSED_LOOP_MEAN_FINE_M,
+            peer::CLOSED_LOOP_MEAN_FINE_M,
+            PEER_RELATIVE_TOLERANCE * peer::CLOSED_LOOP_MEAN_FINE_M,
             "SPEC §6, peer benchmarks",
         ));
     }
