@@ -1,5 +1,5 @@
-//! Repository hygiene, checked from a test: the crate layering of
-//! docs/architecture.md holds, faer stays private to the mapping crate, and
+//! Repository hygiene, checked from a test: the crates depend on each other
+//! only as docs/architecture.md draws it, faer stays private to the mapping crate, and
 //! every citation of the specification (`SPEC §n`) and of the paper's
 //! equations (`Paper: Eq. (n)`) resolves in docs/spec.md.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -8,16 +8,47 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The layers from the bottom up; a crate may depend only on crates in lower
-/// layers (the test kit is a dev-dependency of everyone and depends on none).
-const LAYERS: [&str; 7] = [
-    "modik-geometry",
-    "modik-path",
-    "modik-modular",
-    "modik-mapping",
-    "modik-transport",
-    "modik-search",
-    "modik-cli",
+/// For every workspace package, the modik crates it may use as normal
+/// (non-dev) dependencies: the graph drawn in docs/architecture.md, read
+/// from the manifests. Dev-dependencies are not listed (the library
+/// crates' tests use modik-testkit, which depends on no modik crate).
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 9] = [
+    ("modik-geometry", &[]),
+    ("modik-testkit", &[]),
+    ("modik-path", &["modik-geometry"]),
+    ("modik-modular", &["modik-geometry", "modik-path"]),
+    ("modik-mapping", &["modik-geometry", "modik-path"]),
+    ("modik-transport", &["modik-geometry"]),
+    (
+        "modik-search",
+        &[
+            "modik-geometry",
+            "modik-mapping",
+            "modik-modular",
+            "modik-path",
+        ],
+    ),
+    (
+        "modik-cli",
+        &[
+            "modik-geometry",
+            "modik-mapping",
+            "modik-modular",
+            "modik-path",
+            "modik-search",
+        ],
+    ),
+    (
+        "xtask",
+        &[
+            "modik-geometry",
+            "modik-mapping",
+            "modik-modular",
+            "modik-path",
+            "modik-search",
+            "modik-transport",
+        ],
+    ),
 ];
 
 /// Normal (non-dev) dependencies of every workspace package, by name.
@@ -51,18 +82,30 @@ fn workspace_dependencies() -> BTreeMap<String, BTreeSet<String>> {
 }
 
 #[test]
-fn crates_depend_only_on_lower_layers() {
+fn every_modik_dependency_is_an_allowed_edge() {
     let deps = workspace_dependencies();
-    for (layer, name) in LAYERS.iter().enumerate() {
-        let Some(own) = deps.get(*name) else { continue };
+    let allowed: BTreeMap<&str, &[&str]> = ALLOWED_DEPENDENCIES.into_iter().collect();
+    let mut problems = Vec::new();
+    for (name, own) in &deps {
+        let Some(may_use) = allowed.get(name.as_str()) else {
+            problems.push(format!("{name} is not in ALLOWED_DEPENDENCIES"));
+            continue;
+        };
         for dep in own.iter().filter(|d| d.starts_with("modik-")) {
-            let dep_layer = LAYERS.iter().position(|l| l == dep);
-            assert!(
-                dep_layer.is_some_and(|d| d < layer),
-                "{name} depends on {dep}, which is not in a lower layer"
-            );
+            if !may_use.contains(&dep.as_str()) {
+                problems.push(format!(
+                    "{name} depends on {dep}, an edge not in ALLOWED_DEPENDENCIES \
+                     (docs/architecture.md draws the graph)"
+                ));
+            }
         }
     }
+    for name in allowed.keys().filter(|name| !deps.contains_key(**name)) {
+        problems.push(format!(
+            "ALLOWED_DEPENDENCIES lists {name}, which is not a workspace package"
+        ));
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
 }
 
 #[test]
