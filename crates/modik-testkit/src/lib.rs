@@ -1,10 +1,4 @@
-//! Test kit for modik (not published): proptest strategies for rotations,
-//! poses and twists at the regimes where Lie-group code breaks (identity, near
-//! identity, near π, generic), named tolerances with their reasons, and a
-//! geodesic pose comparison.
-//!
-//! Strategies build valid elements from unconstrained numbers, nalgebra
-//! style: a rotation is `exp` of an axis and an angle drawn from the regime.
+#![doc = include_str!("../README.md")]
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
