@@ -206,7 +206,7 @@ impl Subproblem2 {
 /// c = α a1 + β a2 ± γ a3,  θ2 = SP1(a2, p → c),  θ1 = SP1(a1, c → q)
 /// ```
 ///
-/// Paper: Eqs. (11)–(19); MLS94 §3.2.
+/// Paper: Eqs. (12)–(19); MLS94 §3.2.
 ///
 /// # Errors
 /// [`Error::ParallelAxes`] when `a₁ ∥ a₂`; [`Error::ZeroProjection`] when `p`

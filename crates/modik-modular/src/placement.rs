@@ -28,7 +28,7 @@ pub enum Placement {
     /// the path's first point at the start, and the targets are the path's
     /// points. The paper's simple robot (Table 4): its modules are
     /// dimensionless, and the path point turns about the rotary centre at
-    /// the lever arm the path gives it (Eqs. (11)–(22)).
+    /// the lever arm the path gives it (Eqs. (12)–(22)).
     ToolAtPath,
 }
 

@@ -76,7 +76,7 @@ pub enum StepStatus {
 /// `R = R_z(θ_z) R_x(θ_x)` about the rotary centre r, and
 /// `d = (q − r) − R (p − r)` takes `p` exactly to `q`.
 ///
-/// Paper: Eqs. (11)–(22).
+/// Paper: Eqs. (12)–(22).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkStep {
     angles: AnglePair,
@@ -139,7 +139,7 @@ fn rotation_zx(angles: &AnglePair) -> UnitQuaternion<f64> {
 /// `a1 = z`, `a2 = x` through the rotary centre, then `d = q − R p`;
 /// `previous` is the last step's angles, for [`BranchRule::ClosestToPrevious`].
 ///
-/// Paper: Eqs. (11)–(22); SPEC §4.
+/// Paper: Eqs. (12)–(22); SPEC §4.
 pub fn ik_step(
     p: &Point3<f64>,
     q: &Point3<f64>,
@@ -323,7 +323,7 @@ fn rotary_joints(robot: &ModularRobot) -> std::ops::Range<usize> {
 /// joint values (to round-off), and the error at sample k is
 /// `|target_k − p̂_k|`. With [`Aim::Target`] what the ranges or the missing
 /// modules cannot do is error at that sample only: the next step aims at
-/// the next target from where the tool is. Paper: Eqs. (11)–(22), read in
+/// the next target from where the tool is. Paper: Eqs. (12)–(22), read in
 /// absolute joint space (SPEC §4).
 ///
 /// # Errors

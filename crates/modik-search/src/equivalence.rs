@@ -20,12 +20,13 @@ use nalgebra::Vector3;
 /// - the world direction of every prismatic joint: all of them are columns
 ///   (±) of the one rotation entering the run, computed bit for bit alike,
 ///   so they are exactly parallel or orthonormal. The split of each
-///   translation among the joints is then a projection on orthonormal
+///   translation among the joints (modik-modular's `split.rs`, first row of
+///   its case table) is then the projection `c = Uᵀ t` on orthonormal
 ///   directions shared in proportion to the ranges, which depends on the set
 ///   of joints and not on their order. (Prismatic joints separated by a
 ///   rotation can be nearly coplanar, where the split's least-squares
-///   solve is ill-conditioned and does depend on the order: such
-///   configurations are never merged.)
+///   solve is ill-conditioned and its rank decision may depend on the
+///   order: such configurations are never merged.)
 /// - the frames of every joint after the run, hence the rotations;
 /// - every cost term: each joint keeps its module's mass and displacement,
 ///   and the centres of mass of modules after the run do not move. The run's
