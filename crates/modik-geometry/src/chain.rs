@@ -118,6 +118,7 @@ impl Offset {
     }
 
     /// `frame ← frame · offset`.
+    #[inline]
     fn apply(&self, frame: &mut Pose) {
         match self {
             Self::Identity => {}

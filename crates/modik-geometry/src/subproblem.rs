@@ -175,22 +175,80 @@ impl Subproblem2 {
     }
 
     /// The solution with the smaller `|θ₁| + |θ₂|` (`+γ` on a tie).
+    ///
+    /// The magnitudes are compared without their `atan2`: with
+    /// `θ = atan2(y, x)`, `|θ₁| + |θ₂|` is the argument in `[0, 2π]` of
+    /// `(x₁ + i|y₁|)(x₂ + i|y₂|)`, ordered by its half plane and then by the
+    /// sign of a cross product; only the chosen branch's angles are computed.
+    /// Branches whose magnitudes agree to rounding may be ordered either way.
     pub fn smallest(&self) -> Solution {
-        self.best_by(AnglePair::magnitude)
+        let take_minus = self
+            .minus
+            .is_some_and(|minus| Magnitude::of(&minus).is_less_than(&Magnitude::of(&self.plus)));
+        let branch = if take_minus {
+            Branch::Minus
+        } else {
+            Branch::Plus
+        };
+        Solution {
+            branch,
+            angles: self.angles(branch),
+        }
     }
 
     /// The solution closest (in `|Δθ₁| + |Δθ₂|`) to `previous` (`+γ` on a
     /// tie).
     pub fn closest_to(&self, previous: &AnglePair) -> Solution {
-        self.best_by(|angles| angles.distance(previous))
-    }
-
-    fn best_by(&self, size: impl Fn(&AnglePair) -> f64) -> Solution {
         let [plus, minus] = self.solutions();
-        if self.minus.is_some() && size(&minus.angles) < size(&plus.angles) {
+        if self.minus.is_some() && minus.angles.distance(previous) < plus.angles.distance(previous)
+        {
             minus
         } else {
             plus
+        }
+    }
+}
+
+/// `|θ₁| + |θ₂| ∈ [0, 2π]` of a branch as the point `(re, im)` at that
+/// argument, with `2π` itself (both angles exactly π) flagged, since its
+/// point is that of 0.
+struct Magnitude {
+    re: f64,
+    im: f64,
+    full_turn: bool,
+}
+
+impl Magnitude {
+    fn of([theta_1, theta_2]: &[Arguments; 2]) -> Self {
+        let (x1, y1, x2, y2) = (theta_1.x, theta_1.y.abs(), theta_2.x, theta_2.y.abs());
+        let half_turn = |y: f64, x: f64| y == 0.0 && x < 0.0;
+        Self {
+            re: x1 * x2 - y1 * y2,
+            im: x1 * y2 + x2 * y1,
+            full_turn: half_turn(y1, x1) && half_turn(y2, x2),
+        }
+    }
+
+    /// 0 for `[0, π)`, 1 for `[π, 2π)`, 2 for `2π`.
+    fn half(&self) -> u8 {
+        if self.full_turn {
+            2
+        } else if self.im > 0.0 || (self.im == 0.0 && self.re > 0.0) {
+            0
+        } else {
+            1
+        }
+    }
+
+    /// By half plane, then (within a half, where two angles differ by less
+    /// than π) by the sign of the cross product.
+    fn is_less_than(&self, other: &Self) -> bool {
+        match self.half().cmp(&other.half()) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Greater => false,
+            std::cmp::Ordering::Equal => {
+                self.half() != 2 && self.re * other.im - self.im * other.re > 0.0
+            }
         }
     }
 }

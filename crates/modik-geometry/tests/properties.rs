@@ -154,7 +154,8 @@ proptest! {
     }
 
     /// `smallest` and `closest_to` pick, of the two solutions, the one with
-    /// the smaller magnitude and the one nearer the previous angles.
+    /// the smaller magnitude (compared without `atan2`, so to rounding) and
+    /// the one nearer the previous angles.
     #[test]
     fn subproblem2_picks_the_smaller_and_the_closer_branch(
         a1 in joint_axis(),
@@ -173,7 +174,8 @@ proptest! {
         let previous = modik_geometry::AnglePair { theta_1: previous.0, theta_2: previous.1 };
         let (smallest, closest) = (s.smallest(), s.closest_to(&previous));
         for other in s.solutions() {
-            prop_assert!(smallest.angles.magnitude() <= other.angles.magnitude());
+            // Magnitudes that agree to rounding may be ordered either way.
+            prop_assert!(smallest.angles.magnitude() <= other.angles.magnitude() + tol::COMPOSE);
             prop_assert!(closest.angles.distance(&previous) <= other.angles.distance(&previous));
             if other.branch == smallest.branch {
                 prop_assert_eq!(other.angles, smallest.angles);

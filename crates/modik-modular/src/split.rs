@@ -317,14 +317,20 @@ fn least_squares_components(
             rank += 1;
         }
     }
-    // B Bᵀ, padded with the identity beyond the rank (so z is zero there).
+    // B = Qᵀ U, then B Bᵀ padded with the identity beyond the rank (so z is
+    // zero there).
     let mut normal = Matrix3::identity();
     for a in 0..rank {
         for b in 0..rank {
-            normal[(a, b)] = directions
-                .iter()
-                .map(|u| basis[a].dot(u) * basis[b].dot(u))
-                .sum();
+            normal[(a, b)] = 0.0;
+        }
+    }
+    for u in directions {
+        let column = Vector3::from_fn(|a, _| if a < rank { basis[a].dot(u) } else { 0.0 });
+        for a in 0..rank {
+            for b in 0..rank {
+                normal[(a, b)] += column[a] * column[b];
+            }
         }
     }
     let rhs = Vector3::from_fn(|a, _| if a < rank { basis[a].dot(target) } else { 0.0 });

@@ -327,7 +327,10 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
             &PaperValue::printed(
                 paper_ops,
                 &format!(
-                    "Table 4, {links} links; ours: group mean, {}…{} over its configurations",
+                    "Table 4, {links} links; ours: a reference count of the paper's dense \
+                     formulation, not of what modik runs (one dense 4x4 product, 64 mul + 48 add, \
+                     per joint after the first; a rotary module has two joints), group mean, \
+                     {}…{} over its configurations",
                     g.min_operations, g.max_operations
                 ),
             ),
