@@ -4,7 +4,7 @@ use std::io::Write as _;
 
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
-use modik_mapping::{Chain, MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, track};
+use modik_mapping::{Chain, MappingSettings, PAPER_ARM_Q_START, Task, Trajectory, track};
 use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
 use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_arm};
@@ -38,13 +38,13 @@ pub fn run(args: &TrackArgs) -> Result<()> {
             })?
         }
         None => {
-            let config = match args.mode.unwrap_or(ModeName::Newton) {
-                ModeName::Newton => MappingConfig::reference(),
-                ModeName::ClosedLoop => MappingConfig::reference_closed_loop(),
-                ModeName::OpenLoop => MappingConfig::reference_open_loop(),
+            let settings = match args.mode.unwrap_or(ModeName::Newton) {
+                ModeName::Newton => MappingSettings::reference(),
+                ModeName::ClosedLoop => MappingSettings::reference_closed_loop(),
+                ModeName::OpenLoop => MappingSettings::reference_open_loop(),
             };
             let task = Task::from_path(&path);
-            let trajectory = track(&chain, &task, &start, &config)
+            let trajectory = track(&chain, &task, &start, &settings)
                 .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
             (trajectory, task)
         }

@@ -11,8 +11,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use modik_mapping::nalgebra::{DMatrix, DVector, Matrix6xX};
 use modik_mapping::{
-    ClosestSettings, MappingConfig, PAPER_ARM_Q_START, RankCutoff, StepConfig, StepSolver, Task,
-    null_space, paper_arm, paper_arm_task_curve, solve_linearised, track, track_closest,
+    ClosestSettings, MappingSettings, PAPER_ARM_Q_START, RankCutoff, StepSettings, StepSolver,
+    Task, null_space, paper_arm, paper_arm_task_curve, solve_linearised, track, track_closest,
 };
 use modik_path::{Path, Sampling};
 use modik_testkit::SeededRng;
@@ -54,12 +54,12 @@ fn steps(c: &mut Criterion) {
         let jc: DMatrix<f64> = chain.jacobian(&q).rows(3, 3).into_owned();
         let rhs = DVector::from_fn(3, |_, _| 1e-3 * rng.uniform());
         let z = DVector::from_fn(n, |_, _| 1e-2 * rng.uniform());
-        let config = StepConfig::minimum_norm();
+        let settings = StepSettings::minimum_norm();
         c.bench_function(&format!("mapping/step/svd_min_norm/{name}"), |b| {
-            b.iter(|| black_box(solve_linearised(&jc, &rhs, None, &config).unwrap()))
+            b.iter(|| black_box(solve_linearised(&jc, &rhs, None, &settings).unwrap()))
         });
         c.bench_function(&format!("mapping/step/svd_null_space/{name}"), |b| {
-            b.iter(|| black_box(solve_linearised(&jc, &rhs, Some(&z), &config).unwrap()))
+            b.iter(|| black_box(solve_linearised(&jc, &rhs, Some(&z), &settings).unwrap()))
         });
     }
     let square = DMatrix::from_fn(7, 7, |_, _| rng.uniform());
@@ -74,19 +74,19 @@ fn tracking(c: &mut Criterion) {
     let task = Task::from_path(&path);
     let mut group = c.benchmark_group("mapping/track");
     group.throughput(Throughput::Elements(task.len() as u64));
-    let configs = [
-        ("newton", MappingConfig::reference()),
-        ("closed_loop", MappingConfig::reference_closed_loop()),
-        ("open_loop", MappingConfig::reference_open_loop()),
+    let modes = [
+        ("newton", MappingSettings::reference()),
+        ("closed_loop", MappingSettings::reference_closed_loop()),
+        ("open_loop", MappingSettings::reference_open_loop()),
     ];
-    for (mode, config) in configs {
+    for (mode, settings) in modes {
         for (solver_name, solver) in [
             ("normal_equations", StepSolver::NormalEquations),
             ("svd", StepSolver::Svd),
         ] {
-            let config = config.clone().with_solver(solver);
+            let settings = settings.clone().with_solver(solver);
             group.bench_function(format!("{mode}/{solver_name}"), |b| {
-                b.iter(|| black_box(track(&arm, &task, &PAPER_ARM_Q_START, &config).unwrap()))
+                b.iter(|| black_box(track(&arm, &task, &PAPER_ARM_Q_START, &settings).unwrap()))
             });
         }
     }

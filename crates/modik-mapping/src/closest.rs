@@ -6,8 +6,8 @@ use modik_geometry::{Chain, JointKind, JointLimits};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::config::LimitPolicy;
 use crate::error::{Error, Result};
+use crate::settings::LimitPolicy;
 use crate::step::{Gram, positive};
 use crate::svd::{SvdKind, svd};
 use crate::task::check_joints;
@@ -35,12 +35,12 @@ impl ClosestSettings {
     /// Checks the numbers.
     ///
     /// # Errors
-    /// [`Error::InvalidConfig`] for a tolerance that is not positive and
+    /// [`Error::InvalidSetting`] for a tolerance that is not positive and
     /// finite, or no iterations.
     pub fn validate(&self) -> Result<()> {
         positive("closest.position_tol_m", self.position_tol_m)?;
         if self.max_iterations == 0 {
-            return Err(Error::InvalidConfig {
+            return Err(Error::InvalidSetting {
                 what: "closest.max_iterations",
                 value: 0.0,
             });
@@ -200,7 +200,7 @@ const NUDGE_GAIN: f64 = 1e-9;
 /// reported joint values, and every joint value lies within its range.
 ///
 /// # Errors
-/// [`Error::InvalidConfig`], [`Error::DofMismatch`],
+/// [`Error::InvalidSetting`], [`Error::DofMismatch`],
 /// [`Error::NonFiniteJoint`], [`Error::JointLimit`] for a start outside
 /// the ranges, [`Error::NonFiniteTarget`], and [`Error::SvdFailed`].
 pub fn track_closest(

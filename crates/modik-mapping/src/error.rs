@@ -101,7 +101,7 @@ pub enum Error {
     },
     /// A setting is out of its valid range.
     #[error("invalid setting {what} = {value}")]
-    InvalidConfig {
+    InvalidSetting {
         /// The setting (field name with unit).
         what: &'static str,
         /// The value given.

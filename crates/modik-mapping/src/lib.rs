@@ -2,9 +2,9 @@
 
 mod arm;
 mod closest;
-mod config;
 mod error;
 mod objective;
+mod settings;
 mod solve;
 mod step;
 mod svd;
@@ -17,12 +17,12 @@ pub use arm::{
     paper_arm_task_curve, reach_bound_m,
 };
 pub use closest::{ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest};
-pub use config::{LimitPolicy, MappingConfig, NewtonConfig, StepSolver, TrackingMode};
 pub use error::{Error, Result};
 pub use objective::SecondaryObjective;
+pub use settings::{LimitPolicy, MappingSettings, NewtonSettings, StepSolver, TrackingMode};
 pub use solve::{Solution, StepReport, solve};
 pub use step::{
-    Damping, LinearStep, NullSpace, RankCutoff, StepConfig, null_space, solve_linearised,
+    Damping, LinearStep, NullSpace, RankCutoff, StepSettings, null_space, solve_linearised,
 };
 pub use task::{AngleSum, Target, Task};
 pub use track::{StepDiagnostics, TrackSummary, Trajectory, track};

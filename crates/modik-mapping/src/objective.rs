@@ -37,7 +37,7 @@ impl SecondaryObjective {
     /// # Errors
     /// [`Error::DofMismatch`] (posture of the wrong length),
     /// [`Error::NonFiniteJoint`] (posture value) and
-    /// [`Error::InvalidConfig`] (gain).
+    /// [`Error::InvalidSetting`] (gain).
     pub fn validate(&self, chain: &Chain) -> Result<()> {
         match self {
             SecondaryObjective::None => Ok(()),

@@ -5,8 +5,8 @@ use nalgebra::{DMatrix, DVector, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{ReachBound, reach_bound_m};
-use crate::config::{MappingConfig, StepSolver, TrackingMode};
 use crate::error::{Error, Result};
+use crate::settings::{MappingSettings, StepSolver, TrackingMode};
 use crate::step::{Damping, Gram, gram_step, normal_equations_step, solve_linearised};
 use crate::task::{Target, check_joints};
 
@@ -57,8 +57,8 @@ pub struct Solution {
     pub last_step: Option<StepReport>,
 }
 
-/// Solves one target by Newton's method to `config.newton`'s tolerance from
-/// `q0`, whatever `config.mode`: `q ← q + δ(x − p(q))`, the residual tested
+/// Solves one target by Newton's method to `settings.newton`'s tolerance from
+/// `q0`, whatever `settings.mode`: `q ← q + δ(x − p(q))`, the residual tested
 /// before each step, δ the linearised step of [`solve_linearised`] (or its
 /// normal-equations equivalent). The secondary objective is applied at the
 /// first step.
@@ -66,7 +66,7 @@ pub struct Solution {
 /// # Errors
 /// [`Error::DofMismatch`], [`Error::NonFiniteJoint`],
 /// [`Error::NonFiniteTarget`], [`Error::AngleSumJointOutOfRange`],
-/// [`Error::InvalidConfig`], [`Error::SolverUnsupported`],
+/// [`Error::InvalidSetting`], [`Error::SolverUnsupported`],
 /// [`Error::Unreachable`] (outside the reach sphere of [`reach_bound_m`]),
 /// [`Error::RankDeficient`] (an undamped step at a singularity) and
 /// [`Error::NotConverged`] with the best iterate.
@@ -74,10 +74,10 @@ pub fn solve(
     chain: &Chain,
     target: &Target,
     q0: &[f64],
-    config: &MappingConfig,
+    settings: &MappingSettings,
 ) -> Result<Solution> {
-    let config = config.clone().with_mode(TrackingMode::Newton);
-    let mut engine = Engine::new(chain, &config, q0)?;
+    let settings = settings.clone().with_mode(TrackingMode::Newton);
+    let mut engine = Engine::new(chain, &settings, q0)?;
     engine.check_target(0, target)?;
     let mut q = q0.to_vec();
     let outcome = engine.newton(target, &mut q)?;
@@ -110,7 +110,7 @@ pub(crate) struct SampleSteps {
 /// normal-equations path.
 pub(crate) struct Engine<'a> {
     chain: &'a Chain,
-    config: &'a MappingConfig,
+    settings: &'a MappingSettings,
     reach: Option<ReachBound>,
     jacobian6: Matrix6xX<f64>,
     pose: Pose,
@@ -122,9 +122,9 @@ pub(crate) struct Engine<'a> {
 
 impl<'a> Engine<'a> {
     /// Validates the settings and evaluates the chain at `q`.
-    pub(crate) fn new(chain: &'a Chain, config: &'a MappingConfig, q: &[f64]) -> Result<Self> {
-        config.validate()?;
-        config.secondary.validate(chain)?;
+    pub(crate) fn new(chain: &'a Chain, settings: &'a MappingSettings, q: &[f64]) -> Result<Self> {
+        settings.validate()?;
+        settings.secondary.validate(chain)?;
         if q.len() != chain.dof() {
             return Err(Error::DofMismatch {
                 expected: chain.dof(),
@@ -136,7 +136,7 @@ impl<'a> Engine<'a> {
         let pose = chain.jacobian_into(q, &mut jacobian6);
         Ok(Self {
             chain,
-            config,
+            settings,
             reach: reach_bound_m(chain),
             jacobian6,
             pose,
@@ -150,7 +150,7 @@ impl<'a> Engine<'a> {
     /// the reach sphere.
     pub(crate) fn check_target(&self, sample: usize, target: &Target) -> Result<()> {
         target.check_joints(sample, self.chain.dof())?;
-        if self.config.solver == StepSolver::NormalEquations && !target.angle_sums.is_empty() {
+        if self.settings.solver == StepSolver::NormalEquations && !target.angle_sums.is_empty() {
             return Err(Error::SolverUnsupported {
                 feature: "angle-sum rows",
             });
@@ -186,7 +186,7 @@ impl<'a> Engine<'a> {
         previous: Option<&Target>,
         q: &mut [f64],
     ) -> Result<SampleSteps> {
-        let increment = match (self.config.mode, previous) {
+        let increment = match (self.settings.mode, previous) {
             (TrackingMode::Newton, _) => return self.newton(target, q),
             (TrackingMode::OpenLoop, None) => {
                 return Ok(SampleSteps {
@@ -219,7 +219,7 @@ impl<'a> Engine<'a> {
     /// Newton's method at one target from `q` (the chain already evaluated
     /// at `q`).
     pub(crate) fn newton(&mut self, target: &Target, q: &mut [f64]) -> Result<SampleSteps> {
-        let newton = self.config.newton;
+        let newton = self.settings.newton;
         let mut best_residual_m = f64::INFINITY;
         let mut best_angle_residual_rad = f64::INFINITY;
         let mut last_step = None;
@@ -268,8 +268,8 @@ impl<'a> Engine<'a> {
             Increment::Feedback => target.position_m - self.position_m(),
             Increment::From(previous) => target.position_m - previous.position_m,
         };
-        if self.config.solver == StepSolver::NormalEquations {
-            let lambda_m = match self.config.step.damping {
+        if self.settings.solver == StepSolver::NormalEquations {
+            let lambda_m = match self.settings.step.damping {
                 Damping::None => Some(0.0),
                 Damping::Constant { lambda_m } => Some(lambda_m),
                 Damping::Adaptive { .. } => None,
@@ -295,13 +295,13 @@ impl<'a> Engine<'a> {
         // from the 3 × 3 Gram matrix where it is well conditioned; its
         // singular values are computed once the sample's last step is known
         // ([`Engine::with_singular_values`]).
-        let secondary_active = with_secondary && self.config.secondary.is_active();
+        let secondary_active = with_secondary && self.settings.secondary.is_active();
         if rows == 3
             && !secondary_active
             && let Some(step) = gram_step(
                 &self.jacobian6,
                 &position_rhs,
-                &self.config.step,
+                &self.settings.step,
                 &mut self.delta,
             )
         {
@@ -335,11 +335,11 @@ impl<'a> Engine<'a> {
             };
         }
         let secondary = if with_secondary {
-            self.config.secondary.velocity(self.chain, q)
+            self.settings.secondary.velocity(self.chain, q)
         } else {
             None
         };
-        let step = solve_linearised(&jacobian, &rhs, secondary.as_ref(), &self.config.step)?;
+        let step = solve_linearised(&jacobian, &rhs, secondary.as_ref(), &self.settings.step)?;
         for (v, d) in q.iter_mut().zip(step.delta.iter()) {
             *v += d;
         }

@@ -110,14 +110,14 @@ impl Damping {
 
 /// Settings of one linearised step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct StepConfig {
+pub struct StepSettings {
     /// Which singular values count as zero.
     pub rank_cutoff: RankCutoff,
     /// Damping near singularity.
     pub damping: Damping,
 }
 
-impl StepConfig {
+impl StepSettings {
     /// The plain minimum-norm step of SPEC §6: machine-precision rank,
     /// no damping.
     pub fn minimum_norm() -> Self {
@@ -138,7 +138,7 @@ impl StepConfig {
     /// Checks every number.
     ///
     /// # Errors
-    /// [`Error::InvalidConfig`] for a negative or non-finite number.
+    /// [`Error::InvalidSetting`] for a negative or non-finite number.
     pub fn validate(&self) -> Result<()> {
         self.rank_cutoff.validate()?;
         self.damping.validate()
@@ -149,7 +149,7 @@ pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidConfig { what, value })
+        Err(Error::InvalidSetting { what, value })
     }
 }
 
@@ -157,7 +157,7 @@ pub(crate) fn positive(what: &'static str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidConfig { what, value })
+        Err(Error::InvalidSetting { what, value })
     }
 }
 
@@ -281,7 +281,7 @@ fn row_sigma_min(sigma: &DVector<f64>, rows: usize) -> f64 {
 /// `min ½|δ|²` subject to `J δ = Δ`).
 ///
 /// # Errors
-/// [`Error::InvalidConfig`], [`Error::NonFiniteInput`], [`Error::SvdFailed`],
+/// [`Error::InvalidSetting`], [`Error::NonFiniteInput`], [`Error::SvdFailed`],
 /// and [`Error::RankDeficient`] when the step is undamped, the rank is below
 /// the number of rows and `Δ` leaves the range of `J` (the constraints are
 /// inconsistent: `|J δ − Δ| > √ε·|Δ|`). A rank-deficient but consistent
@@ -296,7 +296,7 @@ pub fn solve_linearised(
     jacobian: &DMatrix<f64>,
     rhs: &DVector<f64>,
     secondary: Option<&DVector<f64>>,
-    config: &StepConfig,
+    settings: &StepSettings,
 ) -> Result<LinearStep> {
     let (rows, cols) = jacobian.shape();
     assert_eq!(
@@ -311,7 +311,7 @@ pub fn solve_linearised(
             "secondary objective must have one entry per joint"
         );
     }
-    config.validate()?;
+    settings.validate()?;
     check_finite("jacobian", jacobian.as_slice())?;
     check_finite("rhs", rhs.as_slice())?;
     if let Some(z) = secondary {
@@ -323,9 +323,9 @@ pub fn solve_linearised(
         SvdKind::Thin
     };
     let f = svd(jacobian, kind)?;
-    let rank = numerical_rank(&f.singular_values, config.rank_cutoff, rows, cols);
+    let rank = numerical_rank(&f.singular_values, settings.rank_cutoff, rows, cols);
     let sigma_min = row_sigma_min(&f.singular_values, rows);
-    let lambda = config.damping.lambda(sigma_min);
+    let lambda = settings.damping.lambda(sigma_min);
     let mut delta = DVector::zeros(cols);
     for i in 0..rank {
         let s = f.singular_values[i];
@@ -433,17 +433,17 @@ pub(crate) struct GramStep {
 pub(crate) fn gram_step(
     jacobian6: &Matrix6xX<f64>,
     rhs: &Vector3<f64>,
-    config: &StepConfig,
+    settings: &StepSettings,
     delta: &mut [f64],
 ) -> Option<GramStep> {
-    if config.rank_cutoff != RankCutoff::MachinePrecision {
+    if settings.rank_cutoff != RankCutoff::MachinePrecision {
         return None;
     }
     let gram = Gram::of(jacobian6)?;
-    let damping_m = match config.damping {
+    let damping_m = match settings.damping {
         Damping::None => 0.0,
         Damping::Constant { lambda_m } => lambda_m,
-        Damping::Adaptive { .. } => config.damping.lambda(gram.singular_values()[2]),
+        Damping::Adaptive { .. } => settings.damping.lambda(gram.singular_values()[2]),
     };
     let y = if damping_m == 0.0 {
         gram.cholesky.solve(rhs)
@@ -542,11 +542,11 @@ mod tests {
             let s = c + (1.0 - c) * middle;
             let j = jacobian_with(&entries, n, s, c);
             let rhs = Vector3::from(rhs);
-            let config = if damped { StepConfig::damped(1e-4) } else { StepConfig::minimum_norm() };
+            let settings = if damped { StepSettings::damped(1e-4) } else { StepSettings::minimum_norm() };
             let mut delta = vec![0.0; n];
-            let gram = gram_step(&j, &rhs, &config, &mut delta);
+            let gram = gram_step(&j, &rhs, &settings, &mut delta);
             let position = DMatrix::from_fn(3, n, |r, k| j[(3 + r, k)]);
-            let svd = solve_linearised(&position, &DVector::from_column_slice(rhs.as_slice()), None, &config)
+            let svd = solve_linearised(&position, &DVector::from_column_slice(rhs.as_slice()), None, &settings)
                 .expect("faer's SVD of a finite full-rank matrix converges");
             let kappa = svd.condition_number();
             // The eigenvalues of J Jᵀ are exact to ≈ 3ε λ_max, so σ_i to

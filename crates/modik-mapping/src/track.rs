@@ -5,8 +5,8 @@ use modik_geometry::Chain;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{LimitPolicy, MappingConfig};
 use crate::error::{Error, Result};
+use crate::settings::{LimitPolicy, MappingSettings};
 use crate::solve::{Engine, SampleSteps, angle_error_rad};
 use crate::task::Task;
 
@@ -188,7 +188,7 @@ impl Trajectory {
 ///
 /// # Errors
 /// Setup errors as [`solve`](crate::solve) ([`Error::DofMismatch`],
-/// [`Error::NonFiniteJoint`], [`Error::InvalidConfig`],
+/// [`Error::NonFiniteJoint`], [`Error::InvalidSetting`],
 /// [`Error::SolverUnsupported`], …) directly, and any failure at a sample —
 /// [`Error::Unreachable`], [`Error::RankDeficient`], [`Error::NotConverged`]
 /// (with the best iterate), [`Error::JointLimit`], target errors — wrapped in
@@ -198,9 +198,9 @@ pub fn track(
     chain: &Chain,
     task: &Task,
     q_start: &[f64],
-    config: &MappingConfig,
+    settings: &MappingSettings,
 ) -> Result<Trajectory> {
-    let mut engine = Engine::new(chain, config, q_start)?;
+    let mut engine = Engine::new(chain, settings, q_start)?;
     let dof = chain.dof();
     let mut trajectory = Trajectory::with_capacity(dof, task.len());
     let mut q = q_start.to_vec();
@@ -211,7 +211,7 @@ pub fn track(
         let outcome = engine
             .check_target(k, target)
             .and_then(|()| engine.advance(target, previous, &mut q))
-            .and_then(|steps| check_limits(chain, config.limits, &q).map(|()| steps));
+            .and_then(|steps| check_limits(chain, settings.limits, &q).map(|()| steps));
         let steps = match outcome {
             Ok(steps) => steps,
             Err(error) => {

@@ -223,7 +223,7 @@ fn bad_starts_and_targets_are_typed_errors() {
     };
     assert!(matches!(
         track_closest(&chain, &target, &[0.0], &bad),
-        Err(Error::InvalidConfig { .. })
+        Err(Error::InvalidSetting { .. })
     ));
 }
 

@@ -5,10 +5,10 @@
 
 use modik_mapping::nalgebra::{DMatrix, DVector, Point3, Vector3};
 use modik_mapping::{
-    AngleSum, Chain, Damping, Error, LimitPolicy, MappingConfig, NewtonConfig, PAPER_ARM_Q_START,
-    RankCutoff, SecondaryObjective, StepConfig, StepSolver, Target, Task, TrackingMode,
-    chain_from_json, chain_from_toml, load_chain, null_space, paper_arm, solve, solve_linearised,
-    track,
+    AngleSum, Chain, Damping, Error, LimitPolicy, MappingSettings, NewtonSettings,
+    PAPER_ARM_Q_START, RankCutoff, SecondaryObjective, StepSettings, StepSolver, Target, Task,
+    TrackingMode, chain_from_json, chain_from_toml, load_chain, null_space, paper_arm, solve,
+    solve_linearised, track,
 };
 use modik_path::{Path, Sampling};
 
@@ -97,7 +97,7 @@ fn wrong_joint_count_is_a_dof_mismatch() {
         &paper_arm(),
         &arm_task(&[start_position()]),
         &[0.0; 5],
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )
     .unwrap_err();
     assert_eq!(
@@ -118,7 +118,7 @@ fn non_finite_start_is_an_error_naming_the_joint() {
         &paper_arm(),
         &Target::position(start_position()),
         &q,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )
     .unwrap_err();
     assert!(matches!(e, Error::NonFiniteJoint { joint: 2, value } if value.is_nan()));
@@ -175,7 +175,7 @@ fn angle_sum_joint_out_of_range_is_an_error_naming_the_joint() {
         &paper_arm(),
         &target,
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )
     .unwrap_err();
     assert_eq!(
@@ -221,30 +221,30 @@ fn wrong_increment_count_is_an_error_naming_both_counts() {
 }
 
 #[test]
-fn bad_numbers_are_invalid_config_errors_naming_the_setting() {
-    let negative = MappingConfig::reference().with_step(StepConfig::damped(-1.0));
-    let zero_tol = MappingConfig::reference().with_newton(NewtonConfig {
+fn bad_numbers_are_invalid_setting_errors_naming_it() {
+    let negative = MappingSettings::reference().with_step(StepSettings::damped(-1.0));
+    let zero_tol = MappingSettings::reference().with_newton(NewtonSettings {
         position_tol_m: 0.0,
-        ..NewtonConfig::reference()
+        ..NewtonSettings::reference()
     });
-    let no_iterations = MappingConfig::reference().with_newton(NewtonConfig {
+    let no_iterations = MappingSettings::reference().with_newton(NewtonSettings {
         max_iterations: 0,
-        ..NewtonConfig::reference()
+        ..NewtonSettings::reference()
     });
-    for (config, what) in [
+    for (settings, what) in [
         (negative, "damping.lambda_m"),
         (zero_tol, "newton.position_tol_m"),
         (no_iterations, "newton.max_iterations"),
     ] {
-        let e = config.validate().unwrap_err();
-        assert!(matches!(e, Error::InvalidConfig { what: w, .. } if w == what));
+        let e = settings.validate().unwrap_err();
+        assert!(matches!(e, Error::InvalidSetting { what: w, .. } if w == what));
         assert!(e.to_string().contains(what), "{e}");
     }
 }
 
 #[test]
 fn normal_equations_refuse_what_only_the_svd_provides() {
-    let fast = MappingConfig::reference().with_solver(StepSolver::NormalEquations);
+    let fast = MappingSettings::reference().with_solver(StepSolver::NormalEquations);
     let with_posture = fast.clone().with_secondary(SecondaryObjective::Posture {
         reference: vec![0.0; 6],
         gain: 0.1,
@@ -252,7 +252,7 @@ fn normal_equations_refuse_what_only_the_svd_provides() {
     let e = with_posture.validate().unwrap_err();
     assert!(matches!(e, Error::SolverUnsupported { .. }));
     assert!(e.to_string().contains("secondary objective"), "{e}");
-    let adaptive = fast.clone().with_step(StepConfig {
+    let adaptive = fast.clone().with_step(StepSettings {
         rank_cutoff: RankCutoff::MachinePrecision,
         damping: Damping::Adaptive {
             lambda_max_m: 1e-2,
@@ -289,7 +289,7 @@ fn svd_failure_is_an_error_naming_the_shape() {
         &a,
         &DVector::from_element(3, 1.0),
         None,
-        &StepConfig::damped(1e-3),
+        &StepSettings::damped(1e-3),
     )
     .unwrap_err();
     assert_eq!(e, Error::SvdFailed { rows: 3, cols: 6 });
@@ -300,9 +300,9 @@ fn svd_failure_is_an_error_naming_the_shape() {
 fn inconsistent_undamped_step_at_a_singularity_is_rank_deficient_with_singular_values() {
     let slides = parallel_slides();
     let task = Task::from_points(&[Point3::origin(), Point3::new(0.1, 0.1, 0.0)]).unwrap();
-    let config = MappingConfig::reference().with_mode(TrackingMode::ClosedLoop);
+    let settings = MappingSettings::reference().with_mode(TrackingMode::ClosedLoop);
     let (sample, cause, done) =
-        sample_failure(track(&slides, &task, &[0.0, 0.0], &config).unwrap_err());
+        sample_failure(track(&slides, &task, &[0.0, 0.0], &settings).unwrap_err());
     assert_eq!((sample, done), (1, 1));
     let Error::RankDeficient {
         rank,
@@ -327,8 +327,8 @@ fn inconsistent_undamped_step_at_a_singularity_is_rank_deficient_with_singular_v
 fn consistent_undamped_step_at_a_singularity_is_solved_and_flagged() {
     let slides = parallel_slides();
     let task = Task::from_points(&[Point3::origin(), Point3::new(0.2, 0.0, 0.0)]).unwrap();
-    let config = MappingConfig::reference().with_mode(TrackingMode::ClosedLoop);
-    let trajectory = track(&slides, &task, &[0.0, 0.0], &config).unwrap();
+    let settings = MappingSettings::reference().with_mode(TrackingMode::ClosedLoop);
+    let trajectory = track(&slides, &task, &[0.0, 0.0], &settings).unwrap();
     let q = trajectory.joints(1);
     assert!(
         (q[0] - 0.1).abs() < 1e-15 && (q[1] - 0.1).abs() < 1e-15,
@@ -343,8 +343,8 @@ fn consistent_undamped_step_at_a_singularity_is_solved_and_flagged() {
 fn damped_step_at_a_singularity_is_flagged_with_its_singular_values() {
     let slides = parallel_slides();
     let task = Task::from_points(&[Point3::origin(), Point3::new(0.1, 0.1, 0.0)]).unwrap();
-    let config = MappingConfig::reference_closed_loop();
-    let trajectory = track(&slides, &task, &[0.0, 0.0], &config).unwrap();
+    let settings = MappingSettings::reference_closed_loop();
+    let trajectory = track(&slides, &task, &[0.0, 0.0], &settings).unwrap();
     let step = trajectory.steps()[1];
     assert!(step.is_flagged() && step.rank_deficient);
     assert_eq!(step.condition_number, Some(f64::INFINITY));
@@ -359,7 +359,7 @@ fn target_outside_the_reach_sphere_is_unreachable() {
         &paper_arm(),
         &Target::position(far),
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )
     .unwrap_err();
     assert!(
@@ -378,7 +378,7 @@ fn target_outside_the_reach_sphere_is_unreachable() {
         &paper_arm(),
         &task,
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )
     .unwrap_err();
     assert!(
@@ -398,8 +398,8 @@ fn target_inside_the_sphere_but_beyond_the_arm_does_not_converge_and_keeps_the_b
     // target is inside the 1.3 m reach sphere all the same.
     let target = Target::position(Point3::new(0.0, 1.2, 0.0));
     let initial_m = (start_position() - target.position_m).norm();
-    let config = MappingConfig::reference().with_step(StepConfig::damped(1e-2));
-    let e = solve(&paper_arm(), &target, &PAPER_ARM_Q_START, &config).unwrap_err();
+    let settings = MappingSettings::reference().with_step(StepSettings::damped(1e-2));
+    let e = solve(&paper_arm(), &target, &PAPER_ARM_Q_START, &settings).unwrap_err();
     let Error::NotConverged {
         iterations,
         best_residual_m,
@@ -435,7 +435,13 @@ fn joint_limit_violation_is_flagged_or_rejected() {
     .points()
     .to_vec();
     let task = arm_task(&points[..50]);
-    let flagged = track(&arm, &task, &PAPER_ARM_Q_START, &MappingConfig::reference()).unwrap();
+    let flagged = track(
+        &arm,
+        &task,
+        &PAPER_ARM_Q_START,
+        &MappingSettings::reference(),
+    )
+    .unwrap();
     let summary = flagged.summary();
     let first = summary.first_flagged_sample.unwrap();
     assert!(first > 0 && summary.limit_violation_samples > 0);
@@ -445,7 +451,7 @@ fn joint_limit_violation_is_flagged_or_rejected() {
         (flagged.steps()[first].max_limit_violation - (flagged.joints(first)[2] - 1.405)).abs()
             < 1e-15
     );
-    let reject = MappingConfig::reference().with_limits(LimitPolicy::Reject);
+    let reject = MappingSettings::reference().with_limits(LimitPolicy::Reject);
     let (sample, cause, done) =
         sample_failure(track(&arm, &task, &PAPER_ARM_Q_START, &reject).unwrap_err());
     assert_eq!((sample, done), (first, first));

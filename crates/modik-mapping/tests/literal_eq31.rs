@@ -18,7 +18,7 @@
 
 use modik_mapping::nalgebra::{DMatrix, DVector};
 use modik_mapping::{
-    PAPER_ARM_LINK_LENGTHS_M, RankCutoff, StepConfig, null_space, solve_linearised,
+    PAPER_ARM_LINK_LENGTHS_M, RankCutoff, StepSettings, null_space, solve_linearised,
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
@@ -128,7 +128,7 @@ proptest! {
             prop_assert_eq!(ns.rank, 7, "{:?}: σ = {:?}", reading, ns.singular_values);
             prop_assert_eq!(ns.basis.ncols(), 0);
             // "Solving J x = 0 by its null space" gives x = 0: nothing moves.
-            let x = solve_linearised(&j, &DVector::zeros(7), None, &StepConfig::minimum_norm()).unwrap();
+            let x = solve_linearised(&j, &DVector::zeros(7), None, &StepSettings::minimum_norm()).unwrap();
             prop_assert_eq!(x.delta, DVector::zeros(7));
         }
     }

@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 use modik_geometry::{Pose, Twist, adjoint, exp, translation};
 use modik_mapping::nalgebra::{DMatrix, DVector, Matrix6xX, Point3, Vector3};
 use modik_mapping::{
-    Chain, LinearStep, MappingConfig, NewtonConfig, PAPER_ARM_LINK_LENGTHS_M, RankCutoff,
-    SecondaryObjective, StepConfig, StepSolver, Target, Task, TrackingMode, chain_from_toml,
+    Chain, LinearStep, MappingSettings, NewtonSettings, PAPER_ARM_LINK_LENGTHS_M, RankCutoff,
+    SecondaryObjective, StepSettings, StepSolver, Target, Task, TrackingMode, chain_from_toml,
     null_space, paper_arm, solve, solve_linearised, track,
 };
 use modik_testkit::tol;
@@ -168,7 +168,7 @@ proptest! {
 
     #[test]
     fn min_norm_step_solves_consistent_constraints((a, rhs, _) in system()) {
-        let step = solve_linearised(&a, &rhs, None, &StepConfig::minimum_norm()).unwrap();
+        let step = solve_linearised(&a, &rhs, None, &StepSettings::minimum_norm()).unwrap();
         prop_assume!(condition(&step) <= 1e3);
         prop_assert!(
             step.constraint_residual <= tol::SVD_IDENTITY * rhs.norm(),
@@ -185,7 +185,7 @@ proptest! {
         let first = a.row(0).into_owned();
         tall.row_mut(a.nrows()).copy_from(&first);
         let consistent = rhs.clone().push(rhs[0]);
-        let step = solve_linearised(&tall, &consistent, None, &StepConfig::minimum_norm()).unwrap();
+        let step = solve_linearised(&tall, &consistent, None, &StepSettings::minimum_norm()).unwrap();
         prop_assert!(step.is_rank_deficient());
         prop_assume!(step.sigma_max() / step.singular_values[a.nrows() - 1] <= 1e3);
         prop_assert!(step.constraint_residual <= tol::SVD_IDENTITY * consistent.norm());
@@ -193,7 +193,7 @@ proptest! {
 
     #[test]
     fn min_norm_step_is_orthogonal_to_null_space((a, rhs, _) in system()) {
-        let step = solve_linearised(&a, &rhs, None, &StepConfig::minimum_norm()).unwrap();
+        let step = solve_linearised(&a, &rhs, None, &StepSettings::minimum_norm()).unwrap();
         prop_assume!(condition(&step) <= 1e3);
         let ns = null_space(&a, RankCutoff::MachinePrecision).unwrap();
         let along = (ns.basis.transpose() * &step.delta).norm();
@@ -202,9 +202,9 @@ proptest! {
 
     #[test]
     fn null_space_term_keeps_the_residual((a, rhs, z) in system(), damped in any::<bool>()) {
-        let config = if damped { StepConfig::damped(0.3) } else { StepConfig::minimum_norm() };
-        let plain = solve_linearised(&a, &rhs, None, &config).unwrap();
-        let with_z = solve_linearised(&a, &rhs, Some(&z), &config).unwrap();
+        let settings = if damped { StepSettings::damped(0.3) } else { StepSettings::minimum_norm() };
+        let plain = solve_linearised(&a, &rhs, None, &settings).unwrap();
+        let with_z = solve_linearised(&a, &rhs, Some(&z), &settings).unwrap();
         prop_assume!(condition(&plain) <= 1e3);
         let drift = (&a * (&with_z.delta - &plain.delta)).norm();
         prop_assert!(drift <= tol::SVD_IDENTITY * z.norm(), "J(δ_z − δ) = {drift:e}");
@@ -219,7 +219,7 @@ proptest! {
         (a, rhs, _) in system(),
         lambda in 1e-4..1.0f64,
     ) {
-        let step = solve_linearised(&a, &rhs, None, &StepConfig::damped(lambda)).unwrap();
+        let step = solve_linearised(&a, &rhs, None, &StepSettings::damped(lambda)).unwrap();
         prop_assume!(condition(&step) <= 1e2);
         let m = a.nrows();
         let gram = &a * a.transpose() + DMatrix::<f64>::identity(m, m) * (lambda * lambda);
@@ -235,11 +235,11 @@ proptest! {
     ) {
         let arm = paper_arm();
         let jc = arm.jacobian(&q).rows(3, 3).into_owned();
-        let probe = solve_linearised(&jc, &DVector::zeros(3), None, &StepConfig::minimum_norm()).unwrap();
+        let probe = solve_linearised(&jc, &DVector::zeros(3), None, &StepSettings::minimum_norm()).unwrap();
         prop_assume!(condition(&probe) <= 1e2);
         let task = line_task(&q, Vector3::new(direction.0, direction.1, direction.2) * 1e-2, 3);
-        let step = if damped { StepConfig::damped(1e-4) } else { StepConfig::minimum_norm() };
-        let base = MappingConfig::reference().with_mode(TrackingMode::ClosedLoop).with_step(step);
+        let step = if damped { StepSettings::damped(1e-4) } else { StepSettings::minimum_norm() };
+        let base = MappingSettings::reference().with_mode(TrackingMode::ClosedLoop).with_step(step);
         let svd = track(&arm, &task, &q, &base).unwrap();
         let fast = track(&arm, &task, &q, &base.clone().with_solver(StepSolver::NormalEquations)).unwrap();
         for k in 0..task.len() {
@@ -260,12 +260,12 @@ proptest! {
             &arm.jacobian(&goal).rows(3, 3).into_owned(),
             &DVector::zeros(3),
             None,
-            &StepConfig::minimum_norm(),
+            &StepSettings::minimum_norm(),
         ).unwrap();
         prop_assume!(condition(&probe) <= 1e2);
         let target = Target::position(Point3::from(arm.forward_kinematics(&goal).translation.vector));
-        let solution = solve(&arm, &target, &start, &MappingConfig::reference()).unwrap();
-        prop_assert!(solution.position_error_m < NewtonConfig::reference().position_tol_m);
+        let solution = solve(&arm, &target, &start, &MappingSettings::reference()).unwrap();
+        prop_assert!(solution.position_error_m < NewtonSettings::reference().position_tol_m);
         let reached = arm.forward_kinematics(&solution.q).translation.vector;
         prop_assert!((reached - target.position_m.coords).norm() == solution.position_error_m);
     }
@@ -280,8 +280,8 @@ proptest! {
         let objective = SecondaryObjective::JointLimitAvoidance { gain };
         let z = objective.velocity(&arm, &q).unwrap();
         let rhs = DVector::zeros(3);
-        let plain = solve_linearised(&jc, &rhs, None, &StepConfig::minimum_norm()).unwrap();
-        let with_z = solve_linearised(&jc, &rhs, Some(&z), &StepConfig::minimum_norm()).unwrap();
+        let plain = solve_linearised(&jc, &rhs, None, &StepSettings::minimum_norm()).unwrap();
+        let with_z = solve_linearised(&jc, &rhs, Some(&z), &StepSettings::minimum_norm()).unwrap();
         // z = −w ∇H, so ⟨∇H, N Nᵀ z⟩ = −|Nᵀ z|²/w ≤ 0.
         let change = -z.dot(&(&with_z.delta - &plain.delta));
         prop_assert!(change <= tol::SVD_IDENTITY * z.norm_squared(), "dH = {change:e}");

@@ -5,7 +5,7 @@
 
 use modik_mapping::nalgebra::Point3;
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, StepSolver, Task, Trajectory, paper_arm,
+    MappingSettings, PAPER_ARM_Q_START, StepSolver, Task, Trajectory, paper_arm,
     paper_arm_task_curve, track,
 };
 use modik_path::{Curve, LogLogFit, Path, Sampling};
@@ -15,8 +15,8 @@ fn task(dt: f64) -> Task {
     Task::from_path(&Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt }).unwrap())
 }
 
-fn run(config: &MappingConfig, dt: f64) -> Trajectory {
-    track(&paper_arm(), &task(dt), &PAPER_ARM_Q_START, config).unwrap()
+fn run(settings: &MappingSettings, dt: f64) -> Trajectory {
+    track(&paper_arm(), &task(dt), &PAPER_ARM_Q_START, settings).unwrap()
 }
 
 fn max_gap(a: &[f64], b: &[f64]) -> f64 {
@@ -43,7 +43,7 @@ fn task_has_the_stated_sample_count_and_start() {
 #[test]
 fn min_norm_newton_reaches_the_peer_joints_after_sample_1_in_two_steps() {
     for solver in [StepSolver::Svd, StepSolver::NormalEquations] {
-        let trajectory = run(&MappingConfig::reference().with_solver(solver), 1e-3);
+        let trajectory = run(&MappingSettings::reference().with_solver(solver), 1e-3);
         assert_eq!(trajectory.steps()[1].iterations, 2, "{solver:?}");
         let gap = max_gap(trajectory.joints(1), &peer::NEWTON_Q_SAMPLE_1);
         assert!(gap <= tol::PEER_JOINTS_FIRST_SAMPLE, "{solver:?}: {gap:e}");
@@ -53,18 +53,18 @@ fn min_norm_newton_reaches_the_peer_joints_after_sample_1_in_two_steps() {
 #[test]
 fn min_norm_newton_reaches_the_peer_joints_at_sample_1047() {
     for solver in [StepSolver::Svd, StepSolver::NormalEquations] {
-        let trajectory = run(&MappingConfig::reference().with_solver(solver), 1e-3);
+        let trajectory = run(&MappingSettings::reference().with_solver(solver), 1e-3);
         let gap = max_gap(trajectory.joints(1047), &peer::NEWTON_Q_SAMPLE_1047);
         assert!(gap <= tol::PEER_JOINTS_LAST_SAMPLE, "{solver:?}: {gap:e}");
         let summary = trajectory.summary();
-        assert!(summary.max_error_m < MappingConfig::reference().newton.position_tol_m);
+        assert!(summary.max_error_m < MappingSettings::reference().newton.position_tol_m);
         assert_eq!(summary.first_flagged_sample, None);
     }
 }
 
 #[test]
 fn closed_loop_mean_error_matches_the_peer() {
-    let mean = run(&MappingConfig::reference_closed_loop(), 1e-3)
+    let mean = run(&MappingSettings::reference_closed_loop(), 1e-3)
         .summary()
         .mean_error_m;
     assert!(
@@ -75,7 +75,7 @@ fn closed_loop_mean_error_matches_the_peer() {
 
 #[test]
 fn open_loop_mean_error_matches_the_peer() {
-    let mean = run(&MappingConfig::reference_open_loop(), 1e-3)
+    let mean = run(&MappingSettings::reference_open_loop(), 1e-3)
         .summary()
         .mean_error_m;
     assert!(
@@ -84,18 +84,18 @@ fn open_loop_mean_error_matches_the_peer() {
     );
 }
 
-fn fitted_order(config: &MappingConfig) -> f64 {
+fn fitted_order(settings: &MappingSettings) -> f64 {
     let steps = [0.01, 0.005, 0.002, 0.001, 5e-4];
     let means: Vec<f64> = steps
         .iter()
-        .map(|&dt| run(config, dt).summary().mean_error_m)
+        .map(|&dt| run(settings, dt).summary().mean_error_m)
         .collect();
     LogLogFit::fit(&steps, &means).unwrap().slope
 }
 
 #[test]
 fn open_loop_error_is_first_order_in_dt() {
-    let order = fitted_order(&MappingConfig::reference_open_loop());
+    let order = fitted_order(&MappingSettings::reference_open_loop());
     assert!(
         (order - 1.0).abs() <= tol::CONVERGENCE_ORDER,
         "order {order}"
@@ -104,7 +104,7 @@ fn open_loop_error_is_first_order_in_dt() {
 
 #[test]
 fn closed_loop_error_is_second_order_in_dt() {
-    let order = fitted_order(&MappingConfig::reference_closed_loop());
+    let order = fitted_order(&MappingSettings::reference_closed_loop());
     assert!(
         (order - 2.0).abs() <= tol::CONVERGENCE_ORDER,
         "order {order}"
@@ -113,19 +113,19 @@ fn closed_loop_error_is_second_order_in_dt() {
 
 #[test]
 fn normal_equations_track_the_reference_path_like_the_svd() {
-    for config in [
-        MappingConfig::reference_closed_loop(),
-        MappingConfig::reference_open_loop(),
+    for settings in [
+        MappingSettings::reference_closed_loop(),
+        MappingSettings::reference_open_loop(),
     ] {
-        let svd = run(&config, 1e-3);
+        let svd = run(&settings, 1e-3);
         let fast = run(
-            &config.clone().with_solver(StepSolver::NormalEquations),
+            &settings.clone().with_solver(StepSolver::NormalEquations),
             1e-3,
         );
         let gap = (0..svd.len())
             .map(|k| max_gap(svd.joints(k), fast.joints(k)))
             .fold(0.0, f64::max);
-        assert!(gap <= tol::STEP_AGREEMENT, "{:?}: {gap:e}", config.mode);
+        assert!(gap <= tol::STEP_AGREEMENT, "{:?}: {gap:e}", settings.mode);
         assert!(fast.steps().iter().all(|s| s.sigma_min.is_none()));
         assert!(svd.steps()[1..].iter().all(|s| s.sigma_min.is_some()));
     }

@@ -5,7 +5,7 @@
 
 use modik_mapping::nalgebra::{Point3, Vector3};
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, RankCutoff,
+    MappingSettings, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, RankCutoff,
     SecondaryObjective, Task, TrackingMode, Trajectory, null_space, paper_arm,
     paper_arm_task_curve, track,
 };
@@ -50,7 +50,7 @@ fn open_loop_starts_without_a_step_and_closed_loop_corrects_the_start() {
         &paper_arm(),
         &task,
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference_open_loop(),
+        &MappingSettings::reference_open_loop(),
     )
     .unwrap();
     assert_eq!(open.steps()[0].iterations, 0);
@@ -60,7 +60,7 @@ fn open_loop_starts_without_a_step_and_closed_loop_corrects_the_start() {
         &paper_arm(),
         &task,
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference_closed_loop(),
+        &MappingSettings::reference_closed_loop(),
     )
     .unwrap();
     assert!(closed.steps().iter().all(|s| s.iterations == 1));
@@ -87,15 +87,15 @@ fn newton_with_angle_sum_rows_meets_positions_and_sums() {
         .unwrap()
         .with_angle_sum_increments(&PAPER_ARM_Y_JOINTS, sum(&PAPER_ARM_Y_JOINTS), &steps)
         .unwrap();
-    let config = MappingConfig::reference();
-    let trajectory = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &config).unwrap();
+    let settings = MappingSettings::reference();
+    let trajectory = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &settings).unwrap();
     let summary = trajectory.summary();
-    assert!(summary.max_error_m < config.newton.position_tol_m);
+    assert!(summary.max_error_m < settings.newton.position_tol_m);
     assert!(
         trajectory
             .steps()
             .iter()
-            .all(|s| s.angle_sum_error_rad < config.newton.angle_tol_rad)
+            .all(|s| s.angle_sum_error_rad < settings.newton.angle_tol_rad)
     );
     assert!(
         trajectory.steps()[1..]
@@ -104,14 +104,14 @@ fn newton_with_angle_sum_rows_meets_positions_and_sums() {
     );
     for q in trajectory.joint_rows() {
         let a = q[1] + q[2] + q[4];
-        assert!((a - sum(&PAPER_ARM_Z_JOINTS)).abs() < config.newton.angle_tol_rad);
+        assert!((a - sum(&PAPER_ARM_Z_JOINTS)).abs() < settings.newton.angle_tol_rad);
     }
 }
 
 #[test]
 fn posture_objective_keeps_the_tracking_and_stays_nearer_the_posture() {
     let task = arm_task(0.002);
-    let plain = MappingConfig::reference_closed_loop();
+    let plain = MappingSettings::reference_closed_loop();
     let with_posture = plain.clone().with_secondary(SecondaryObjective::Posture {
         reference: PAPER_ARM_Q_START.to_vec(),
         gain: 0.05,
@@ -146,9 +146,9 @@ fn redundant_chain_tracks_a_line_with_a_27_dimensional_null_space() {
     let points: Vec<Point3<f64>> = (0..50)
         .map(|k| Point3::from(start + Vector3::new(-1.0, 1.0, 0.5) * (k as f64 * 1e-3)))
         .collect();
-    let config = MappingConfig::reference();
-    let trajectory = track(&chain, &Task::from_points(&points).unwrap(), &q0, &config).unwrap();
-    assert!(trajectory.summary().max_error_m < config.newton.position_tol_m);
+    let settings = MappingSettings::reference();
+    let trajectory = track(&chain, &Task::from_points(&points).unwrap(), &q0, &settings).unwrap();
+    assert!(trajectory.summary().max_error_m < settings.newton.position_tol_m);
     assert_eq!(trajectory.dof(), 30);
 }
 
@@ -156,8 +156,8 @@ fn redundant_chain_tracks_a_line_with_a_27_dimensional_null_space() {
 fn modes_rank_as_newton_closed_open() {
     let task = arm_task(0.005);
     let mean = |mode| {
-        let config = MappingConfig::reference_closed_loop().with_mode(mode);
-        track(&paper_arm(), &task, &PAPER_ARM_Q_START, &config)
+        let settings = MappingSettings::reference_closed_loop().with_mode(mode);
+        track(&paper_arm(), &task, &PAPER_ARM_Q_START, &settings)
             .unwrap()
             .summary()
             .mean_error_m
@@ -183,7 +183,7 @@ fn default_step_diagnostics_are_the_singular_values_of_the_step_s_jacobian() {
         &arm,
         &Task::from_path(&path),
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference_closed_loop(),
+        &MappingSettings::reference_closed_loop(),
     )
     .unwrap();
     for k in 1..trajectory.len() {

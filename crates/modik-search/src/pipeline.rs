@@ -3,7 +3,7 @@
 //! arm through the angle-sum rows of Eq. (28) and the null-space step.
 
 use modik_geometry::{Chain, JointKind};
-use modik_mapping::{MappingConfig, SecondaryObjective, StepConfig, Task, Trajectory, track};
+use modik_mapping::{MappingSettings, SecondaryObjective, StepSettings, Task, Trajectory, track};
 use modik_modular::ModuleKind;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -37,9 +37,9 @@ impl ArmMapping {
     }
 
     /// The mapping settings: closed loop, damped, posture in the null space.
-    fn config(&self) -> MappingConfig {
-        MappingConfig::reference_closed_loop()
-            .with_step(StepConfig::damped(self.damping_m))
+    fn config(&self) -> MappingSettings {
+        MappingSettings::reference_closed_loop()
+            .with_step(StepSettings::damped(self.damping_m))
             .with_secondary(SecondaryObjective::Posture {
                 reference: self.q_start.clone(),
                 gain: self.posture_gain,

@@ -4,7 +4,7 @@
 //! numbers.
 
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, Task, Trajectory, paper_arm, paper_arm_task_curve, track,
+    MappingSettings, PAPER_ARM_Q_START, Task, Trajectory, paper_arm, paper_arm_task_curve, track,
 };
 use modik_path::{LogLogFit, Path, Sampling};
 use modik_testkit::peer;
@@ -32,13 +32,13 @@ const REFERENCE_DT: f64 = 1e-3;
 const QUICK_TABLE_STRIDE: usize = 10;
 
 /// A named constructor of the settings of one mode.
-type ModeSettings = fn() -> MappingConfig;
+type ModeSettings = fn() -> MappingSettings;
 
 /// The modes, with the settings SPEC §6 states for each.
 const MODES: [(&str, ModeSettings); 3] = [
-    ("open_loop", MappingConfig::reference_open_loop),
-    ("closed_loop", MappingConfig::reference_closed_loop),
-    ("newton", MappingConfig::reference),
+    ("open_loop", MappingSettings::reference_open_loop),
+    ("closed_loop", MappingSettings::reference_closed_loop),
+    ("newton", MappingSettings::reference),
 ];
 
 /// SPEC §6: the peer benchmarks' mean errors at dt = 0.001 and the issue's
@@ -57,13 +57,13 @@ const ERROR_TOLERANCE: Tolerance = Tolerance {
     ..Tolerance::DEFAULT
 };
 
-fn run_mode(config: &MappingConfig, dt: f64) -> anyhow::Result<(Path, Trajectory)> {
+fn run_mode(settings: &MappingSettings, dt: f64) -> anyhow::Result<(Path, Trajectory)> {
     let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt })?;
     let trajectory = track(
         &paper_arm(),
         &Task::from_path(&path),
         &PAPER_ARM_Q_START,
-        config,
+        settings,
     )?;
     Ok((path, trajectory))
 }
@@ -88,8 +88,8 @@ fn run(context: &Context) -> anyhow::Result<Output> {
     );
     output.parameter("q_start_rad", PAPER_ARM_Q_START);
     output.parameter("sweep_dts_s", &sweep);
-    for (name, config) in MODES {
-        output.parameter(&format!("{name}_config"), config());
+    for (name, settings) in MODES {
+        output.parameter(&format!("{name}_config"), settings());
     }
 
     // The dt sweep.
@@ -111,11 +111,11 @@ fn run(context: &Context) -> anyhow::Result<Output> {
     }
     let mut means = Vec::new();
     let mut reference_runs = Vec::new();
-    for (name, config) in MODES {
-        let config = config();
+    for (name, settings) in MODES {
+        let settings = settings();
         let mut mode_means = Vec::new();
         for &dt in &sweep {
-            let (path, trajectory) = run_mode(&config, dt)?;
+            let (path, trajectory) = run_mode(&settings, dt)?;
             let summary = trajectory.summary();
             sweep_table.push(vec![
                 name.into(),
@@ -257,7 +257,7 @@ fn run(context: &Context) -> anyhow::Result<Output> {
         .iter()
         .find(|(name, _, _)| *name == "newton")
         .ok_or_else(|| missing("newton"))?;
-    let newton_tol_m = MappingConfig::reference().newton.position_tol_m;
+    let newton_tol_m = MappingSettings::reference().newton.position_tol_m;
     output.summary.push(SummaryRow::against_spec(
         &format!("newton_max_error_dt_{REFERENCE_DT}"),
         "m",

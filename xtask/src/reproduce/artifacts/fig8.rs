@@ -5,7 +5,7 @@
 use modik_geometry::Pose;
 use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
+    MappingSettings, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
 };
 use modik_modular::{Catalog, Configuration};
 use modik_path::{Path, Sampling};
@@ -90,7 +90,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         &arm_chain,
         &Task::from_path(&path),
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )?;
     let arm_poses: Vec<Pose> = trajectory
         .joint_rows()

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::objective::SecondaryObjective;
-use crate::step::{Damping, RankCutoff, StepConfig, positive};
+use crate::step::{Damping, RankCutoff, StepSettings, positive};
 
 /// How each sample's increment `Δ` is formed (SPEC §6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -20,13 +20,13 @@ pub enum TrackingMode {
     ClosedLoop,
     /// Newton's method to a tolerance at every sample (the reference):
     /// `q ← q + δ(x_k − p(q))` until the residual, tested before each step,
-    /// is below [`NewtonConfig::position_tol_m`].
+    /// is below [`NewtonSettings::position_tol_m`].
     Newton,
 }
 
 /// Stopping rule of [`TrackingMode::Newton`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct NewtonConfig {
+pub struct NewtonSettings {
     /// Stop when `|x − p(q)| <` this, m.
     pub position_tol_m: f64,
     /// With angle-sum rows, also require every `|value − Σ q_i| <` this, rad.
@@ -35,7 +35,7 @@ pub struct NewtonConfig {
     pub max_iterations: usize,
 }
 
-impl NewtonConfig {
+impl NewtonSettings {
     /// The peer benchmarks' rule: 1e-9 m (and 1e-9 rad), at most 50 steps.
     pub fn reference() -> Self {
         Self {
@@ -75,14 +75,14 @@ pub enum LimitPolicy {
 /// Everything the mapping needs besides the chain, the task and the start.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MappingConfig {
+pub struct MappingSettings {
     /// How each sample's increment is formed.
     pub mode: TrackingMode,
     /// Rank cut-off and damping of each step.
-    pub step: StepConfig,
+    pub step: StepSettings,
     /// Stopping rule of [`TrackingMode::Newton`] (ignored by the one-step
     /// modes).
-    pub newton: NewtonConfig,
+    pub newton: NewtonSettings,
     /// Null-space objective (applied at the first step of each sample).
     pub secondary: SecondaryObjective,
     /// What to do when a joint leaves its limits.
@@ -91,14 +91,14 @@ pub struct MappingConfig {
     pub solver: StepSolver,
 }
 
-impl MappingConfig {
+impl MappingSettings {
     /// The reference of SPEC §6: min-norm Newton to 1e-9 m per sample, at most
     /// 50 steps, `q ← q + Jᵀ(JJᵀ)⁻¹ e`, SVD solver.
     pub fn reference() -> Self {
         Self {
             mode: TrackingMode::Newton,
-            step: StepConfig::minimum_norm(),
-            newton: NewtonConfig::reference(),
+            step: StepSettings::minimum_norm(),
+            newton: NewtonSettings::reference(),
             secondary: SecondaryObjective::None,
             limits: LimitPolicy::Report,
             solver: StepSolver::Svd,
@@ -120,7 +120,7 @@ impl MappingConfig {
     pub fn reference_closed_loop() -> Self {
         Self {
             mode: TrackingMode::ClosedLoop,
-            step: StepConfig::damped(1e-4),
+            step: StepSettings::damped(1e-4),
             ..Self::reference()
         }
     }
@@ -144,8 +144,8 @@ impl MappingConfig {
         Self { solver, ..self }
     }
 
-    /// The same settings with another step configuration.
-    pub fn with_step(self, step: StepConfig) -> Self {
+    /// The same settings with other step settings.
+    pub fn with_step(self, step: StepSettings) -> Self {
         Self { step, ..self }
     }
 
@@ -160,7 +160,7 @@ impl MappingConfig {
     }
 
     /// The same settings with another Newton stopping rule.
-    pub fn with_newton(self, newton: NewtonConfig) -> Self {
+    pub fn with_newton(self, newton: NewtonSettings) -> Self {
         Self { newton, ..self }
     }
 
@@ -168,7 +168,7 @@ impl MappingConfig {
     /// chain when tracking starts).
     ///
     /// # Errors
-    /// [`Error::InvalidConfig`] for a bad number, and
+    /// [`Error::InvalidSetting`] for a bad number, and
     /// [`Error::SolverUnsupported`] for adaptive damping, a secondary
     /// objective or a custom rank cut-off with [`StepSolver::NormalEquations`].
     pub fn validate(&self) -> Result<()> {
@@ -177,7 +177,7 @@ impl MappingConfig {
             positive("newton.position_tol_m", self.newton.position_tol_m)?;
             positive("newton.angle_tol_rad", self.newton.angle_tol_rad)?;
             if self.newton.max_iterations == 0 {
-                return Err(Error::InvalidConfig {
+                return Err(Error::InvalidSetting {
                     what: "newton.max_iterations",
                     value: 0.0,
                 });
