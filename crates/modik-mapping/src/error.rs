@@ -1,6 +1,6 @@
 //! The mapping crate's error type.
 
-use crate::track::Trajectory;
+use crate::trajectory::Trajectory;
 
 /// Everything that can go wrong when loading an arm, solving a linearised
 /// step or mapping a task onto an arm.

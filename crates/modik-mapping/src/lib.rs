@@ -10,6 +10,7 @@ mod step;
 mod svd;
 mod task;
 mod track;
+mod trajectory;
 
 pub use arm::{
     PAPER_ARM_LINK_LENGTHS_M, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS,
@@ -25,6 +26,7 @@ pub use step::{
     Damping, LinearStep, NullSpace, RankCutoff, StepSettings, null_space, solve_linearised,
 };
 pub use task::{AngleSum, Target, Task};
-pub use track::{StepDiagnostics, TrackSummary, Trajectory, track};
+pub use track::track;
+pub use trajectory::{StepDiagnostics, TrackSummary, Trajectory};
 
 pub use modik_geometry::{Chain, nalgebra};

@@ -1,181 +1,12 @@
 //! The pipeline: a task (a path, or the simple robot's increments) to an arm
-//! joint trajectory, with per-sample diagnostics.
-
-use modik_geometry::Chain;
-use nalgebra::Point3;
-use serde::{Deserialize, Serialize};
+//! joint trajectory, with per-sample diagnostics ([`Trajectory`]).
 
 use crate::error::{Error, Result};
 use crate::settings::{LimitPolicy, MappingSettings};
 use crate::solve::{Engine, SampleSteps, angle_error_rad};
 use crate::task::Task;
-
-/// The diagnostics of one sample: one flat record of scalars, so that a
-/// `csv::Writer` can `serialize` it as one row (absent values become empty
-/// cells).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct StepDiagnostics {
-    /// Sample index k.
-    pub sample: usize,
-    /// Linear steps taken at this sample (0 or 1 for the one-step modes).
-    pub iterations: usize,
-    /// `|p(q_k) − x_k|`, m.
-    pub position_error_m: f64,
-    /// Largest `|value − Σ q_i|` over the angle sums, rad (0 without).
-    pub angle_sum_error_rad: f64,
-    /// Constraint rows of the last step (3 plus one per angle sum).
-    pub rows: usize,
-    /// Numerical rank of the last step (absent when no step was taken or it
-    /// was solved by the normal equations).
-    pub rank: Option<usize>,
-    /// Largest singular value of the last step, m.
-    pub sigma_max: Option<f64>,
-    /// Smallest row singular value of the last step, m.
-    pub sigma_min: Option<f64>,
-    /// `σ_max / σ_min` of the last step.
-    pub condition_number: Option<f64>,
-    /// Whether the last step's rank was below its number of rows (damped,
-    /// or undamped with consistent constraints; otherwise it is an error).
-    pub rank_deficient: bool,
-    /// Damping λ of the last step, m (0 when undamped or no step).
-    pub damping_m: f64,
-    /// `|J δ − Δ|` of the last step.
-    pub linear_residual: Option<f64>,
-    /// Largest `|q_k,i − q_{k−1},i|` (rad or m; from `q_start` at k = 0).
-    pub max_joint_jump: f64,
-    /// The joint of the largest jump.
-    pub max_jump_joint: usize,
-    /// Number of joints outside their limits at `q_k`.
-    pub limit_violations: usize,
-    /// Largest distance outside a limit (rad or m; 0 within).
-    pub max_limit_violation: f64,
-}
-
-impl StepDiagnostics {
-    /// Whether the sample is flagged: a joint outside its limits or a
-    /// rank-deficient step.
-    pub fn is_flagged(&self) -> bool {
-        self.limit_violations > 0 || self.rank_deficient
-    }
-}
-
-/// Statistics over a trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TrackSummary {
-    /// Number of samples.
-    pub samples: usize,
-    /// Mean of `|p(q_k) − x_k|` over all samples including k = 0, m.
-    pub mean_error_m: f64,
-    /// Largest `|p(q_k) − x_k|`, m.
-    pub max_error_m: f64,
-    /// Sample of the largest error (the first, on ties).
-    pub max_error_sample: usize,
-    /// Root mean square of `|p(q_k) − x_k|`, m.
-    pub rms_error_m: f64,
-    /// Largest joint jump over all samples (rad or m).
-    pub max_joint_jump: f64,
-    /// Linear steps over all samples.
-    pub total_iterations: usize,
-    /// Samples with a joint outside its limits.
-    pub limit_violation_samples: usize,
-    /// Samples whose last step was rank-deficient.
-    pub rank_deficient_samples: usize,
-    /// The first flagged sample (see [`StepDiagnostics::is_flagged`]).
-    pub first_flagged_sample: Option<usize>,
-    /// Smallest `σ_min` over the steps that report one, m.
-    pub min_sigma: Option<f64>,
-}
-
-/// An arm joint trajectory with its per-sample diagnostics.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory {
-    dof: usize,
-    joints: Vec<f64>,
-    achieved_m: Vec<Point3<f64>>,
-    steps: Vec<StepDiagnostics>,
-}
-
-impl Trajectory {
-    fn with_capacity(dof: usize, samples: usize) -> Self {
-        Self {
-            dof,
-            joints: Vec::with_capacity(dof * samples),
-            achieved_m: Vec::with_capacity(samples),
-            steps: Vec::with_capacity(samples),
-        }
-    }
-
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.steps.len()
-    }
-
-    /// Whether there are no samples (only in the partial trajectory of a
-    /// failure at sample 0).
-    pub fn is_empty(&self) -> bool {
-        self.steps.is_empty()
-    }
-
-    /// Number of joints.
-    pub fn dof(&self) -> usize {
-        self.dof
-    }
-
-    /// The joint values `q_k` of sample `k`.
-    ///
-    /// # Panics
-    /// If `k >= self.len()`.
-    #[track_caller]
-    pub fn joints(&self, k: usize) -> &[f64] {
-        &self.joints[k * self.dof..(k + 1) * self.dof]
-    }
-
-    /// The joint values of every sample in order.
-    pub fn joint_rows(&self) -> impl Iterator<Item = &[f64]> {
-        (0..self.len()).map(|k| self.joints(k))
-    }
-
-    /// The tool positions `p(q_k)` reached, m.
-    pub fn achieved_m(&self) -> &[Point3<f64>] {
-        &self.achieved_m
-    }
-
-    /// The per-sample diagnostics.
-    pub fn steps(&self) -> &[StepDiagnostics] {
-        &self.steps
-    }
-
-    /// Statistics over all samples.
-    pub fn summary(&self) -> TrackSummary {
-        let count = self.steps.len().max(1) as f64;
-        let errors = self.steps.iter().map(|s| s.position_error_m);
-        let (max_error_sample, max_error_m) = errors.clone().enumerate().fold(
-            (0, 0.0),
-            |best, (k, e)| if e > best.1 { (k, e) } else { best },
-        );
-        TrackSummary {
-            samples: self.steps.len(),
-            mean_error_m: errors.clone().sum::<f64>() / count,
-            max_error_m,
-            max_error_sample,
-            rms_error_m: (errors.map(|e| e * e).sum::<f64>() / count).sqrt(),
-            max_joint_jump: self
-                .steps
-                .iter()
-                .map(|s| s.max_joint_jump)
-                .fold(0.0, f64::max),
-            total_iterations: self.steps.iter().map(|s| s.iterations).sum(),
-            limit_violation_samples: self.steps.iter().filter(|s| s.limit_violations > 0).count(),
-            rank_deficient_samples: self.steps.iter().filter(|s| s.rank_deficient).count(),
-            first_flagged_sample: self.steps.iter().position(StepDiagnostics::is_flagged),
-            min_sigma: self
-                .steps
-                .iter()
-                .filter_map(|s| s.sigma_min)
-                .reduce(f64::min),
-        }
-    }
-}
+use crate::trajectory::{StepDiagnostics, Trajectory};
+use modik_geometry::Chain;
 
 /// Maps a task onto a chain: starting from `q_start`, each sample is reached
 /// by the configured mode (open loop, closed loop or Newton; see
@@ -224,9 +55,7 @@ pub fn track(
         };
         let errors = (engine.position_error_m(target), angle_error_rad(target, &q));
         let record = diagnostics(chain, k, &steps, &q, &previous_q, errors);
-        trajectory.joints.extend_from_slice(&q);
-        trajectory.achieved_m.push(engine.position_m());
-        trajectory.steps.push(record);
+        trajectory.push(&q, engine.position_m(), record);
         previous_q.copy_from_slice(&q);
     }
     Ok(trajectory)
