@@ -65,8 +65,8 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     eprintln!(
         "tracked {} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m{against}, {} flagged",
         summary.samples,
-        summary.mean_error_m,
-        summary.max_error_m,
+        summary.error.mean_m,
+        summary.error.max_m,
         trajectory.steps().iter().filter(|s| s.is_flagged()).count()
     );
     Ok(())

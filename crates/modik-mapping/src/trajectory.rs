@@ -1,6 +1,7 @@
 //! What tracking produces: an arm joint trajectory with its per-sample
 //! diagnostics and their statistics.
 
+use modik_path::ErrorStats;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -54,18 +55,14 @@ impl StepDiagnostics {
 }
 
 /// Statistics over a trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrackSummary {
     /// Number of samples.
     pub samples: usize,
-    /// Mean of `|p(q_k) − x_k|` over all samples including k = 0, m.
-    pub mean_error_m: f64,
-    /// Largest `|p(q_k) − x_k|`, m.
-    pub max_error_m: f64,
-    /// Sample of the largest error (the first, on ties).
-    pub max_error_sample: usize,
-    /// Root mean square of `|p(q_k) − x_k|`, m.
-    pub rms_error_m: f64,
+    /// `|p(q_k) − x_k|` per sample and its mean (over all samples including
+    /// k = 0), largest value (the first, on ties), RMS and 1-norm, m. All
+    /// zero, with no samples, for an empty trajectory.
+    pub error: ErrorStats,
     /// Largest joint jump over all samples (rad or m).
     pub max_joint_jump: f64,
     /// Linear steps over all samples.
@@ -149,18 +146,23 @@ impl Trajectory {
 
     /// Statistics over all samples.
     pub fn summary(&self) -> TrackSummary {
-        let count = self.steps.len().max(1) as f64;
-        let errors = self.steps.iter().map(|s| s.position_error_m);
-        let (max_error_sample, max_error_m) = errors.clone().enumerate().fold(
-            (0, 0.0),
-            |best, (k, e)| if e > best.1 { (k, e) } else { best },
-        );
+        let errors: Vec<f64> = self.steps.iter().map(|s| s.position_error_m).collect();
+        let error = if errors.is_empty() {
+            // The partial trajectory of a failure at sample 0.
+            ErrorStats {
+                per_sample_m: errors,
+                mean_m: 0.0,
+                max_m: 0.0,
+                max_index: 0,
+                rms_m: 0.0,
+                one_norm_m: 0.0,
+            }
+        } else {
+            ErrorStats::from_per_sample(errors)
+        };
         TrackSummary {
             samples: self.steps.len(),
-            mean_error_m: errors.clone().sum::<f64>() / count,
-            max_error_m,
-            max_error_sample,
-            rms_error_m: (errors.map(|e| e * e).sum::<f64>() / count).sqrt(),
+            error,
             max_joint_jump: self
                 .steps
                 .iter()
@@ -176,5 +178,57 @@ impl Trajectory {
                 .filter_map(|s| s.sigma_min)
                 .reduce(f64::min),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(sample: usize, position_error_m: f64) -> StepDiagnostics {
+        StepDiagnostics {
+            sample,
+            iterations: 1,
+            position_error_m,
+            angle_sum_error_rad: 0.0,
+            rows: 3,
+            rank: Some(3),
+            sigma_max: Some(1.0),
+            sigma_min: Some(0.5),
+            condition_number: Some(2.0),
+            rank_deficient: false,
+            damping_m: 0.0,
+            linear_residual: Some(0.0),
+            max_joint_jump: 0.0,
+            max_jump_joint: 0,
+            limit_violations: 0,
+            max_limit_violation: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_summary_error_is_the_error_statistics_of_the_samples() {
+        let mut trajectory = Trajectory::with_capacity(1, 3);
+        for (k, e) in [0.0, 3.0, 3.0].into_iter().enumerate() {
+            trajectory.push(&[0.0], Point3::origin(), sample(k, e));
+        }
+        let summary = trajectory.summary();
+        assert_eq!(summary.samples, 3);
+        assert_eq!(
+            summary.error,
+            ErrorStats::from_per_sample(vec![0.0, 3.0, 3.0])
+        );
+        assert_eq!((summary.error.max_m, summary.error.max_index), (3.0, 1));
+    }
+
+    #[test]
+    fn an_empty_trajectory_summarises_to_zero_errors() {
+        let error = Trajectory::with_capacity(2, 0).summary().error;
+        assert!(error.per_sample_m.is_empty());
+        assert_eq!(
+            [error.mean_m, error.max_m, error.rms_m, error.one_norm_m],
+            [0.0; 4]
+        );
+        assert_eq!(error.max_index, 0);
     }
 }

@@ -57,7 +57,7 @@ fn min_norm_newton_reaches_the_peer_joints_at_sample_1047() {
         let gap = max_gap(trajectory.joints(1047), &peer::NEWTON_Q_SAMPLE_1047);
         assert!(gap <= tol::PEER_JOINTS_LAST_SAMPLE, "{solver:?}: {gap:e}");
         let summary = trajectory.summary();
-        assert!(summary.max_error_m < MappingSettings::reference().newton.position_tol_m);
+        assert!(summary.error.max_m < MappingSettings::reference().newton.position_tol_m);
         assert_eq!(summary.first_flagged_sample, None);
     }
 }
@@ -66,7 +66,8 @@ fn min_norm_newton_reaches_the_peer_joints_at_sample_1047() {
 fn closed_loop_mean_error_matches_the_peer() {
     let mean = run(&MappingSettings::reference_closed_loop(), 1e-3)
         .summary()
-        .mean_error_m;
+        .error
+        .mean_m;
     assert!(
         relative(mean, peer::CLOSED_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
         "closed loop mean {mean:e} m"
@@ -77,7 +78,8 @@ fn closed_loop_mean_error_matches_the_peer() {
 fn open_loop_mean_error_matches_the_peer() {
     let mean = run(&MappingSettings::reference_open_loop(), 1e-3)
         .summary()
-        .mean_error_m;
+        .error
+        .mean_m;
     assert!(
         relative(mean, peer::OPEN_LOOP_MEAN_M) <= tol::PEER_MEAN_ERROR_RELATIVE,
         "open loop mean {mean:e} m"
@@ -88,7 +90,7 @@ fn fitted_order(settings: &MappingSettings) -> f64 {
     let steps = [0.01, 0.005, 0.002, 0.001, 5e-4];
     let means: Vec<f64> = steps
         .iter()
-        .map(|&dt| run(settings, dt).summary().mean_error_m)
+        .map(|&dt| run(settings, dt).summary().error.mean_m)
         .collect();
     LogLogFit::fit(&steps, &means).unwrap().slope
 }

@@ -90,7 +90,7 @@ fn newton_with_angle_sum_rows_meets_positions_and_sums() {
     let settings = MappingSettings::reference();
     let trajectory = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &settings).unwrap();
     let summary = trajectory.summary();
-    assert!(summary.max_error_m < settings.newton.position_tol_m);
+    assert!(summary.error.max_m < settings.newton.position_tol_m);
     assert!(
         trajectory
             .steps()
@@ -118,7 +118,7 @@ fn posture_objective_keeps_the_tracking_and_stays_nearer_the_posture() {
     });
     let a = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &plain).unwrap();
     let b = track(&paper_arm(), &task, &PAPER_ARM_Q_START, &with_posture).unwrap();
-    let (ea, eb) = (a.summary().mean_error_m, b.summary().mean_error_m);
+    let (ea, eb) = (a.summary().error.mean_m, b.summary().error.mean_m);
     assert!(
         eb <= 2.0 * ea,
         "posture raised the mean error from {ea:e} to {eb:e}"
@@ -148,7 +148,7 @@ fn redundant_chain_tracks_a_line_with_a_27_dimensional_null_space() {
         .collect();
     let settings = MappingSettings::reference();
     let trajectory = track(&chain, &Task::from_points(&points).unwrap(), &q0, &settings).unwrap();
-    assert!(trajectory.summary().max_error_m < settings.newton.position_tol_m);
+    assert!(trajectory.summary().error.max_m < settings.newton.position_tol_m);
     assert_eq!(trajectory.dof(), 30);
 }
 
@@ -160,7 +160,8 @@ fn modes_rank_as_newton_closed_open() {
         track(&paper_arm(), &task, &PAPER_ARM_Q_START, &settings)
             .unwrap()
             .summary()
-            .mean_error_m
+            .error
+            .mean_m
     };
     let (newton, closed, open) = (
         mean(TrackingMode::Newton),

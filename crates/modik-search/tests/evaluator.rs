@@ -343,7 +343,7 @@ fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
         assert!(reported <= 1e-6, "sample {k}: {reported}");
     }
     let summary = trajectory.summary();
-    assert!(summary.mean_error_m <= 1e-4, "{}", summary.mean_error_m);
+    assert!(summary.error.mean_m <= 1e-4, "{}", summary.error.mean_m);
     // Without the rotary module there are no turns to map.
     let slides = Configuration::parse(&catalog, "(123)").unwrap();
     let followed = evaluator.follow(&slides, Some(Method::SimpleIk)).unwrap();

@@ -121,13 +121,13 @@ fn run(context: &Context) -> anyhow::Result<Output> {
                 name.into(),
                 dt.into(),
                 path.point_count().into(),
-                summary.mean_error_m.into(),
-                summary.max_error_m.into(),
-                summary.rms_error_m.into(),
+                summary.error.mean_m.into(),
+                summary.error.max_m.into(),
+                summary.error.rms_m.into(),
                 summary.total_iterations.into(),
                 summary.min_sigma.into(),
             ]);
-            mode_means.push(summary.mean_error_m);
+            mode_means.push(summary.error.mean_m);
             if dt == REFERENCE_DT {
                 reference_runs.push((name, path, trajectory));
             }
@@ -261,7 +261,7 @@ fn run(context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         &format!("newton_max_error_dt_{REFERENCE_DT}"),
         "m",
-        newton.summary().max_error_m,
+        newton.summary().error.max_m,
         0.0,
         newton_tol_m,
         "SPEC §6: min-norm Newton stops below 1e-9 m at every sample",

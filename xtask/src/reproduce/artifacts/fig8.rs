@@ -187,7 +187,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_newton_mean_error",
         "m",
-        newton_summary.mean_error_m,
+        newton_summary.error.mean_m,
         0.0,
         1e-9,
         "SPEC §6: Newton to 1e-9 m per sample on the same path, the reference",
@@ -203,8 +203,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_pipeline_mean_error",
         "m",
-        pipeline.mean_error_m,
-        newton_summary.mean_error_m,
+        pipeline.error.mean_m,
+        newton_summary.error.mean_m,
         VISIBLE_M,
         "the paper's pipeline (the simple robot's increments and turns mapped onto the arm, \
          angle sums of eq 28, null-space posture, one damped closed-loop step per sample) \
@@ -214,13 +214,13 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_pipeline_max_error",
         "m",
-        pipeline.max_error_m,
-        newton_summary.max_error_m,
+        pipeline.error.max_m,
+        newton_summary.error.max_m,
         VISIBLE_M,
         &format!(
             "the pipeline's largest position error against Newton's, at sample {} (one \
              step per sample falls behind where the angle sums ask for a fast turn){jump_text}",
-            pipeline.max_error_sample
+            pipeline.error.max_index
         ),
     ));
     output.summary.push(SummaryRow::against_spec(
