@@ -172,6 +172,12 @@ impl MappingSettings {
     /// [`Error::SolverUnsupported`] for adaptive damping, a secondary
     /// objective or a custom rank cut-off with [`StepSolver::NormalEquations`].
     pub fn validate(&self) -> Result<()> {
+        self.checked_solver().map(|_| ())
+    }
+
+    /// [`MappingSettings::validate`], returning the step solver in the form
+    /// the checks leave it: the normal equations with their constant damping.
+    pub(crate) fn checked_solver(&self) -> Result<CheckedSolver> {
         self.step.validate()?;
         if self.mode == TrackingMode::Newton {
             positive("newton.position_tol_m", self.newton.position_tol_m)?;
@@ -183,23 +189,43 @@ impl MappingSettings {
                 });
             }
         }
-        if self.solver == StepSolver::NormalEquations {
-            if matches!(self.step.damping, Damping::Adaptive { .. }) {
-                return Err(Error::SolverUnsupported {
-                    feature: "adaptive damping",
-                });
-            }
-            if self.secondary.is_active() {
-                return Err(Error::SolverUnsupported {
-                    feature: "a secondary objective",
-                });
-            }
-            if self.step.rank_cutoff != RankCutoff::MachinePrecision {
-                return Err(Error::SolverUnsupported {
-                    feature: "a rank cut-off other than machine precision",
-                });
+        match self.solver {
+            StepSolver::Svd => Ok(CheckedSolver::Svd),
+            StepSolver::NormalEquations => {
+                let lambda_m = match self.step.damping {
+                    Damping::None => 0.0,
+                    Damping::Constant { lambda_m } => lambda_m,
+                    Damping::Adaptive { .. } => {
+                        return Err(Error::SolverUnsupported {
+                            feature: "adaptive damping",
+                        });
+                    }
+                };
+                if self.secondary.is_active() {
+                    return Err(Error::SolverUnsupported {
+                        feature: "a secondary objective",
+                    });
+                }
+                if self.step.rank_cutoff != RankCutoff::MachinePrecision {
+                    return Err(Error::SolverUnsupported {
+                        feature: "a rank cut-off other than machine precision",
+                    });
+                }
+                Ok(CheckedSolver::NormalEquations { lambda_m })
             }
         }
-        Ok(())
     }
+}
+
+/// A [`StepSolver`] that passed [`MappingSettings::checked_solver`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum CheckedSolver {
+    /// faer's SVD (or the Gram step), with any damping.
+    Svd,
+    /// The normal equations, with the constant damping λ they solve with
+    /// (0 when undamped), m.
+    NormalEquations {
+        /// λ, m.
+        lambda_m: f64,
+    },
 }

@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::arm::{ReachBound, reach_bound_m};
 use crate::error::{Error, Result};
-use crate::settings::{MappingSettings, StepSolver, TrackingMode};
-use crate::step::{Damping, Gram, gram_step, normal_equations_step, solve_linearised};
+use crate::settings::{CheckedSolver, MappingSettings, TrackingMode};
+use crate::step::{Gram, gram_step, normal_equations_step, solve_linearised};
 use crate::task::{Target, check_joints};
 
 /// What one linear step reported.
@@ -111,6 +111,8 @@ pub(crate) struct SampleSteps {
 pub(crate) struct Engine<'a> {
     chain: &'a Chain,
     settings: &'a MappingSettings,
+    /// The validated solver, with the damping of the normal equations.
+    solver: CheckedSolver,
     reach: Option<ReachBound>,
     jacobian6: Matrix6xX<f64>,
     pose: Pose,
@@ -123,7 +125,7 @@ pub(crate) struct Engine<'a> {
 impl<'a> Engine<'a> {
     /// Validates the settings and evaluates the chain at `q`.
     pub(crate) fn new(chain: &'a Chain, settings: &'a MappingSettings, q: &[f64]) -> Result<Self> {
-        settings.validate()?;
+        let solver = settings.checked_solver()?;
         settings.secondary.validate(chain)?;
         if q.len() != chain.dof() {
             return Err(Error::DofMismatch {
@@ -137,6 +139,7 @@ impl<'a> Engine<'a> {
         Ok(Self {
             chain,
             settings,
+            solver,
             reach: reach_bound_m(chain),
             jacobian6,
             pose,
@@ -150,7 +153,9 @@ impl<'a> Engine<'a> {
     /// the reach sphere.
     pub(crate) fn check_target(&self, sample: usize, target: &Target) -> Result<()> {
         target.check_joints(sample, self.chain.dof())?;
-        if self.settings.solver == StepSolver::NormalEquations && !target.angle_sums.is_empty() {
+        if matches!(self.solver, CheckedSolver::NormalEquations { .. })
+            && !target.angle_sums.is_empty()
+        {
             return Err(Error::SolverUnsupported {
                 feature: "angle-sum rows",
             });
@@ -268,27 +273,20 @@ impl<'a> Engine<'a> {
             Increment::Feedback => target.position_m - self.position_m(),
             Increment::From(previous) => target.position_m - previous.position_m,
         };
-        if self.settings.solver == StepSolver::NormalEquations {
-            let lambda_m = match self.settings.step.damping {
-                Damping::None => Some(0.0),
-                Damping::Constant { lambda_m } => Some(lambda_m),
-                Damping::Adaptive { .. } => None,
-            };
-            if let Some(lambda_m) = lambda_m
-                && normal_equations_step(&self.jacobian6, &position_rhs, lambda_m, &mut self.delta)
-            {
-                for (v, d) in q.iter_mut().zip(&self.delta) {
-                    *v += d;
-                }
-                return Ok(StepReport {
-                    rows: 3,
-                    rank: None,
-                    sigma_max: None,
-                    sigma_min: None,
-                    damping_m: lambda_m,
-                    linear_residual: None,
-                });
+        if let CheckedSolver::NormalEquations { lambda_m } = self.solver
+            && normal_equations_step(&self.jacobian6, &position_rhs, lambda_m, &mut self.delta)
+        {
+            for (v, d) in q.iter_mut().zip(&self.delta) {
+                *v += d;
             }
+            return Ok(StepReport {
+                rows: 3,
+                rank: None,
+                sigma_max: None,
+                sigma_min: None,
+                damping_m: lambda_m,
+                linear_residual: None,
+            });
         }
         let rows = target.rows();
         // Position rows alone, without null-space motion: the SVD's step
