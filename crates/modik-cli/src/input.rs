@@ -3,30 +3,24 @@
 
 use std::path::Path as FsPath;
 
-use anyhow::{Context as _, Result, bail};
-use modik_mapping::{Chain, chain_from_json, chain_from_toml, paper_arm, paper_arm_task_curve};
+use anyhow::{Context as _, Result};
+use modik_mapping::{
+    Chain, FileFormat, chain_from_json, chain_from_toml, paper_arm, paper_arm_task_curve,
+};
 use modik_modular::Catalog;
 use modik_path::nalgebra::Point3;
 use modik_path::{Circle, Curve, CurvedSinusoid, Interval, Path, PlanarSinusoid, Sampling};
 
 use crate::cli::{CurveName, PathArgs};
 
-/// A file's format, from its extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Format {
-    Toml,
-    Json,
-}
-
-fn format_of(file: &FsPath, what: &str) -> Result<Format> {
-    match file.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("toml") => Ok(Format::Toml),
-        Some(e) if e.eq_ignore_ascii_case("json") => Ok(Format::Json),
-        _ => bail!(
+/// The format of `file` ([`FileFormat::of`]), or an error naming the file.
+fn format_of(file: &FsPath, what: &str) -> Result<FileFormat> {
+    FileFormat::of(file).with_context(|| {
+        format!(
             "{}: unknown {what} format (expected a .toml or .json file)",
             file.display()
-        ),
-    }
+        )
+    })
 }
 
 fn read_text(file: &FsPath) -> Result<String> {
@@ -63,8 +57,8 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<(Catalog, String)> {
     let format = format_of(file, "catalog")?;
     let text = read_text(file)?;
     let parsed = match format {
-        Format::Toml => Catalog::from_toml_str(&text),
-        Format::Json => Catalog::from_json_str(&text),
+        FileFormat::Toml => Catalog::from_toml_str(&text),
+        FileFormat::Json => Catalog::from_json_str(&text),
     };
     let catalog = parsed
         .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
@@ -83,8 +77,8 @@ pub fn load_arm(file: Option<&FsPath>) -> Result<(Chain, bool)> {
     let format = format_of(file, "arm")?;
     let text = read_text(file)?;
     let parsed = match format {
-        Format::Toml => chain_from_toml(&text),
-        Format::Json => chain_from_json(&text),
+        FileFormat::Toml => chain_from_toml(&text),
+        FileFormat::Json => chain_from_json(&text),
     };
     let chain = parsed
         .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;

@@ -111,16 +111,38 @@ pub fn chain_from_json(text: &str) -> Result<Chain> {
     })
 }
 
-/// Reads a chain file, TOML or JSON by its extension.
+/// The format of a description file by its extension: a chain file here,
+/// and modik's command line reads its module catalogs by the same rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FileFormat {
+    /// TOML (`.toml`).
+    Toml,
+    /// JSON (`.json`).
+    Json,
+}
+
+impl FileFormat {
+    /// The format of `path`: `.toml` or `.json`, in any case; `None` for
+    /// another extension or none.
+    pub fn of(path: &std::path::Path) -> Option<Self> {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("toml") => Some(Self::Toml),
+            Some(e) if e.eq_ignore_ascii_case("json") => Some(Self::Json),
+            _ => None,
+        }
+    }
+}
+
+/// Reads a chain file, TOML or JSON by its extension ([`FileFormat::of`]).
 ///
 /// # Errors
 /// [`Error::Io`], [`Error::UnknownFormat`] and those of [`chain_from_toml`].
 pub fn load_chain(path: &std::path::Path) -> Result<Chain> {
     let shown = path.display().to_string();
-    let parse = match path.extension().and_then(|e| e.to_str()) {
-        Some("toml") => chain_from_toml,
-        Some("json") => chain_from_json,
-        _ => return Err(Error::UnknownFormat { path: shown }),
+    let parse = match FileFormat::of(path) {
+        Some(FileFormat::Toml) => chain_from_toml,
+        Some(FileFormat::Json) => chain_from_json,
+        None => return Err(Error::UnknownFormat { path: shown }),
     };
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
         path: shown,

@@ -5,8 +5,8 @@
 use modik_geometry::JointKind;
 use modik_mapping::nalgebra::Vector3;
 use modik_mapping::{
-    PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, chain_from_json, chain_from_toml, load_chain,
-    paper_arm, paper_arm_description, reach_bound_m,
+    FileFormat, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, chain_from_json, chain_from_toml,
+    load_chain, paper_arm, paper_arm_description, reach_bound_m,
 };
 use modik_testkit::tol;
 
@@ -20,6 +20,17 @@ fn paper_arm_tool_is_at_the_stated_home_position() {
 fn example_arm_file_loads_as_the_built_in_arm() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("arms/paper-arm.toml");
     assert_eq!(load_chain(&path).unwrap(), paper_arm());
+}
+
+#[test]
+fn file_format_is_the_extension_in_any_case() {
+    let of = |name: &str| FileFormat::of(std::path::Path::new(name));
+    assert_eq!(of("arms/a.toml"), Some(FileFormat::Toml));
+    assert_eq!(of("a.TOML"), Some(FileFormat::Toml));
+    assert_eq!(of("a.Json"), Some(FileFormat::Json));
+    assert_eq!(of("a.yaml"), None);
+    assert_eq!(of("toml"), None);
+    assert_eq!(of("a.toml.bak"), None);
 }
 
 #[test]
