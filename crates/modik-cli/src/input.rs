@@ -45,14 +45,45 @@ pub fn one_line(message: &str) -> String {
         .join(": ")
 }
 
+/// A module catalog and where it comes from.
+#[derive(Debug)]
+pub struct CatalogInput {
+    /// The catalog.
+    pub catalog: Catalog,
+    /// The file it was read from, or `built-in simple robot`.
+    pub source: String,
+}
+
+/// An arm and whether it is the built-in one.
+#[derive(Debug)]
+pub struct ArmInput {
+    /// The arm.
+    pub chain: Chain,
+    /// Whether it is the built-in 6-DOF arm (no file given).
+    pub built_in: bool,
+}
+
+/// A path and where it comes from.
+#[derive(Debug)]
+pub struct PathInput {
+    /// The path.
+    pub path: Path,
+    /// A short description of its source: the file, or the named curve and
+    /// its sampling.
+    pub source: String,
+}
+
 /// The module catalog in `file`, or the simple robot.
 ///
 /// # Errors
 /// A message naming the file: unreadable, unknown format, malformed, or
 /// invalid (no modules, bad values).
-pub fn load_catalog(file: Option<&FsPath>) -> Result<(Catalog, String)> {
+pub fn load_catalog(file: Option<&FsPath>) -> Result<CatalogInput> {
     let Some(file) = file else {
-        return Ok((Catalog::simple_robot(), "built-in simple robot".to_owned()));
+        return Ok(CatalogInput {
+            catalog: Catalog::simple_robot(),
+            source: "built-in simple robot".to_owned(),
+        });
     };
     let format = format_of(file, "catalog")?;
     let text = read_text(file)?;
@@ -62,17 +93,22 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<(Catalog, String)> {
     };
     let catalog = parsed
         .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
-    Ok((catalog, file.display().to_string()))
+    Ok(CatalogInput {
+        catalog,
+        source: file.display().to_string(),
+    })
 }
 
-/// The arm in `file`, or the built-in 6-DOF arm; and whether it is the
-/// built-in one.
+/// The arm in `file`, or the built-in 6-DOF arm.
 ///
 /// # Errors
 /// A message naming the file, as [`load_catalog`].
-pub fn load_arm(file: Option<&FsPath>) -> Result<(Chain, bool)> {
+pub fn load_arm(file: Option<&FsPath>) -> Result<ArmInput> {
     let Some(file) = file else {
-        return Ok((paper_arm(), true));
+        return Ok(ArmInput {
+            chain: paper_arm(),
+            built_in: true,
+        });
     };
     let format = format_of(file, "arm")?;
     let text = read_text(file)?;
@@ -82,21 +118,27 @@ pub fn load_arm(file: Option<&FsPath>) -> Result<(Chain, bool)> {
     };
     let chain = parsed
         .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
-    Ok((chain, false))
+    Ok(ArmInput {
+        chain,
+        built_in: false,
+    })
 }
 
 /// The path the arguments name: a CSV file, or a named curve (by default
-/// `default`) sampled as asked or by the curve's default. Returns the path
-/// and a short description of its source.
+/// `default`) sampled as asked or by the curve's default, with a short
+/// description of its source.
 ///
 /// # Errors
 /// A message naming the file or the option and the problem.
-pub fn load_path(args: &PathArgs, default: CurveName) -> Result<(Path, String)> {
+pub fn load_path(args: &PathArgs, default: CurveName) -> Result<PathInput> {
     if let Some(file) = &args.path {
         let text = read_text(file)?;
         let path = Path::read_csv(text.as_bytes())
             .map_err(|error| anyhow::anyhow!("{}: {error}", file.display()))?;
-        return Ok((path, file.display().to_string()));
+        return Ok(PathInput {
+            path,
+            source: file.display().to_string(),
+        });
     }
     let name = args.curve.unwrap_or(default);
     let sampling = match (args.dt, args.points) {
@@ -114,7 +156,10 @@ pub fn load_path(args: &PathArgs, default: CurveName) -> Result<(Path, String)> 
         Sampling::Step { dt } => format!("{} at dt = {dt}", curve_label(name)),
         Sampling::Count { n } => format!("{} with {n} points", curve_label(name)),
     };
-    Ok((path, label))
+    Ok(PathInput {
+        path,
+        source: label,
+    })
 }
 
 fn curve(name: CurveName) -> Box<dyn Curve> {

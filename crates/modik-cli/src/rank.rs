@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::atomic::write_atomically;
 use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
-use crate::input::{load_catalog, load_path};
+use crate::input::{CatalogInput, PathInput, load_catalog, load_path};
 use crate::progress::Progress;
 
 /// The `schema` value of the JSON document (docs/search-json.md).
@@ -128,8 +128,14 @@ impl<'a> CsvRow<'a> {
 /// Bad input files or options, and search failures, each as one line
 /// naming the file or option.
 pub fn run(args: &RankArgs) -> Result<()> {
-    let (catalog, catalog_source) = load_catalog(args.catalog.as_deref())?;
-    let (path, path_source) = load_path(&args.path, CurveName::CurvedSinusoid)?;
+    let CatalogInput {
+        catalog,
+        source: catalog_source,
+    } = load_catalog(args.catalog.as_deref())?;
+    let PathInput {
+        path,
+        source: path_source,
+    } = load_path(&args.path, CurveName::CurvedSinusoid)?;
     let settings = settings(args, &catalog);
     let method = match settings.evaluation.method {
         FollowMethod::Auto => "auto",

@@ -11,7 +11,7 @@ use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_a
 
 use crate::atomic::write_atomically;
 use crate::cli::{CurveName, ModeName, TrackArgs};
-use crate::input::{load_arm, load_catalog, load_path};
+use crate::input::{ArmInput, CatalogInput, PathInput, load_arm, load_catalog, load_path};
 
 /// Runs `modik track`.
 ///
@@ -19,20 +19,26 @@ use crate::input::{load_arm, load_catalog, load_path};
 /// Bad input files or options, and tracking failures (with the sample),
 /// each as one line.
 pub fn run(args: &TrackArgs) -> Result<()> {
-    let (chain, built_in) = load_arm(args.arm.as_deref())?;
+    let ArmInput { chain, built_in } = load_arm(args.arm.as_deref())?;
     let arm_source = args
         .arm
         .as_ref()
         .map_or_else(|| "built-in arm".to_owned(), |f| f.display().to_string());
-    let (path, path_source) = load_path(&args.path, CurveName::ArmSinusoid)?;
+    let PathInput {
+        path,
+        source: path_source,
+    } = load_path(&args.path, CurveName::ArmSinusoid)?;
     let start = match &args.start {
         Some(values) => values.clone(),
         None if built_in => PAPER_ARM_Q_START.to_vec(),
         None => vec![0.0; chain.dof()],
     };
-    let (trajectory, targets) = match &args.increments_from {
+    let Tracked { trajectory, task } = match &args.increments_from {
         Some(label) => {
-            let (catalog, catalog_source) = load_catalog(args.catalog.as_deref())?;
+            let CatalogInput {
+                catalog,
+                source: catalog_source,
+            } = load_catalog(args.catalog.as_deref())?;
             pipeline(&catalog, label, &path, &chain, start).with_context(|| {
                 format!("mapping {label} of {catalog_source} on {path_source} onto {arm_source}")
             })?
@@ -46,10 +52,10 @@ pub fn run(args: &TrackArgs) -> Result<()> {
             let task = Task::from_path(&path);
             let trajectory = track(&chain, &task, &start, &settings)
                 .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
-            (trajectory, task)
+            Tracked { trajectory, task }
         }
     };
-    let bytes = csv_bytes(&chain, &targets, path.times(), &trajectory)?;
+    let bytes = csv_bytes(&chain, &task, path.times(), &trajectory)?;
     match &args.out {
         Some(file) => write_atomically(file, &bytes)?,
         None => std::io::stdout()
@@ -72,16 +78,22 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     Ok(())
 }
 
+/// An arm's joint trajectory and the task it tracked.
+struct Tracked {
+    trajectory: Trajectory,
+    task: Task,
+}
+
 /// The paper's pipeline: `label` of `catalog` follows `path` by the
 /// simple-IK step (the path point as its tool, Table 4's placement), and its
-/// motion is mapped onto `arm` from `start`; the trajectory and the task.
+/// motion is mapped onto `arm` from `start`.
 fn pipeline(
     catalog: &Catalog,
     label: &str,
     path: &Path,
     arm: &Chain,
     start: Vec<f64>,
-) -> Result<(Trajectory, Task)> {
+) -> Result<Tracked> {
     let configuration = Configuration::parse(catalog, label)?;
     let settings = EvaluationSettings {
         label_style: LabelStyle::Compact,
@@ -90,7 +102,10 @@ fn pipeline(
     let evaluator = Evaluator::new(catalog, path, &settings)?;
     let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
     let run = map_onto_arm(&followed, arm, &ArmMapping::paper(start))?;
-    Ok((run.trajectory, run.task))
+    Ok(Tracked {
+        trajectory: run.trajectory,
+        task: run.task,
+    })
 }
 
 /// One row per sample: the diagnostics (from `sample` on), the sample's
