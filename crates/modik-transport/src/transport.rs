@@ -60,8 +60,8 @@ impl RobotAlongPath {
     }
 
     /// The tool position `T_R(t) p̄` at sample `k`.
-    fn tool_position(&self, k: usize) -> Vector3<f64> {
-        (self.base_from_last[k] * self.tool_point).coords
+    fn tool_position(&self, k: usize) -> Point3<f64> {
+        self.base_from_last[k] * self.tool_point
     }
 
     /// The start offset `ρ_R = p(0) − T_R(0) p̄` that re-aligns the robot's
@@ -71,12 +71,12 @@ impl RobotAlongPath {
     /// `ε_R = q − ρ_R − T_R p̄` gives `ε_R(0) = 2 (p(0) − T_R(0) p̄)` instead
     /// of 0; the sign is flipped here so that the error is re-aligned at the
     /// start, as eqs. (9)–(10) do for the path map.
-    pub fn start_offset(&self, path_start: &Vector3<f64>) -> Vector3<f64> {
+    pub fn start_offset(&self, path_start: &Point3<f64>) -> Vector3<f64> {
         path_start - self.tool_position(0)
     }
 }
 
-fn check_path(path: &[Vector3<f64>], robot: &RobotAlongPath, what: &'static str) -> Result<()> {
+fn check_path(path: &[Point3<f64>], robot: &RobotAlongPath, what: &'static str) -> Result<()> {
     if robot.len() != path.len() {
         return Err(Error::LengthMismatch {
             what,
@@ -84,7 +84,10 @@ fn check_path(path: &[Vector3<f64>], robot: &RobotAlongPath, what: &'static str)
             found: robot.len(),
         });
     }
-    match path.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+    match path
+        .iter()
+        .position(|p| !p.coords.iter().all(|x| x.is_finite()))
+    {
         Some(index) => Err(Error::NonFinite {
             what: "path point",
             index,
@@ -93,14 +96,15 @@ fn check_path(path: &[Vector3<f64>], robot: &RobotAlongPath, what: &'static str)
     }
 }
 
-/// The error of a robot along a path, `ε_R(t) = q(t) − ρ_R − T_R(t) p̄`.
+/// The error of a robot along a path, `ε_R(t) = q(t) − ρ_R − T_R(t) p̄`: one
+/// displacement per path position `q(t)`.
 ///
 /// Paper: Eqs. (37)–(38).
 ///
 /// # Errors
 /// [`Error::LengthMismatch`] when the robot's samples do not match the path,
 /// [`Error::NonFinite`] for a non-finite path point.
-pub fn measured_error(path: &[Vector3<f64>], robot: &RobotAlongPath) -> Result<Vec<Vector3<f64>>> {
+pub fn measured_error(path: &[Point3<f64>], robot: &RobotAlongPath) -> Result<Vec<Vector3<f64>>> {
     check_path(path, robot, "robot")?;
     let rho = robot.start_offset(&path[0]);
     Ok(path
@@ -123,7 +127,7 @@ pub fn measured_error(path: &[Vector3<f64>], robot: &RobotAlongPath) -> Result<V
 /// [`Error::LengthMismatch`] when the robots or errors do not match the path,
 /// [`Error::NonFinite`] for non-finite inputs.
 pub fn transported_error(
-    path: &[Vector3<f64>],
+    path: &[Point3<f64>],
     from: &RobotAlongPath,
     from_error: &[Vector3<f64>],
     to: &RobotAlongPath,
@@ -153,8 +157,8 @@ pub fn transported_error(
         .zip(from_error)
         .enumerate()
         .map(|(k, (q, eps))| {
-            let tool_in_last = from.base_from_last[k].inverse() * Point3::from(q - rho_from - eps);
-            q - rho_to - (to.base_from_last[k] * tool_in_last).coords
+            let tool_in_last = from.base_from_last[k].inverse() * (q - rho_from - eps);
+            q - rho_to - to.base_from_last[k] * tool_in_last
         })
         .collect())
 }

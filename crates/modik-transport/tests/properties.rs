@@ -10,6 +10,11 @@ fn poses(n: usize) -> impl Strategy<Value = Vec<modik_geometry::Pose>> {
     proptest::collection::vec(pose(AngleRegime::Generic), n)
 }
 
+/// `n` path positions in `[-2, 2]³` m.
+fn points(n: usize) -> impl Strategy<Value = Vec<Point3<f64>>> {
+    proptest::collection::vec(vector(2.0).prop_map(Point3::from), n)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
@@ -17,7 +22,7 @@ proptest! {
     /// robot's directly measured error (same tool point).
     #[test]
     fn transported_error_equals_measured_error(
-        path in proptest::collection::vec(vector(2.0), 8),
+        path in points(8),
         simple in poses(8),
         arm in poses(8),
         tool in vector(0.5),
@@ -36,7 +41,7 @@ proptest! {
     /// The measured error vanishes at the start (ρ re-aligns it).
     #[test]
     fn measured_error_starts_at_zero(
-        path in proptest::collection::vec(vector(2.0), 3),
+        path in points(3),
         robot in poses(3),
         tool in vector(0.5),
     ) {
@@ -49,7 +54,7 @@ proptest! {
 fn length_mismatch_names_both_counts() {
     let robot =
         RobotAlongPath::new(vec![modik_geometry::Pose::identity()], Point3::origin()).unwrap();
-    let path = vec![Vector3::zeros(), Vector3::x()];
+    let path = vec![Point3::origin(), Point3::new(1.0, 0.0, 0.0)];
     let err = measured_error(&path, &robot).unwrap_err();
     assert!(
         matches!(
@@ -78,7 +83,7 @@ fn empty_robot_is_rejected() {
 fn non_finite_path_point_names_its_index() {
     let robot =
         RobotAlongPath::new(vec![modik_geometry::Pose::identity(); 2], Point3::origin()).unwrap();
-    let path = vec![Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0)];
+    let path = vec![Point3::origin(), Point3::new(f64::NAN, 0.0, 0.0)];
     let err = measured_error(&path, &robot).unwrap_err();
     assert!(matches!(err, Error::NonFinite { index: 1, .. }), "{err:?}");
     assert!(err.to_string().contains("sample 1"), "{err}");
@@ -88,7 +93,7 @@ fn non_finite_path_point_names_its_index() {
 fn non_finite_source_error_is_rejected() {
     let robot =
         RobotAlongPath::new(vec![modik_geometry::Pose::identity(); 2], Point3::origin()).unwrap();
-    let path = vec![Vector3::zeros(), Vector3::x()];
+    let path = vec![Point3::origin(), Point3::new(1.0, 0.0, 0.0)];
     let bad = vec![Vector3::zeros(), Vector3::new(0.0, f64::INFINITY, 0.0)];
     let err = transported_error(&path, &robot, &bad, &robot).unwrap_err();
     assert!(

@@ -60,7 +60,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.parameter("q_start_rad", PAPER_ARM_Q_START);
 
     let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: DT_S })?;
-    let points: Vec<Vector3<f64>> = path.points().iter().map(|p| p.coords).collect();
+    let points = path.points();
     let n = points.len();
 
     // The simple robot (1234): the simple-IK step along the path, the path
@@ -105,9 +105,9 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         .fold(0.0, f64::max);
     let arm = RobotAlongPath::new(arm_poses.clone(), Point3::origin())?;
 
-    let eps_simple = measured_error(&points, &simple)?;
-    let eps_arm = measured_error(&points, &arm)?;
-    let eps_transported = transported_error(&points, &simple, &eps_simple, &arm)?;
+    let eps_simple = measured_error(points, &simple)?;
+    let eps_arm = measured_error(points, &arm)?;
+    let eps_transported = transported_error(points, &simple, &eps_simple, &arm)?;
     let identity_gap_m = eps_transported
         .iter()
         .zip(&eps_arm)
@@ -119,11 +119,14 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         table = table.with_tolerance(column, POSITION_TOLERANCE);
     }
     let times = path.times().unwrap_or_default();
-    let series: [(&str, Vec<Vector3<f64>>); 4] = [
-        ("original", points.clone()),
+    let series: [(&str, Vec<Point3<f64>>); 4] = [
+        ("original", points.to_vec()),
         (
             "arm",
-            arm_poses.iter().map(|p| p.translation.vector).collect(),
+            arm_poses
+                .iter()
+                .map(|p| Point3::from(p.translation.vector))
+                .collect(),
         ),
         (
             "p_minus_eps_arm",
