@@ -7,6 +7,7 @@ mod module;
 mod ops;
 mod placement;
 mod planar;
+mod poses;
 mod robot;
 mod run;
 mod simple;
@@ -19,6 +20,7 @@ pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
 pub use ops::{OpCount, StepOperations, count_step_operations};
 pub use placement::{Placed, Placement};
 pub use planar::{follow_planar, planar_applies};
+pub use poses::simple_robot_poses;
 pub use robot::ModularRobot;
 pub use run::{Aim, ConfigurationRun, JointJump, JointStart, JointTrajectory};
 pub use simple::{

@@ -7,7 +7,7 @@ use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_mapping::{
     MappingSettings, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
 };
-use modik_modular::{Catalog, Configuration};
+use modik_modular::{Catalog, Configuration, simple_robot_poses};
 use modik_path::{Path, Sampling};
 use modik_search::{ArmMapping, EvaluationSettings, Evaluator, map_onto_arm};
 use modik_transport::{RobotAlongPath, measured_error, transported_error};
@@ -61,7 +61,6 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
 
     let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: DT_S })?;
     let points = path.points();
-    let n = points.len();
 
     // The simple robot (1234): the simple-IK step along the path, the path
     // point as its tool (Table 4's placement).
@@ -71,9 +70,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let simple_followed = evaluator.follow(&configuration, None)?;
     let simple_chain = &simple_followed.placed.chain;
     let simple_run = &simple_followed.run;
-    let simple_poses: Vec<Pose> = (0..n)
-        .map(|k| simple_chain.forward_kinematics(simple_run.trajectory.sample(k)))
-        .collect();
+    let simple_poses = simple_robot_poses(simple_chain, &simple_run.trajectory);
     let pose_replay_gap_m = simple_poses
         .iter()
         .zip(&simple_run.generated)
