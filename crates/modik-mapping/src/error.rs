@@ -1,6 +1,6 @@
 //! The mapping crate's error type.
 
-use crate::track::Trajectory;
+use crate::trajectory::Trajectory;
 
 /// Everything that can go wrong when loading an arm, solving a linearised
 /// step or mapping a task onto an arm.
@@ -101,7 +101,7 @@ pub enum Error {
     },
     /// A setting is out of its valid range.
     #[error("invalid setting {what} = {value}")]
-    InvalidConfig {
+    InvalidSetting {
         /// The setting (field name with unit).
         what: &'static str,
         /// The value given.

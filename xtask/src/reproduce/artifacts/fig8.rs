@@ -5,9 +5,9 @@
 use modik_geometry::Pose;
 use modik_geometry::nalgebra::{Point3, Vector3};
 use modik_mapping::{
-    MappingConfig, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
+    MappingSettings, PAPER_ARM_Q_START, Task, paper_arm, paper_arm_task_curve, track,
 };
-use modik_modular::{Catalog, Configuration};
+use modik_modular::{Catalog, Configuration, simple_robot_poses};
 use modik_path::{Path, Sampling};
 use modik_search::{ArmMapping, EvaluationSettings, Evaluator, map_onto_arm};
 use modik_transport::{RobotAlongPath, measured_error, transported_error};
@@ -60,8 +60,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.parameter("q_start_rad", PAPER_ARM_Q_START);
 
     let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: DT_S })?;
-    let points: Vec<Vector3<f64>> = path.points().iter().map(|p| p.coords).collect();
-    let n = points.len();
+    let points = path.points();
 
     // The simple robot (1234): the simple-IK step along the path, the path
     // point as its tool (Table 4's placement).
@@ -71,9 +70,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     let simple_followed = evaluator.follow(&configuration, None)?;
     let simple_chain = &simple_followed.placed.chain;
     let simple_run = &simple_followed.run;
-    let simple_poses: Vec<Pose> = (0..n)
-        .map(|k| simple_chain.forward_kinematics(simple_run.trajectory.sample(k)))
-        .collect();
+    let simple_poses = simple_robot_poses(simple_chain, &simple_run.trajectory);
     let pose_replay_gap_m = simple_poses
         .iter()
         .zip(&simple_run.generated)
@@ -90,7 +87,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         &arm_chain,
         &Task::from_path(&path),
         &PAPER_ARM_Q_START,
-        &MappingConfig::reference(),
+        &MappingSettings::reference(),
     )?;
     let arm_poses: Vec<Pose> = trajectory
         .joint_rows()
@@ -105,9 +102,9 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         .fold(0.0, f64::max);
     let arm = RobotAlongPath::new(arm_poses.clone(), Point3::origin())?;
 
-    let eps_simple = measured_error(&points, &simple)?;
-    let eps_arm = measured_error(&points, &arm)?;
-    let eps_transported = transported_error(&points, &simple, &eps_simple, &arm)?;
+    let eps_simple = measured_error(points, &simple)?;
+    let eps_arm = measured_error(points, &arm)?;
+    let eps_transported = transported_error(points, &simple, &eps_simple, &arm)?;
     let identity_gap_m = eps_transported
         .iter()
         .zip(&eps_arm)
@@ -119,11 +116,14 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
         table = table.with_tolerance(column, POSITION_TOLERANCE);
     }
     let times = path.times().unwrap_or_default();
-    let series: [(&str, Vec<Vector3<f64>>); 4] = [
-        ("original", points.clone()),
+    let series: [(&str, Vec<Point3<f64>>); 4] = [
+        ("original", points.to_vec()),
         (
             "arm",
-            arm_poses.iter().map(|p| p.translation.vector).collect(),
+            arm_poses
+                .iter()
+                .map(|p| Point3::from(p.translation.vector))
+                .collect(),
         ),
         (
             "p_minus_eps_arm",
@@ -187,7 +187,7 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_newton_mean_error",
         "m",
-        newton_summary.mean_error_m,
+        newton_summary.error.mean_m,
         0.0,
         1e-9,
         "SPEC §6: Newton to 1e-9 m per sample on the same path, the reference",
@@ -203,8 +203,8 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_pipeline_mean_error",
         "m",
-        pipeline.mean_error_m,
-        newton_summary.mean_error_m,
+        pipeline.error.mean_m,
+        newton_summary.error.mean_m,
         VISIBLE_M,
         "the paper's pipeline (the simple robot's increments and turns mapped onto the arm, \
          angle sums of eq 28, null-space posture, one damped closed-loop step per sample) \
@@ -214,13 +214,13 @@ fn run(_context: &Context) -> anyhow::Result<Output> {
     output.summary.push(SummaryRow::against_spec(
         "arm_pipeline_max_error",
         "m",
-        pipeline.max_error_m,
-        newton_summary.max_error_m,
+        pipeline.error.max_m,
+        newton_summary.error.max_m,
         VISIBLE_M,
         &format!(
             "the pipeline's largest position error against Newton's, at sample {} (one \
              step per sample falls behind where the angle sums ask for a fast turn){jump_text}",
-            pipeline.max_error_sample
+            pipeline.error.max_index
         ),
     ));
     output.summary.push(SummaryRow::against_spec(
