@@ -31,11 +31,11 @@ impl Axis {
     #[inline]
     pub(crate) fn unit(self) -> Vector3<f64> {
         match self {
-            Self::Coordinate { index, sign } => {
-                let mut e = Vector3::zeros();
-                e[index] = sign;
-                e
-            }
+            Self::Coordinate { index, sign } => match index {
+                0 => Vector3::new(sign, 0.0, 0.0),
+                1 => Vector3::new(0.0, sign, 0.0),
+                _ => Vector3::new(0.0, 0.0, sign),
+            },
             Self::General(a) => a,
         }
     }
@@ -44,7 +44,13 @@ impl Axis {
     #[inline]
     pub(crate) fn dot(self, v: &Vector3<f64>) -> f64 {
         match self {
-            Self::Coordinate { index, sign } => sign * v[index],
+            Self::Coordinate { index, sign } => {
+                sign * match index {
+                    0 => v.x,
+                    1 => v.y,
+                    _ => v.z,
+                }
+            }
             Self::General(a) => a.dot(v),
         }
     }
@@ -53,11 +59,11 @@ impl Axis {
     #[inline]
     pub(crate) fn reject(self, v: &Vector3<f64>) -> Vector3<f64> {
         match self {
-            Self::Coordinate { index, .. } => {
-                let mut r = *v;
-                r[index] = 0.0;
-                r
-            }
+            Self::Coordinate { index, .. } => match index {
+                0 => Vector3::new(0.0, v.y, v.z),
+                1 => Vector3::new(v.x, 0.0, v.z),
+                _ => Vector3::new(v.x, v.y, 0.0),
+            },
             Self::General(a) => v - a * a.dot(v),
         }
     }
@@ -67,8 +73,11 @@ impl Axis {
     pub(crate) fn triple(self, u: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
         match self {
             Self::Coordinate { index, sign } => {
-                let (i, j) = ((index + 1) % 3, (index + 2) % 3);
-                sign * (u[i] * v[j] - u[j] * v[i])
+                sign * match index {
+                    0 => u.y * v.z - u.z * v.y,
+                    1 => u.z * v.x - u.x * v.z,
+                    _ => u.x * v.y - u.y * v.x,
+                }
             }
             Self::General(a) => a.dot(&u.cross(v)),
         }

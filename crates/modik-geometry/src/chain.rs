@@ -134,6 +134,10 @@ struct CompiledJoint {
     kind: JointKind,
     offset: Offset,
     axis: Axis,
+    /// Whether the frame keeps the base's orientation through this joint
+    /// (it and every joint before it prismatic, with non-rotating offsets):
+    /// its offset and axis then add as they are.
+    unrotated: bool,
 }
 
 impl Chain {
@@ -159,12 +163,19 @@ impl Chain {
             }
         }
         check_pose(joints.len(), &last_from_tool)?;
+        let mut unrotated = true;
         let compiled = joints
             .iter()
-            .map(|j| CompiledJoint {
-                kind: j.kind,
-                offset: Offset::of(&j.parent_from_joint),
-                axis: Axis::of(&j.axis),
+            .map(|j| {
+                let offset = Offset::of(&j.parent_from_joint);
+                unrotated &=
+                    j.kind == JointKind::Prismatic && !matches!(offset, Offset::General(_));
+                CompiledJoint {
+                    kind: j.kind,
+                    offset,
+                    axis: Axis::of(&j.axis),
+                    unrotated,
+                }
             })
             .collect();
         Ok(Self {
@@ -204,6 +215,15 @@ impl Chain {
         );
         let mut base_from_frame = Pose::identity();
         for (i, (joint, &value)) in self.compiled.iter().zip(q).enumerate() {
+            if joint.unrotated {
+                // What the general step computes with the identity rotation.
+                if let Offset::Translation(t) = joint.offset {
+                    base_from_frame.translation.vector += t;
+                }
+                base_from_frame.translation.vector += joint.axis.unit() * value;
+                visit(i, &base_from_frame);
+                continue;
+            }
             joint.offset.apply(&mut base_from_frame);
             // The joint's motion J(q): a rotation only turns the frame, a
             // translation only moves it, a zero value does nothing.

@@ -31,6 +31,32 @@ pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>
     Arguments::of(Axis::of(axis), u, v).map(Arguments::angle)
 }
 
+/// Whether `projected`, the part of `original` normal to an axis, is zero
+/// to rounding (or not a number).
+#[inline]
+fn vanishes(original: &Vector3<f64>, projected: &Vector3<f64>) -> bool {
+    let norm_sq = projected.norm_squared();
+    let floor_sq = DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
+    norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE)
+}
+
+/// The error of a subproblem 1 whose `u` or `v` lies on the axis (built
+/// apart, so that the solving path stays small).
+#[cold]
+fn zero_projection(axis: Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Error {
+    let up = axis.reject(u);
+    let (original, projected) = if vanishes(u, &up) {
+        (u, up)
+    } else {
+        (v, axis.reject(v))
+    };
+    Error::ZeroProjection {
+        axis: array(&axis.unit()),
+        vector: array(original),
+        projected_norm: projected.norm(),
+    }
+}
+
 /// The `atan2` arguments `(y, x) = (⟨ω, u'×v'⟩, ⟨u', v'⟩)` of one
 /// subproblem 1, after its degeneracy checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,20 +66,11 @@ struct Arguments {
 }
 
 impl Arguments {
-    #[inline]
+    #[inline(always)]
     fn of(axis: Axis, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<Self> {
         let (up, vp) = (axis.reject(u), axis.reject(v));
-        for (original, projected) in [(u, &up), (v, &vp)] {
-            let norm_sq = projected.norm_squared();
-            let floor_sq =
-                DEGENERACY_RELATIVE_TOL * DEGENERACY_RELATIVE_TOL * original.norm_squared();
-            if norm_sq.is_nan() || norm_sq <= floor_sq.max(f64::MIN_POSITIVE) {
-                return Err(Error::ZeroProjection {
-                    axis: array(&axis.unit()),
-                    vector: array(original),
-                    projected_norm: norm_sq.sqrt(),
-                });
-            }
+        if vanishes(u, &up) || vanishes(v, &vp) {
+            return Err(zero_projection(axis, u, v));
         }
         Ok(Self {
             y: axis.triple(&up, &vp),
@@ -304,23 +321,23 @@ pub fn subproblem2(
     } else {
         Subproblem2Kind::OneSolution
     };
-    let through = |c: &Vector3<f64>| -> Result<[Arguments; 2]> {
-        let theta_2 = Arguments::of(a2, p, c)?;
-        Ok([Arguments::of(a1, c, q)?, theta_2])
-    };
+    // θ₂ = SP1(a₂, p → c) first, then θ₁ = SP1(a₁, c → q), per branch.
     let base = u1 * alpha + u2 * beta;
-    if gamma_squared > zero {
-        let offset = a3 * gamma_squared.sqrt();
-        Ok(Subproblem2 {
-            plus: through(&(base + offset))?,
-            minus: Some(through(&(base - offset))?),
-            kind,
-        })
+    let two = gamma_squared > zero;
+    let offset = if two {
+        a3 * gamma_squared.sqrt()
     } else {
-        Ok(Subproblem2 {
-            plus: through(&base)?,
-            minus: None,
-            kind,
-        })
-    }
+        Vector3::zeros()
+    };
+    let c_plus = base + offset;
+    let plus_2 = Arguments::of(a2, p, &c_plus)?;
+    let plus = [Arguments::of(a1, &c_plus, q)?, plus_2];
+    let minus = if two {
+        let c_minus = base - offset;
+        let minus_2 = Arguments::of(a2, p, &c_minus)?;
+        Some([Arguments::of(a1, &c_minus, q)?, minus_2])
+    } else {
+        None
+    };
+    Ok(Subproblem2 { plus, minus, kind })
 }
