@@ -1,13 +1,12 @@
 //! `modik catalog`: the built-in catalogs and arm as files to copy and edit.
 
-use std::io::Write as _;
-
 use anyhow::{Context as _, Result};
 use modik_mapping::paper_arm_description;
 use modik_modular::Catalog;
 
 use crate::atomic::write_atomically;
 use crate::cli::{BuiltIn, CatalogArgs, FormatName};
+use crate::output::write_stdout;
 
 /// Runs `modik catalog`.
 ///
@@ -20,10 +19,7 @@ pub fn run(args: &CatalogArgs) -> Result<()> {
     };
     match &args.out {
         Some(file) => write_atomically(file, text.as_bytes()),
-        None => std::io::stdout()
-            .lock()
-            .write_all(text.as_bytes())
-            .context("cannot write to standard output"),
+        None => write_stdout(text.as_bytes()),
     }
 }
 

@@ -5,6 +5,7 @@ mod atomic;
 mod catalog;
 mod cli;
 mod input;
+mod output;
 mod progress;
 mod rank;
 mod track;
@@ -24,6 +25,7 @@ fn main() -> ExitCode {
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.is::<output::StdoutClosed>() => ExitCode::from(output::CLOSED_STATUS),
         Err(error) => {
             eprintln!("error: {}", input::one_line(&format!("{error:#}")));
             ExitCode::FAILURE

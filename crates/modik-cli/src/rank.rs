@@ -13,6 +13,7 @@ use serde::Serialize;
 use crate::atomic::write_atomically;
 use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
 use crate::input::{CatalogInput, PathInput, load_catalog, load_path};
+use crate::output::write_stdout;
 use crate::progress::Progress;
 
 /// The `schema` value of the JSON document (docs/search-json.md).
@@ -151,10 +152,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
     progress.finish();
     let ranking = searched.with_context(|| format!("{catalog_source} on {path_source}"))?;
 
-    print!(
-        "{}",
-        table(&ranking, catalog.name(), &path_source, path.point_count())
-    );
+    write_stdout(table(&ranking, catalog.name(), &path_source, path.point_count()).as_bytes())?;
     if let Some(file) = &args.json {
         let document = Document {
             schema: JSON_SCHEMA,
@@ -305,10 +303,12 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
             .zip(widths)
             .enumerate()
             .map(|(i, (cell, width))| {
+                // Padded by hand: `format!`'s width is limited to u16::MAX.
+                let pad = " ".repeat(width.saturating_sub(cell.len()));
                 if i == 1 {
-                    format!("{cell:<width$}")
+                    format!("{cell}{pad}")
                 } else {
-                    format!("{cell:>width$}")
+                    format!("{pad}{cell}")
                 }
             })
             .collect();

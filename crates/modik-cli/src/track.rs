@@ -1,7 +1,5 @@
 //! `modik track`: an arm's joint trajectory along a path, with diagnostics.
 
-use std::io::Write as _;
-
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
 use modik_mapping::{Chain, MappingSettings, PAPER_ARM_Q_START, Task, Trajectory, track};
@@ -12,6 +10,7 @@ use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_a
 use crate::atomic::write_atomically;
 use crate::cli::{CurveName, ModeName, TrackArgs};
 use crate::input::{ArmInput, CatalogInput, PathInput, load_arm, load_catalog, load_path};
+use crate::output::write_stdout;
 
 /// Runs `modik track`.
 ///
@@ -58,10 +57,7 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     let bytes = csv_bytes(&chain, &task, path.times(), &trajectory)?;
     match &args.out {
         Some(file) => write_atomically(file, &bytes)?,
-        None => std::io::stdout()
-            .lock()
-            .write_all(&bytes)
-            .context("cannot write to standard output")?,
+        None => write_stdout(&bytes)?,
     }
     let summary = trajectory.summary();
     let against = match &args.increments_from {

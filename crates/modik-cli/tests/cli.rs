@@ -457,3 +457,107 @@ fn track_maps_a_configuration_s_increments_onto_the_arm() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 12: a reader that closes the pipe early (`modik rank | head -c 10`)
+/// ends the program quietly with the status of SIGPIPE, not a panic.
+#[test]
+fn a_closed_stdout_ends_quietly_with_the_sigpipe_status() {
+    use std::process::Stdio;
+    let dir = scratch("closed-stdout");
+    let mut child = Command::new(BIN)
+        .args(["rank", "--points", "50"])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(
+        output.status.code(),
+        Some(141),
+        "stderr: {}",
+        stderr(&output)
+    );
+    assert_eq!(stderr(&output), "");
+}
+
+/// Issue 12: a full disk behind `> /dev/full` is an error message, exit 1.
+#[test]
+fn a_full_stdout_is_an_error_message() {
+    let dir = scratch("full-stdout");
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // No /dev/full on this system: nothing to test.
+    };
+    let output = Command::new(BIN)
+        .args(["rank", "--points", "20"])
+        .current_dir(&dir)
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1), "stderr: {}", stderr(&output));
+    let message = stderr(&output);
+    assert!(
+        message.starts_with("error: cannot write to standard output"),
+        "{message}"
+    );
+    assert_eq!(message.lines().count(), 1, "{message}");
+}
+
+/// Issue 12: a label longer than `format!`'s width limit (u16::MAX) is
+/// printed in the table, not a panic.
+#[test]
+fn a_label_of_65534_characters_is_printed() {
+    let dir = scratch("long-label");
+    let catalog = stdout(&modik(&dir, &["catalog", "simple-robot"]));
+    let long = "x".repeat(65_534);
+    let catalog = catalog.replacen("label = \"1\"", &format!("label = \"{long}\""), 1);
+    std::fs::write(dir.join("long.toml"), catalog).unwrap();
+    let output = modik(&dir, &["rank", "long.toml", "--points", "20", "--top", "3"]);
+    assert_success(&output);
+    assert!(stdout(&output).contains(&long));
+}
+
+/// Issue 12: finite range ends whose width overflows are refused at load,
+/// naming the file, module and range (they used to panic in the split).
+#[test]
+fn a_range_too_wide_to_subtract_is_refused() {
+    let dir = scratch("wide-range");
+    let catalog = stdout(&modik(&dir, &["catalog", "three-stage-robot"]));
+    let first = catalog.find("ranges = [[").unwrap();
+    let end = first + catalog[first..].find('\n').unwrap();
+    let catalog = format!(
+        "{}ranges = [[-1e308, 1e308]]{}",
+        &catalog[..first],
+        &catalog[end..]
+    );
+    std::fs::write(dir.join("wide.toml"), catalog).unwrap();
+    assert_bad_input(
+        &dir,
+        &["rank", "wide.toml", "--points", "20", "--start", "middle"],
+        &["wide.toml", "ranges", "too wide"],
+    );
+}
+
+/// Issue 12: an error's cause is printed once, not once in the message and
+/// again as its source.
+#[test]
+fn a_missing_path_file_is_named_once_with_its_cause() {
+    let dir = scratch("missing-path");
+    for command in ["rank", "track"] {
+        let output = modik(&dir, &[command, "--path", "missing.csv"]);
+        assert_eq!(
+            output.status.code(),
+            Some(1),
+            "{command}: {}",
+            stderr(&output)
+        );
+        let message = stderr(&output);
+        assert_eq!(
+            message.matches("os error 2").count(),
+            1,
+            "{command}: {message}"
+        );
+        assert!(message.contains("missing.csv"), "{message}");
+    }
+}

@@ -146,13 +146,14 @@ impl Chain {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a non-finite transform or axis,
-    /// [`Error::InvalidLimits`] for empty or non-finite limits.
+    /// [`Error::InvalidLimits`] for inverted or non-finite limits, or limits
+    /// whose width `upper − lower` overflows.
     pub fn new(joints: Vec<Joint>, last_from_tool: Pose) -> Result<Self> {
         for (index, joint) in joints.iter().enumerate() {
             check_pose(index, &joint.parent_from_joint)?;
             check_vector(index, "axis", &joint.axis)?;
             if let Some(l) = joint.limits
-                && !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper)
+                && !(l.lower <= l.upper && (l.upper - l.lower).is_finite())
             {
                 return Err(Error::InvalidLimits {
                     index,

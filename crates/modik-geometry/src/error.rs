@@ -49,8 +49,11 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
-    /// Joint limits with `lower > upper` (or non-finite).
-    #[error("joint {index} ('{name}'): limits [{lower}, {upper}] are empty or not finite")]
+    /// Joint limits with `lower > upper`, non-finite, or so wide that
+    /// `upper − lower` overflows.
+    #[error(
+        "joint {index} ('{name}'): limits [{lower}, {upper}] are inverted, not finite or too wide (their width must be a finite number)"
+    )]
     InvalidLimits {
         /// Index of the joint in the chain.
         index: usize,

@@ -182,12 +182,13 @@ pub enum Error {
         upper: f64,
     },
     /// Tracking stopped at a sample; the samples before it are kept.
-    #[error("sample {sample}: {source}")]
+    #[error("sample {sample}: {error}")]
     SampleFailed {
         /// Index of the first failing sample.
         sample: usize,
-        /// Why it failed.
-        source: Box<Error>,
+        /// Why it failed (in the message, not a separate source, so that a
+        /// chain of causes prints it once).
+        error: Box<Error>,
         /// The trajectory of the samples before `sample`.
         completed: Box<Trajectory>,
     },

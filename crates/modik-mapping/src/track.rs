@@ -48,7 +48,7 @@ pub fn track(
             Err(error) => {
                 return Err(Error::SampleFailed {
                     sample: k,
-                    source: Box::new(error),
+                    error: Box::new(error),
                     completed: Box::new(trajectory),
                 });
             }

@@ -43,14 +43,17 @@ fn parallel_slides() -> Chain {
     .unwrap()
 }
 
-/// Unwraps a [`Error::SampleFailed`] into its sample, cause and completed length.
+/// Unwraps a [`Error::SampleFailed`] into its sample, cause and completed
+/// length, checking that the cause is in the message once and not also a
+/// separate source (issue 12: a chain of causes printed it twice).
 fn sample_failure(error: Error) -> (usize, Error, usize) {
+    assert!(std::error::Error::source(&error).is_none(), "{error:?}");
     match error {
         Error::SampleFailed {
             sample,
-            source,
+            error,
             completed,
-        } => (sample, *source, completed.len()),
+        } => (sample, *error, completed.len()),
         other => panic!("expected SampleFailed, got {other:?}"),
     }
 }

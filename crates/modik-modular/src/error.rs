@@ -141,9 +141,10 @@ pub enum Error {
         found: usize,
     },
     /// A joint range that is empty (`lower = upper`), inverted
-    /// (`lower > upper`) or not finite.
+    /// (`lower > upper`), not finite, or so wide that `upper − lower`
+    /// overflows.
     #[error(
-        "{at}: range {dof} is [{lower}, {upper}] (m or rad), which is empty, inverted or not finite"
+        "{at}: range {dof} is [{lower}, {upper}] (m or rad), which is empty, inverted, not finite or too wide (its width must be a finite number)"
     )]
     InvalidRange {
         /// Where the range is.

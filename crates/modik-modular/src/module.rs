@@ -311,7 +311,7 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         Some(ranges) => {
             let mut out = Vec::with_capacity(ranges.len());
             for (dof, &[lower, upper]) in ranges.iter().enumerate() {
-                if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+                if !(lower < upper && (upper - lower).is_finite()) {
                     return Err(Error::InvalidRange {
                         at: loc.module("ranges"),
                         dof,

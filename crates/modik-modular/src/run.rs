@@ -35,7 +35,7 @@ impl JointStart {
                 .map(|i| limits(i).map_or(0.0, |l| l.lower))
                 .collect()),
             JointStart::Middle => Ok((0..joints.len())
-                .map(|i| limits(i).map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
+                .map(|i| limits(i).map_or(0.0, |l| l.lower + 0.5 * l.span()))
                 .collect()),
             JointStart::Values(values) => {
                 if values.len() != joints.len() {

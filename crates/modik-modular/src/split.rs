@@ -146,7 +146,8 @@ impl Splitter {
     fn group(&mut self) {
         self.members.clear();
         self.groups.clear();
-        for e in &self.entries {
+        for index in 0..self.entries.len() {
+            let e = self.entries[index];
             // The direction's group and its sense in it, from the one pass
             // over the groups (a new direction starts its own group, sense +1).
             let found = self.groups.iter().enumerate().find_map(|(g, d)| {
@@ -165,21 +166,27 @@ impl Splitter {
                 self.groups.push(e.direction);
                 (self.groups.len() - 1, 1.0)
             });
-            let (lo, hi) = if sign > 0.0 {
-                (e.lo, e.hi)
-            } else {
-                (-e.hi, -e.lo)
-            };
-            self.members.push(Member {
-                joint: e.joint,
-                group,
-                sign,
-                lo,
-                hi,
-                contribution: 0.0,
-                active: true,
-            });
+            self.add_member(&e, group, sign);
         }
+    }
+
+    /// Adds `entry` to `group`, moving in the group direction's sense when
+    /// `sign` is +1 and against it when −1.
+    fn add_member(&mut self, entry: &Entry, group: usize, sign: f64) {
+        let (lo, hi) = if sign > 0.0 {
+            (entry.lo, entry.hi)
+        } else {
+            (-entry.hi, -entry.lo)
+        };
+        self.members.push(Member {
+            joint: entry.joint,
+            group,
+            sign,
+            lo,
+            hi,
+            contribution: 0.0,
+            active: true,
+        });
     }
 
     /// Divides `target` among the pushed joints: least-squares components
@@ -201,24 +208,30 @@ impl Splitter {
     }
 
     /// Divides a rotation `amount` about `axis` among the pushed joints, all
-    /// of which must be parallel to `axis`.
+    /// of which turn about `axis` (to the caller's tolerance): one group,
+    /// each joint in its sense about `axis`.
     pub(crate) fn split_scalar(
         &mut self,
         axis: &Vector3<f64>,
         amount: f64,
         out: &mut [f64],
     ) -> bool {
-        self.group();
-        let Some(first) = self.groups.first() else {
+        if self.entries.is_empty() {
             return false;
-        };
-        debug_assert_eq!(self.groups.len(), 1, "rotation joints must be parallel");
-        let along = if first.dot(axis) >= 0.0 {
-            amount
-        } else {
-            -amount
-        };
-        let clamped = self.distribute(0, along);
+        }
+        self.members.clear();
+        self.groups.clear();
+        self.groups.push(*axis);
+        for index in 0..self.entries.len() {
+            let entry = self.entries[index];
+            let sign = if entry.direction.dot(axis) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            self.add_member(&entry, 0, sign);
+        }
+        let clamped = self.distribute(0, amount);
         self.write(out);
         clamped
     }
@@ -523,6 +536,21 @@ mod tests {
                 assert!((c - r).abs() <= tol::COMPOSE, "{out:?} vs {reference:?}");
             }
         }
+    }
+
+    /// Issue 12: two revolute axes 1e-9 apart (each within the planar
+    /// method's tolerance of the normal) are two groups of the translation
+    /// split, but one rotation: shared, no assertion.
+    #[test]
+    fn nearly_parallel_rotation_axes_share_one_rotation() {
+        let tilted = Vector3::new(1.5e-9, 1.0, 0.0).normalize();
+        let mut s = Splitter::default();
+        s.push(0, Vector3::y(), limits(-1.0, 1.0), 0.0);
+        s.push(1, -tilted, limits(-1.0, 1.0), 0.0);
+        let mut out = [0.0; 2];
+        assert!(!s.split_scalar(&Vector3::y(), 0.2, &mut out));
+        assert!((out[0] - 0.1).abs() <= tol::COMPOSE, "{out:?}");
+        assert!((out[1] + 0.1).abs() <= tol::COMPOSE, "{out:?}");
     }
 
     #[test]

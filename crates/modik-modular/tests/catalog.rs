@@ -211,6 +211,18 @@ fn an_inverted_range_is_rejected() {
     assert!(err.to_string().contains("[1, -1]"), "{err}");
 }
 
+/// Issue 12: finite ends whose width overflows passed validation and then
+/// made NaN bounds in the split (a panic in `f64::clamp`).
+#[test]
+fn a_range_too_wide_to_subtract_is_rejected() {
+    let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[-1e308, 1e308]]"));
+    assert!(
+        matches!(err, Error::InvalidRange { lower, upper, .. } if lower == -1e308 && upper == 1e308),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("too wide"), "{err}");
+}
+
 #[test]
 fn a_range_count_other_than_the_dof_is_rejected() {
     let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[0.0, 1.0], [0.0, 2.0]]"));

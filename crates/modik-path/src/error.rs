@@ -117,22 +117,21 @@ pub enum Error {
         limit: usize,
     },
     /// A CSV file could not be opened.
-    #[error("cannot open csv file {path}: {source}", path = path.display())]
+    #[error("cannot open csv file {path}: {error}", path = path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        /// The underlying error (in the message, not a separate source, so
+        /// that a chain of causes prints it once).
+        error: std::io::Error,
     },
     /// The CSV reader failed (I/O or invalid UTF-8) at a line.
-    #[error("csv line {line}: {source}")]
+    #[error("csv line {line}: {error}")]
     CsvRead {
         /// 1-based line number.
         line: u64,
-        /// The underlying error.
-        #[source]
-        source: csv::Error,
+        /// The underlying error (in the message only, as for `Io`).
+        error: csv::Error,
     },
     /// The first CSV record has neither 3 (`x,y,z`) nor 4 (`t,x,y,z`) fields.
     #[error("csv line {line}: expected 3 fields (x,y,z) or 4 (t,x,y,z), found {found}")]

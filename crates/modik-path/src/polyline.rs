@@ -44,7 +44,7 @@ impl Samples {
             match read {
                 Ok(true) => {}
                 Ok(false) => break,
-                Err(source) => return Err(Error::CsvRead { line, source }),
+                Err(error) => return Err(Error::CsvRead { line, error }),
             }
             let layout = match names {
                 Some(layout) => layout,
@@ -101,9 +101,9 @@ impl Samples {
     /// [`Error::Io`] when the file cannot be opened, else as [`Samples::read_csv`].
     pub fn read_csv_file(path: impl AsRef<std::path::Path>) -> Result<Self> {
         let path = path.as_ref();
-        let file = std::fs::File::open(path).map_err(|source| Error::Io {
+        let file = std::fs::File::open(path).map_err(|error| Error::Io {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Self::read_csv(std::io::BufReader::new(file))
     }
