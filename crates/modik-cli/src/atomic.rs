@@ -1,5 +1,6 @@
 //! Atomic file writes: a temporary file in the target's directory, then a
-//! rename, so an interrupted run never leaves a half-written result.
+//! rename, so an interrupted run never leaves a half-written result; and the
+//! check, before any work, that no output is an input or another output.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
@@ -15,12 +16,24 @@ use anyhow::{Context as _, Result};
 /// # Errors
 /// When the directory is missing or not writable, or the disk is full; the
 /// message names `path`.
+///
+/// A symbolic link is written through: the file it points to is replaced and
+/// the link kept. An existing file keeps its permissions.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
+    let target = match fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => {
+            fs::canonicalize(path).with_context(|| format!("cannot write {}", path.display()))?
+        }
+        _ => path.to_owned(),
+    };
+    let path = target.as_path();
     let (temporary, mut file) =
         create_temporary(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let permissions = fs::metadata(path).ok().map(|meta| meta.permissions());
     let written = file
         .write_all(contents)
         .and_then(|()| file.sync_all())
+        .and_then(|()| permissions.map_or(Ok(()), |p| file.set_permissions(p)))
         .and_then(|()| {
             drop(file);
             fs::rename(&temporary, path)
@@ -30,6 +43,61 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
         let _ = fs::remove_file(&temporary);
         anyhow::Error::new(error).context(format!("cannot write {}", path.display()))
     })
+}
+
+/// What identifies a file: its device and inode when it exists (so two
+/// names, links or `./` spellings of one file compare equal), else its
+/// canonical directory and name.
+#[derive(Debug, PartialEq, Eq)]
+enum Identity {
+    Existing(u64, u64),
+    New(PathBuf),
+}
+
+fn identity(path: &Path) -> Option<Identity> {
+    use std::os::unix::fs::MetadataExt as _;
+    if let Ok(meta) = fs::metadata(path) {
+        return Some(Identity::Existing(meta.dev(), meta.ino()));
+    }
+    let directory = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    Some(Identity::New(
+        fs::canonicalize(directory).ok()?.join(path.file_name()?),
+    ))
+}
+
+/// Refuses, before any work, an output that is one of the inputs or one of
+/// the other outputs (by file identity, not by name). `inputs` and `outputs`
+/// are `(what, path)`, e.g. `("--json", "out.json")`.
+///
+/// # Errors
+/// Naming both uses of the file.
+pub fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
+    for (k, (what, output)) in outputs.iter().enumerate() {
+        let Some(id) = identity(output) else { continue };
+        let clash = inputs
+            .iter()
+            .chain(&outputs[..k])
+            .find(|(_, other)| identity(other).as_ref() == Some(&id));
+        if let Some((other_what, other)) = clash {
+            anyhow::bail!(
+                "{what} {} is the same file as {other_what} {}: refusing to overwrite it",
+                output.display(),
+                other.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The given ones of optional `(what, path)` arguments.
+pub fn present<'a>(arguments: &[(&'a str, &'a Option<PathBuf>)]) -> Vec<(&'a str, &'a Path)> {
+    arguments
+        .iter()
+        .filter_map(|(what, path)| path.as_deref().map(|path| (*what, path)))
+        .collect()
 }
 
 /// Creates a new, uniquely named temporary file in `path`'s directory.
@@ -86,6 +154,45 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names, ["out.json"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_symlink_is_written_through_and_permissions_are_kept() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = scratch("symlink");
+        let real = dir.join("real.csv");
+        fs::write(&real, "old").unwrap();
+        fs::set_permissions(&real, fs::Permissions::from_mode(0o600)).unwrap();
+        let link = dir.join("link.csv");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        write_atomically(&link, b"new").unwrap();
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read_to_string(&real).unwrap(), "new");
+        let mode = fs::metadata(&real).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_output_that_is_an_input_or_another_output_is_refused() {
+        let dir = scratch("identity");
+        let input = dir.join("pool.toml");
+        fs::write(&input, "x").unwrap();
+        let other_name = dir.join(".").join("pool.toml");
+        let error = check_outputs(&[("catalog", &input)], &[("--json", &other_name)]).unwrap_err();
+        assert!(error.to_string().contains("same file"), "{error}");
+        let (a, b) = (dir.join("a.out"), dir.join("sub/../a.out"));
+        fs::create_dir_all(dir.join("sub")).unwrap();
+        let error = check_outputs(&[], &[("--json", &a), ("--csv", &b)]).unwrap_err();
+        assert!(error.to_string().contains("--csv"), "{error}");
+        assert!(check_outputs(&[("catalog", &input)], &[("--json", &a)]).is_ok());
+        assert_eq!(fs::read_to_string(&input).unwrap(), "x");
         fs::remove_dir_all(&dir).unwrap();
     }
 

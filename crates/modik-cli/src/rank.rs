@@ -10,7 +10,7 @@ use modik_search::{
 };
 use serde::Serialize;
 
-use crate::atomic::write_atomically;
+use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
 use crate::input::{CatalogInput, PathInput, load_catalog, load_path};
 use crate::output::write_stdout;
@@ -129,6 +129,9 @@ impl<'a> CsvRow<'a> {
 /// Bad input files or options, and search failures, each as one line
 /// naming the file or option.
 pub fn run(args: &RankArgs) -> Result<()> {
+    let inputs = [("catalog", &args.catalog), ("--path", &args.path.path)];
+    let outputs = [("--json", &args.json), ("--csv", &args.csv)];
+    check_outputs(&present(&inputs), &present(&outputs))?;
     let CatalogInput {
         catalog,
         source: catalog_source,

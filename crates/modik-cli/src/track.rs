@@ -7,7 +7,7 @@ use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
 use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_arm};
 
-use crate::atomic::write_atomically;
+use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, ModeName, TrackArgs};
 use crate::input::{ArmInput, CatalogInput, PathInput, load_arm, load_catalog, load_path};
 use crate::output::write_stdout;
@@ -18,6 +18,12 @@ use crate::output::write_stdout;
 /// Bad input files or options, and tracking failures (with the sample),
 /// each as one line.
 pub fn run(args: &TrackArgs) -> Result<()> {
+    let inputs = [
+        ("arm", &args.arm),
+        ("--path", &args.path.path),
+        ("--catalog", &args.catalog),
+    ];
+    check_outputs(&present(&inputs), &present(&[("--out", &args.out)]))?;
     let ArmInput { chain, built_in } = load_arm(args.arm.as_deref())?;
     let arm_source = args
         .arm

@@ -561,3 +561,51 @@ fn a_missing_path_file_is_named_once_with_its_cause() {
         assert!(message.contains("missing.csv"), "{message}");
     }
 }
+
+/// Issue 12: an output that is an input (by identity, not by name) or two
+/// outputs on one file are refused before any work, and the input survives.
+#[test]
+fn an_output_onto_an_input_or_another_output_is_refused() {
+    let dir = scratch("clobber");
+    let catalog = stdout(&modik(&dir, &["catalog", "simple-robot"]));
+    std::fs::write(dir.join("pool.toml"), &catalog).unwrap();
+    std::fs::write(dir.join("tp.csv"), "0,0,0\n1,0,0\n1,1,0\n").unwrap();
+    let arm = stdout(&modik(&dir, &["catalog", "arm"]));
+    std::fs::write(dir.join("arm.toml"), &arm).unwrap();
+    for (args, needles) in [
+        (
+            vec!["rank", "pool.toml", "--json", "./pool.toml"],
+            ["--json", "same file"],
+        ),
+        (
+            vec!["rank", "pool.toml", "--path", "tp.csv", "--csv", "tp.csv"],
+            ["--csv", "same file"],
+        ),
+        (
+            vec![
+                "rank", "--points", "20", "--json", "x.out", "--csv", "x.out",
+            ],
+            ["--csv", "--json"],
+        ),
+        (
+            vec!["track", "arm.toml", "-o", "arm.toml"],
+            ["--out", "same file"],
+        ),
+        (
+            vec!["track", "--path", "tp.csv", "-o", "tp.csv"],
+            ["--out", "same file"],
+        ),
+    ] {
+        assert_bad_input(&dir, &args, &needles);
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.join("pool.toml")).unwrap(),
+        catalog
+    );
+    assert_eq!(std::fs::read_to_string(dir.join("arm.toml")).unwrap(), arm);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("tp.csv")).unwrap(),
+        "0,0,0\n1,0,0\n1,1,0\n"
+    );
+    assert!(!dir.join("x.out").exists());
+}
