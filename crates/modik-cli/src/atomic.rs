@@ -5,8 +5,29 @@
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::{Context as _, Result};
+
+/// The temporary files being written, for [`remove_temporaries`].
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary file still being written: what the signal
+/// handler does before the program ends on SIGINT, SIGTERM or SIGHUP.
+pub fn remove_temporaries() {
+    if let Ok(temporaries) = TEMPORARIES.lock() {
+        for temporary in temporaries.iter() {
+            // Best effort: the program is ending.
+            let _ = fs::remove_file(temporary);
+        }
+    }
+}
+
+fn forget_temporary(temporary: &Path) {
+    if let Ok(mut temporaries) = TEMPORARIES.lock() {
+        temporaries.retain(|t| t != temporary);
+    }
+}
 
 /// Writes `contents` to `path` atomically: the bytes go to a new temporary
 /// file beside `path`, are flushed to disk, and the temporary file is renamed
@@ -38,11 +59,13 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
             drop(file);
             fs::rename(&temporary, path)
         });
-    written.map_err(|error| {
+    let outcome = written.map_err(|error| {
         // Best effort: the write already failed, and that is the error to report.
         let _ = fs::remove_file(&temporary);
         anyhow::Error::new(error).context(format!("cannot write {}", path.display()))
-    })
+    });
+    forget_temporary(&temporary);
+    outcome
 }
 
 /// What identifies a file: its device and inode when it exists (so two
@@ -120,7 +143,12 @@ fn create_temporary(path: &Path) -> io::Result<(PathBuf, File)> {
             .create_new(true)
             .open(&temporary)
         {
-            Ok(file) => return Ok((temporary, file)),
+            Ok(file) => {
+                if let Ok(mut temporaries) = TEMPORARIES.lock() {
+                    temporaries.push(temporary.clone());
+                }
+                return Ok((temporary, file));
+            }
             Err(error) if error.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => {
                 attempt += 1;
             }

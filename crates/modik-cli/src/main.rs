@@ -16,7 +16,16 @@ use clap::Parser as _;
 
 use crate::cli::{Cli, Command};
 
+/// The exit status after SIGINT, SIGTERM or SIGHUP (128 + SIGINT's 2).
+const INTERRUPTED_STATUS: i32 = 130;
+
 fn main() -> ExitCode {
+    // An interrupted run leaves no temporary file behind; without a handler
+    // (it failed to install) the run is still correct, only uncleaned.
+    let _ = ctrlc::set_handler(|| {
+        atomic::remove_temporaries();
+        std::process::exit(INTERRUPTED_STATUS);
+    });
     let cli = Cli::parse();
     let outcome = match &cli.command {
         Command::Rank(args) => rank::run(args),

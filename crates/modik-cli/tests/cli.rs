@@ -609,3 +609,39 @@ fn an_output_onto_an_input_or_another_output_is_refused() {
     );
     assert!(!dir.join("x.out").exists());
 }
+
+/// Issue 12: a run interrupted by SIGINT, at whatever moment, leaves no
+/// hidden temporary file behind (a 54 MB one was left before). The delays
+/// span the computation and the write of a ~60 MB result.
+#[test]
+fn an_interrupted_run_leaves_no_temporary_file() {
+    let dir = scratch("interrupted");
+    for delay_ms in [200, 500, 700, 900, 1100, 1300] {
+        let mut child = Command::new(BIN)
+            .args(["track", "--points", "150000", "-o", "big.csv"])
+            .current_dir(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status();
+        let status = child.wait().unwrap();
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|name| name.ends_with(".tmp"))
+            .collect();
+        assert!(
+            leftovers.is_empty(),
+            "after {delay_ms} ms ({status:?}): {leftovers:?}"
+        );
+        assert!(
+            status.success() || status.code() == Some(130),
+            "after {delay_ms} ms: {status:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
