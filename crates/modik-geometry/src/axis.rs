@@ -5,6 +5,23 @@
 
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
+/// The unit vector along `v`, or `None` when `v` has no direction (zero
+/// or not finite). The vector is scaled by its largest component before it
+/// is normalised, so no magnitude a finite `f64` can hold overflows or
+/// underflows (`[1e200, 0, 0]` is the x axis, not a zero vector), and a
+/// vector that is already unit to rounding is kept as it is (so a saved
+/// axis reads back bit for bit).
+pub fn unit_axis(v: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
+    let largest = v.amax();
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    if (v.norm() - 1.0).abs() <= 4.0 * f64::EPSILON {
+        return Some(Unit::new_unchecked(*v));
+    }
+    Some(Unit::new_normalize(v / largest))
+}
+
 /// A unit axis through the origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Axis {
@@ -140,6 +157,20 @@ impl Axis {
 mod tests {
     use super::*;
     use modik_testkit::{SeededRng, tol};
+
+    /// Issue 12: huge and tiny finite vectors have directions; zero and
+    /// non-finite ones have none.
+    #[test]
+    fn unit_axis_scales_before_normalising() {
+        let x = unit_axis(&Vector3::new(1e200, 0.0, 0.0)).map(|u| u.into_inner());
+        assert_eq!(x, Some(Vector3::x()));
+        let tiny = unit_axis(&Vector3::new(0.0, 3e-320, 4e-320)).map(|u| u.into_inner());
+        assert!(tiny.is_some_and(|t| (t - Vector3::new(0.0, 0.6, 0.8)).norm() <= tol::COMPOSE));
+        assert_eq!(unit_axis(&Vector3::zeros()), None);
+        assert_eq!(unit_axis(&Vector3::new(f64::INFINITY, 0.0, 0.0)), None);
+        let saved = Vector3::new(0.6, 0.8, 0.0);
+        assert_eq!(unit_axis(&saved).map(|u| u.into_inner()), Some(saved));
+    }
 
     /// Every signed coordinate axis gives the general form's values: the
     /// products it skips are exact zeros.

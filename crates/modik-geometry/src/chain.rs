@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::axis::Axis;
 use crate::error::{Error, Result};
 use crate::se3::Pose;
-use crate::so3::exp_so3;
+use crate::so3::{MAX_ROTATION_ANGLE_RAD, exp_so3, rotation_angle};
 
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -446,6 +446,14 @@ impl TryFrom<ChainDescription> for Chain {
                     let r = Vector3::from(rotation_vector_rad);
                     check_vector(index, "translation_m", &t)?;
                     check_vector(index, "rotation_vector_rad", &r)?;
+                    let angle_rad = rotation_angle(&r);
+                    if angle_rad > MAX_ROTATION_ANGLE_RAD {
+                        return Err(Error::RotationTooLarge {
+                            index,
+                            value: rotation_vector_rad,
+                            angle_rad,
+                        });
+                    }
                     pending *= Isometry3::from_parts(Translation3::from(t), exp_so3(&r));
                     continue;
                 }
@@ -462,7 +470,7 @@ impl TryFrom<ChainDescription> for Chain {
             };
             let axis_vector = Vector3::from(axis);
             check_vector(index, "axis", &axis_vector)?;
-            let axis = Unit::try_new(axis_vector, f64::EPSILON).ok_or(Error::InvalidAxis {
+            let axis = crate::axis::unit_axis(&axis_vector).ok_or(Error::InvalidAxis {
                 what: "joint axis",
                 value: axis,
             })?;

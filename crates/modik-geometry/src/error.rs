@@ -39,6 +39,19 @@ pub enum Error {
         /// The value given.
         value: [f64; 3],
     },
+    /// A fixed element's rotation vector turns by more than
+    /// [`MAX_ROTATION_ANGLE_RAD`](crate::MAX_ROTATION_ANGLE_RAD).
+    #[error(
+        "chain element {index}: rotation_vector_rad {value:?} turns by {angle_rad:e} rad, more than the 1e3 rad accepted (give the angle modulo 2π)"
+    )]
+    RotationTooLarge {
+        /// Index of the element in the chain description.
+        index: usize,
+        /// The rotation vector given.
+        value: [f64; 3],
+        /// Its angle, rad.
+        angle_rad: f64,
+    },
     /// A chain element carries a non-finite number.
     #[error("chain element {index}: {what} is not finite ({value})")]
     NonFinite {

@@ -7,6 +7,22 @@ pub(crate) fn sinc(x: f64) -> f64 {
     if x == 0.0 { 1.0 } else { x.sin() / x }
 }
 
+/// The largest rotation-vector angle a file may give, rad (about 159
+/// turns). An `f64` angle of 1e3 rad is exact to 1.1e-13 rad; one of 1e200
+/// rad (which overflows `|ω|²`) is not a rotation anyone means, so readers
+/// refuse angles beyond this rather than return an arbitrary rotation.
+pub const MAX_ROTATION_ANGLE_RAD: f64 = 1e3;
+
+/// The angle `|ω|` of a rotation vector, without overflow for any finite
+/// `ω` (scaled by its largest component first).
+pub fn rotation_angle(omega: &Vector3<f64>) -> f64 {
+    let largest = omega.amax();
+    if largest == 0.0 || !largest.is_finite() {
+        return largest;
+    }
+    largest * (omega / largest).norm()
+}
+
 /// Rotation by `angle` (rad) about the x axis, `R_x`.
 pub fn rot_x(angle: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle)

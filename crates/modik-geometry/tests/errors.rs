@@ -120,6 +120,44 @@ fn zero_axis_is_invalid() {
     assert!(err.to_string().contains("[0.0, 0.0, 0.0]"), "{err}");
 }
 
+/// Issue 12: `[1e200, 0, 0]` is the x axis, not a zero axis.
+#[test]
+fn a_huge_axis_is_its_direction() {
+    let description = ChainDescription {
+        elements: vec![ChainElement::Prismatic {
+            name: "x".into(),
+            axis: [1e200, 0.0, 0.0],
+            limits_m: None,
+        }],
+    };
+    let chain = Chain::try_from(description).unwrap();
+    assert_eq!(chain.joints()[0].axis.into_inner(), Vector3::x());
+}
+
+/// Issue 12: a fixed element turning by 1e200 rad is refused, naming it.
+#[test]
+fn a_rotation_of_1e200_rad_is_refused() {
+    let description = ChainDescription {
+        elements: vec![
+            ChainElement::Revolute {
+                name: "q1".into(),
+                axis: [0.0, 0.0, 1.0],
+                limits_rad: None,
+            },
+            ChainElement::Fixed {
+                translation_m: [0.0; 3],
+                rotation_vector_rad: [1e200, 0.0, 0.0],
+            },
+        ],
+    };
+    let err = Chain::try_from(description).unwrap_err();
+    assert!(
+        matches!(err, Error::RotationTooLarge { index: 1, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("element 1"), "{err}");
+}
+
 #[test]
 fn unknown_chain_field_is_rejected() {
     let text = r#"{"elements":[{"type":"revolute","name":"a","axis":[0,0,1],"colour":"red"}]}"#;

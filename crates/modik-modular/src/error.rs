@@ -164,6 +164,19 @@ pub enum Error {
         /// The mass given, kg.
         mass_kg: f64,
     },
+    /// A slot's rotation vector turns by more than
+    /// [`modik_geometry::MAX_ROTATION_ANGLE_RAD`].
+    #[error(
+        "{at}: rotation vector {value:?} turns by {angle_rad:e} rad, more than the 1e3 rad accepted (give the angle modulo 2π)"
+    )]
+    RotationTooLarge {
+        /// Where the rotation vector is.
+        at: Location,
+        /// The rotation vector given.
+        value: [f64; 3],
+        /// Its angle, rad.
+        angle_rad: f64,
+    },
     /// A non-finite number in a vector or matrix field.
     #[error("{at}: value {value} is not finite")]
     NonFinite {

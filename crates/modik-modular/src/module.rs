@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use modik_geometry::{JointKind, JointLimits};
+use modik_geometry::{JointKind, JointLimits, unit_axis};
 use nalgebra::{Matrix3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -273,21 +273,20 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         at: loc.module("kind"),
         kind: d.kind.clone(),
     })?;
-    let axes: Vec<Vector3<f64>> = match (kind, &d.axes) {
-        (ModuleKind::RotaryZx, None) => vec![Vector3::z(), Vector3::x()],
+    let axes: Vec<Unit<Vector3<f64>>> = match (kind, &d.axes) {
+        (ModuleKind::RotaryZx, None) => vec![Vector3::z_axis(), Vector3::x_axis()],
         (ModuleKind::Prismatic | ModuleKind::Revolute, Some(axes)) if !axes.is_empty() => {
             let mut out = Vec::with_capacity(axes.len());
             for (dof, axis) in axes.iter().enumerate() {
                 check_finite(axis, || loc.module("axes"))?;
-                let v = Vector3::from(*axis);
-                if v.norm() == 0.0 {
+                let Some(unit) = unit_axis(&Vector3::from(*axis)) else {
                     return Err(Error::ZeroAxis {
                         at: loc.module("axes"),
                         dof,
                         axis: *axis,
                     });
-                }
-                out.push(v);
+                };
+                out.push(unit);
             }
             out
         }
@@ -346,7 +345,7 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         .zip(ranges)
         .map(|(axis, range)| ModuleJoint {
             kind: joint_kind,
-            axis: unit_axis(axis),
+            axis,
             range,
         })
         .collect();
@@ -359,16 +358,6 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
         centre_of_mass_m: Vector3::from(d.centre_of_mass_m),
         end_effector_m: Vector3::from(d.end_effector_m),
     })
-}
-
-/// The unit axis along `axis`, left untouched when it is already unit to
-/// rounding, so that loading a saved catalog gives back the same axes.
-fn unit_axis(axis: Vector3<f64>) -> Unit<Vector3<f64>> {
-    if (axis.norm() - 1.0).abs() <= 4.0 * f64::EPSILON {
-        Unit::new_unchecked(axis)
-    } else {
-        Unit::new_normalize(axis)
-    }
 }
 
 fn check_inertia(inertia: &Matrix3<f64>, at: impl FnOnce() -> Location) -> Result<()> {

@@ -280,6 +280,37 @@ fn a_non_finite_offset_is_rejected() {
     assert!(err.to_string().contains("inf"), "{err}");
 }
 
+/// Issue 12: a rotation vector of 1e200 rad passed loading and failed at
+/// ranking as a NaN without slot, field or line.
+#[test]
+fn a_slot_rotation_of_1e200_rad_is_refused_where_it_is_written() {
+    let err = toml_error(&format!(
+        "{ONE_MODULE}[[slots]]\nrotation_vector_rad = [1e200, 0.0, 0.0]\n"
+    ));
+    match &err {
+        Error::RotationTooLarge { at, angle_rad, .. } => {
+            assert_eq!(
+                (at.table, at.index, at.field, at.line),
+                ("slots", 0, "rotation_vector_rad", Some(11))
+            );
+            assert_eq!(*angle_rad, 1e200);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(err.to_string().contains("slots[0]"), "{err}");
+}
+
+/// Issue 12: an axis `[1e200, 0, 0]` normalised to a zero axis (its norm
+/// overflowed); it is the x axis.
+#[test]
+fn a_huge_axis_is_its_direction() {
+    let catalog =
+        Catalog::from_toml_str(&ONE_MODULE.replace("[[1.0, 0.0, 0.0]]", "[[1e200, 0.0, 0.0]]"))
+            .unwrap();
+    let axis = catalog.modules()[0].joints()[0].axis.into_inner();
+    assert_eq!(axis, modik_geometry::nalgebra::Vector3::x());
+}
+
 #[test]
 fn a_non_finite_slot_is_rejected() {
     let err = toml_error(&format!(
