@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::axis::Axis;
 use crate::error::{Error, Result};
 use crate::se3::Pose;
-use crate::so3::{MAX_ROTATION_ANGLE_RAD, exp_so3, rotation_angle};
+use crate::so3::{MAX_ROTATION_ANGLE_RAD, exp_so3, stable_norm};
 
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -446,7 +446,7 @@ impl TryFrom<ChainDescription> for Chain {
                     let r = Vector3::from(rotation_vector_rad);
                     check_vector(index, "translation_m", &t)?;
                     check_vector(index, "rotation_vector_rad", &r)?;
-                    let angle_rad = rotation_angle(&r);
+                    let angle_rad = stable_norm(&r);
                     if angle_rad > MAX_ROTATION_ANGLE_RAD {
                         return Err(Error::RotationTooLarge {
                             index,

@@ -17,8 +17,7 @@ pub use se3::{
     translation, vee_se3,
 };
 pub use so3::{
-    MAX_ROTATION_ANGLE_RAD, exp_so3, hat, log_so3, rot_about, rot_x, rot_y, rot_z, rotation_angle,
-    vee,
+    MAX_ROTATION_ANGLE_RAD, exp_so3, hat, log_so3, rot_about, rot_x, rot_y, rot_z, stable_norm, vee,
 };
 pub use subproblem::{
     AnglePair, Branch, Solution, Subproblem2, Subproblem2Kind, subproblem1, subproblem2,

@@ -13,14 +13,19 @@ pub(crate) fn sinc(x: f64) -> f64 {
 /// refuse angles beyond this rather than return an arbitrary rotation.
 pub const MAX_ROTATION_ANGLE_RAD: f64 = 1e3;
 
-/// The angle `|ω|` of a rotation vector, without overflow for any finite
-/// `ω` (scaled by its largest component first).
-pub fn rotation_angle(omega: &Vector3<f64>) -> f64 {
-    let largest = omega.amax();
+/// The length `|v|` without overflow or underflow for any finite `v`
+/// (scaled by its largest component first): the angle of a rotation
+/// vector, the length of a path segment. Not finite for a non-finite `v`.
+pub fn stable_norm(v: &Vector3<f64>) -> f64 {
+    let largest = v.amax();
     if largest == 0.0 || !largest.is_finite() {
-        return largest;
+        return if v.iter().any(|c| c.is_nan()) {
+            f64::NAN
+        } else {
+            largest
+        };
     }
-    largest * (omega / largest).norm()
+    largest * (v / largest).norm()
 }
 
 /// Rotation by `angle` (rad) about the x axis, `R_x`.

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use modik_geometry::{MAX_ROTATION_ANGLE_RAD, Pose, exp_so3, rotation_angle};
+use modik_geometry::{MAX_ROTATION_ANGLE_RAD, Pose, exp_so3, stable_norm};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -351,7 +351,7 @@ fn validate(description: CatalogDescription, lines: Option<&LineLookup<'_>>) -> 
         check_finite(&s.rotation_vector_rad, || {
             locator.at("slots", "rotation_vector_rad")
         })?;
-        let angle_rad = rotation_angle(&Vector3::from(s.rotation_vector_rad));
+        let angle_rad = stable_norm(&Vector3::from(s.rotation_vector_rad));
         if angle_rad > MAX_ROTATION_ANGLE_RAD {
             return Err(Error::RotationTooLarge {
                 at: locator.at("slots", "rotation_vector_rad"),

@@ -52,6 +52,33 @@ pub enum Error {
         /// The offending value.
         value: f64,
     },
+    /// A coordinate beyond ±[`MAX_COORDINATE_M`](crate::MAX_COORDINATE_M).
+    #[error(
+        "point {index} has {axis} coordinate {value:e} m, beyond the ±1e6 m accepted (is the file in the wrong unit?)"
+    )]
+    CoordinateTooLarge {
+        /// Index of the offending point.
+        index: usize,
+        /// The offending axis.
+        axis: Axis,
+        /// The offending value, m.
+        value: f64,
+    },
+    /// A segment shorter than [`MIN_SEGMENT_M`](crate::MIN_SEGMENT_M) or
+    /// than [`SEGMENT_RELATIVE_TOL`](crate::SEGMENT_RELATIVE_TOL) of the
+    /// path's size: its direction is not known to a useful precision.
+    #[error(
+        "points {index} and {next} are {length_m:e} m apart, less than the {minimum_m:e} m a segment of this path needs          (de-duplicate with `Samples::dedup_consecutive`, or resample)",
+        next = index + 1
+    )]
+    ShortSegment {
+        /// Index of the segment's first point.
+        index: usize,
+        /// The segment's length, m.
+        length_m: f64,
+        /// The shortest segment accepted on this path, m.
+        minimum_m: f64,
+    },
     /// Two consecutive points are equal: a zero-length segment.
     #[error(
         "points {index} and {next} are equal at ({x}, {y}, {z}) m (zero-length segment; \

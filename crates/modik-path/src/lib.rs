@@ -16,7 +16,9 @@ pub use map::{
     map_path,
 };
 pub use modik_geometry::nalgebra;
-pub use path::{Deduplicated, Path, Samples};
+pub use path::{
+    Deduplicated, MAX_COORDINATE_M, MIN_SEGMENT_M, Path, SEGMENT_RELATIVE_TOL, Samples,
+};
 pub use plane::{PlaneFit, fit_plane};
 pub use sampling::{Interval, MAX_SAMPLES, Sampling};
 pub use stats::{ErrorStats, LogLogFit};

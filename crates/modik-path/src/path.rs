@@ -1,11 +1,25 @@
 //! Raw samples and the validated [`Path`].
 
+use modik_geometry::stable_norm;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use crate::curve::Curve;
 use crate::error::{Axis, Error, Result};
 use crate::sampling::Sampling;
+
+/// The largest coordinate a path may have, m: a robot's workspace is far
+/// smaller, and squares of larger numbers would leave the range in which
+/// the map's products are accurate.
+pub const MAX_COORDINATE_M: f64 = 1e6;
+
+/// The shortest segment a path may have, m (a picometre).
+pub const MIN_SEGMENT_M: f64 = 1e-12;
+
+/// The shortest segment relative to the path's size (its largest
+/// coordinate): below it the segment's direction has fewer than four
+/// correct digits.
+pub const SEGMENT_RELATIVE_TOL: f64 = 1e-12;
 
 /// Unvalidated path samples: points and optional times, as read or generated.
 ///
@@ -115,6 +129,13 @@ impl Path {
                         value,
                     });
                 }
+                if value.abs() > MAX_COORDINATE_M {
+                    return Err(Error::CoordinateTooLarge {
+                        index,
+                        axis: *axis,
+                        value,
+                    });
+                }
             }
         }
         if let Some(times) = &times {
@@ -128,6 +149,19 @@ impl Path {
                 y: p.y,
                 z: p.z,
             });
+        }
+        let size = points.iter().map(|p| p.coords.amax()).fold(0.0, f64::max);
+        let minimum_m = MIN_SEGMENT_M.max(SEGMENT_RELATIVE_TOL * size);
+        let short = points.windows(2).enumerate().find_map(|(index, w)| {
+            let length_m = stable_norm(&(w[1] - w[0]));
+            (length_m < minimum_m).then_some(Error::ShortSegment {
+                index,
+                length_m,
+                minimum_m,
+            })
+        });
+        if let Some(error) = short {
+            return Err(error);
         }
         Ok(Self { points, times })
     }

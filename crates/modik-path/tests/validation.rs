@@ -79,6 +79,48 @@ fn closure_returning_nan_is_a_non_finite_coordinate() {
     assert!(message(&err).contains("point 5"), "{err}");
 }
 
+/// Issue 12: coordinates of 1e160 m were reported as a "collinear" path;
+/// they are refused where they enter, naming point, axis and value.
+#[test]
+fn a_coordinate_beyond_a_million_metres_is_refused() {
+    let mut points = square(6);
+    points[4].y = 1e160;
+    let err = Path::new(points).unwrap_err();
+    assert!(
+        matches!(err, Error::CoordinateTooLarge { index: 4, axis: Axis::Y, value } if value == 1e160),
+        "{err:?}"
+    );
+    assert!(message(&err).contains("point 4"), "{}", message(&err));
+}
+
+/// Issue 12: a 1e-300 m segment reported "= NaN" further on; it is refused
+/// with its length and the shortest accepted.
+#[test]
+fn a_segment_of_1e_300_m_is_refused_with_its_length() {
+    let points = vec![
+        Point3::new(1.0, 0.0, 0.0),
+        Point3::origin(),
+        Point3::new(1e-300, 0.0, 0.0),
+        Point3::new(0.0, 1.0, 0.0),
+    ];
+    let err = Path::new(points).unwrap_err();
+    match &err {
+        Error::ShortSegment {
+            index: 1,
+            length_m,
+            minimum_m,
+        } => {
+            assert!(*length_m > 0.0 && *length_m < *minimum_m, "{err:?}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    let msg = message(&err);
+    assert!(
+        msg.contains("points 1 and 2") && msg.contains("1e-300"),
+        "{msg}"
+    );
+}
+
 #[test]
 fn consecutive_equal_points_are_a_duplicate_naming_the_index() {
     let mut points = square(6);

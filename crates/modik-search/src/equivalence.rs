@@ -37,10 +37,15 @@ use nalgebra::Vector3;
 /// The start values must be per joint and independent of position (lower
 /// end or middle of the range), which [`Classifier::new`] is told.
 ///
-/// Identical holds in exact arithmetic; in floating point the summation
-/// order inside the split differs, so members agree to round-off, and flags
-/// decided by exact comparisons (a range cut by a round-off amount) may
-/// differ among members: each member reports its representative's.
+/// Identical holds in exact arithmetic. In floating point the summation
+/// order inside the split differs, and a method's discontinuous decisions
+/// (subproblem 2's branch at a near tie, a range cut by a round-off amount,
+/// an iterative solution's stopping point) can follow that round-off, so a
+/// member followed on its own may move differently. Each member therefore
+/// reports its representative's run, which is a motion of the member too:
+/// the representative's joint values with the run's modules permuted drive
+/// the member's own forward kinematics along the same points (to the
+/// summation order; a property test checks it).
 #[derive(Debug, Clone)]
 pub(crate) struct Classifier {
     /// Per catalog module: prismatic.

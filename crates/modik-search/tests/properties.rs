@@ -9,8 +9,8 @@ use std::collections::HashMap;
 
 use modik_modular::ModularRobot;
 use modik_search::{
-    Evaluation, EvaluationSettings, Evaluator, FollowMethod, Method, SearchSettings, TopK,
-    compare_keys, search,
+    Evaluation, EvaluationSettings, Evaluator, FollowMethod, SearchSettings, TopK, compare_keys,
+    search,
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
@@ -88,17 +88,9 @@ fn path() -> Path {
     Path::from_curve(&curve, &Sampling::Count { n: 12 }).unwrap()
 }
 
-#[track_caller]
-fn assert_close(a: f64, b: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= tol::REORDERED * (1.0 + a.abs().max(b.abs())),
-        "{what}: {a} vs {b}"
-    );
-}
-
-/// The representative's tracked joint trajectory, with each module's joints
-/// moved to the member's positions, drives the member's chain along the
-/// representative's path.
+/// The representative's joint trajectory (by its method), with each
+/// module's joints moved to the member's positions, drives the member's
+/// chain along the representative's path.
 fn check_permuted_run(
     catalog: &Catalog,
     path: &Path,
@@ -108,7 +100,7 @@ fn check_permuted_run(
 ) {
     let evaluator = Evaluator::new(catalog, path, settings).unwrap();
     let followed = evaluator
-        .follow(&representative.configuration, Some(Method::Track))
+        .follow(&representative.configuration, Some(representative.method))
         .unwrap();
     let from = &followed.robot;
     let to = ModularRobot::new(catalog, &member.configuration).unwrap();
@@ -133,8 +125,15 @@ fn check_permuted_run(
             }
         }
         let reached = chain.forward_kinematics(&permuted).translation.vector;
-        let gap = (reached - followed.run.generated[k].coords).norm();
-        assert!(gap <= tol::REPLAY, "{} sample {k}: {gap}", member.label);
+        // The member's chain sums the same offsets and joint motions in
+        // another order.
+        let target = followed.run.generated[k].coords;
+        let gap = (reached - target).norm();
+        assert!(
+            gap <= tol::REORDERED * (1.0 + target.norm()),
+            "{} sample {k}: {gap}",
+            member.label
+        );
     }
 }
 
@@ -161,34 +160,19 @@ proptest! {
         prop_assert_eq!(shortcut.results.len(), brute.results.len());
         for entry in &shortcut.results {
             let fast = &entry.evaluation;
-            let what = &fast.label;
             let slow = brute_by_label[fast.label.as_str()];
             prop_assert_eq!(&fast.configuration, &slow.configuration);
             prop_assert_eq!((fast.index, fast.modules, fast.dof), (slow.index, slow.modules, slow.dof));
-            if fast.method == Method::Track {
-                // An iterative solution stops within its tolerance, where the
-                // order of the joints moves the last digits: a member reports
-                // its representative's run, which is its own motion with the
-                // run's joints permuted (checked below), exactly.
-                let representative = brute_by_label[fast.evaluated_as.as_str()];
-                prop_assert_eq!(fast.screen, representative.screen);
-                check_permuted_run(&catalog, &path, &settings.evaluation, fast, representative);
-                continue;
-            }
-            // Continuous quantities: the member's own evaluation, to round-off.
-            assert_close(fast.screen.cost, slow.screen.cost, what);
-            assert_close(fast.screen.cost_terms.actuation, slow.screen.cost_terms.actuation, what);
-            assert_close(fast.screen.cost_terms.inertia, slow.screen.cost_terms.inertia, what);
-            assert_close(fast.screen.cost_terms.error, slow.screen.cost_terms.error, what);
-            assert_close(fast.screen.mean_error_m, slow.screen.mean_error_m, what);
-            assert_close(fast.screen.max_error_m, slow.screen.max_error_m, what);
-            prop_assert_eq!(fast.operations_per_step, slow.operations_per_step);
-            // Flags from exact comparisons (a range cut by 1e-18 m counts as a
-            // cut) follow round-off, so members may differ among themselves by
-            // brute force: the shortcut reports its representative's exactly.
+            // A member reports its representative's run: its own motion with
+            // the run's joints permuted (checked below, in the member's own
+            // forward kinematics). Its brute-force run may differ where the
+            // method decides discontinuously on round-off (an iterative
+            // solution's stopping point, subproblem 2's branch at a near tie).
             let representative = brute_by_label[fast.evaluated_as.as_str()];
-            prop_assert_eq!(fast.screen.reachable, representative.screen.reachable);
-            prop_assert_eq!(fast.screen.limit_steps, representative.screen.limit_steps);
+            prop_assert_eq!(fast.screen, representative.screen);
+            prop_assert_eq!(fast.method, representative.method);
+            prop_assert_eq!(fast.operations_per_step, slow.operations_per_step);
+            check_permuted_run(&catalog, &path, &settings.evaluation, fast, representative);
         }
     }
 
