@@ -114,9 +114,9 @@ pub struct RankArgs {
     pub catalog: Option<PathBuf>,
     #[command(flatten)]
     pub path: PathArgs,
-    /// Keep the best K configurations (default: all).
-    #[arg(long, value_name = "K")]
-    pub top: Option<usize>,
+    /// Keep the best K configurations, K ≥ 1 (default: all).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
+    pub top: Option<u64>,
     /// What to rank by, smallest first.
     #[arg(long, value_name = "KEY", default_value = "cost", value_parser = parse_sort_key)]
     pub sort_by: SortKey,

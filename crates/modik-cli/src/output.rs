@@ -21,6 +21,21 @@ impl std::error::Error for StdoutClosed {}
 /// shell reports for `yes | head`.
 pub const CLOSED_STATUS: u8 = 141;
 
+/// `text` with its control characters escaped (`\u{1b}` for ESC, `\u{7}`
+/// for BEL, `\n` …), so that names from a user's files cannot move the
+/// cursor or ring the terminal's bell.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// Writes `bytes` to standard output and flushes it.
 ///
 /// # Errors

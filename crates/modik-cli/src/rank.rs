@@ -13,7 +13,7 @@ use serde::Serialize;
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
 use crate::input::{CatalogInput, PathInput, load_catalog, load_path};
-use crate::output::write_stdout;
+use crate::output::{printable, write_stdout};
 use crate::progress::Progress;
 
 /// The `schema` value of the JSON document (docs/search-json.md).
@@ -208,7 +208,9 @@ fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings
         error: args.weight_error,
     };
     settings.sort_by = args.sort_by;
-    settings.top = args.top.unwrap_or(usize::MAX);
+    settings.top = args
+        .top
+        .map_or(usize::MAX, |k| usize::try_from(k).unwrap_or(usize::MAX));
     settings.deduplicate = !args.no_dedup;
     settings
 }
@@ -242,6 +244,7 @@ fn csv_bytes(ranking: &Ranking, file: &FsPath) -> Result<Vec<u8>> {
 
 /// The ranking as a plain-text table for the terminal.
 fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String {
+    let (catalog, path) = (printable(catalog), printable(path));
     let mut out = String::new();
     let evaluated = if ranking.evaluated == ranking.configurations {
         String::new()
@@ -281,7 +284,7 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
             let best = e.metrics();
             [
                 entry.rank.to_string(),
-                e.label.clone(),
+                printable(&e.label),
                 e.method.name().to_owned(),
                 number(e.screen.cost),
                 number(e.screen.max_error_m),

@@ -645,3 +645,40 @@ fn an_interrupted_run_leaves_no_temporary_file() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 12: `--top 0` printed an empty table and exited 0; it is a bad
+/// command line.
+#[test]
+fn top_zero_is_refused() {
+    let dir = scratch("top-zero");
+    let output = modik(&dir, &["rank", "--top", "0"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(stderr(&output).contains("--top"), "{}", stderr(&output));
+    assert_eq!(stdout(&output), "");
+}
+
+/// Issue 12: ESC and BEL in a catalog's name or labels reached the
+/// terminal; they are printed escaped.
+#[test]
+fn control_characters_in_names_are_escaped_in_the_table() {
+    let dir = scratch("control");
+    let catalog = stdout(&modik(&dir, &["catalog", "simple-robot"]))
+        .replacen(
+            "name = \"simple robot (Fig. 2)\"",
+            "name = \"bell\\u0007 \\u001b[31mred\"",
+            1,
+        )
+        .replacen("label = \"1\"", "label = \"a\\u001b[2J\"", 1);
+    std::fs::write(dir.join("control.toml"), catalog).unwrap();
+    let output = modik(
+        &dir,
+        &["rank", "control.toml", "--points", "20", "--top", "5"],
+    );
+    assert_success(&output);
+    let text = stdout(&output);
+    assert!(
+        !text.contains('\u{1b}') && !text.contains('\u{7}'),
+        "{text:?}"
+    );
+    assert!(text.contains("bell\\u{7} \\u{1b}[31mred"), "{text}");
+}
