@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3
 use serde::{Deserialize, Serialize};
 
 use crate::axis::Axis;
-use crate::error::{Error, Result};
+use crate::error::{ChainPart, Error, Result};
 use crate::se3::Pose;
 use crate::so3::{MAX_ROTATION_ANGLE_RAD, exp_so3, stable_norm};
 
@@ -150,20 +150,12 @@ impl Chain {
     /// whose width `upper − lower` overflows.
     pub fn new(joints: Vec<Joint>, last_from_tool: Pose) -> Result<Self> {
         for (index, joint) in joints.iter().enumerate() {
-            check_pose(index, &joint.parent_from_joint)?;
-            check_vector(index, "axis", &joint.axis)?;
-            if let Some(l) = joint.limits
-                && !(l.lower <= l.upper && (l.upper - l.lower).is_finite())
-            {
-                return Err(Error::InvalidLimits {
-                    index,
-                    name: joint.name.clone(),
-                    lower: l.lower,
-                    upper: l.upper,
-                });
-            }
+            let at = ChainPart::Joint(index);
+            check_pose(at, &joint.parent_from_joint)?;
+            check_vector(at, "axis", &joint.axis)?;
+            check_limits(at, &joint.name, joint.limits)?;
         }
-        check_pose(joints.len(), &last_from_tool)?;
+        check_pose(ChainPart::Tool, &last_from_tool)?;
         let mut unrotated = true;
         let compiled = joints
             .iter()
@@ -352,22 +344,37 @@ impl Chain {
     }
 }
 
-fn check_vector(index: usize, what: &'static str, v: &Vector3<f64>) -> Result<()> {
+fn check_vector(at: ChainPart, what: &'static str, v: &Vector3<f64>) -> Result<()> {
     match v.iter().find(|x| !x.is_finite()) {
-        Some(&value) => Err(Error::NonFinite { index, what, value }),
+        Some(&value) => Err(Error::NonFinite { at, what, value }),
         None => Ok(()),
     }
 }
 
-fn check_pose(index: usize, pose: &Pose) -> Result<()> {
-    check_vector(index, "translation", &pose.translation.vector)?;
+fn check_pose(at: ChainPart, pose: &Pose) -> Result<()> {
+    check_vector(at, "translation", &pose.translation.vector)?;
     match pose.rotation.coords.iter().find(|x| !x.is_finite()) {
         Some(&value) => Err(Error::NonFinite {
-            index,
+            at,
             what: "rotation",
             value,
         }),
         None => Ok(()),
+    }
+}
+
+/// Limits must be ordered with a finite width `upper − lower`.
+fn check_limits(at: ChainPart, name: &str, limits: Option<JointLimits>) -> Result<()> {
+    match limits {
+        Some(l) if !(l.lower <= l.upper && (l.upper - l.lower).is_finite()) => {
+            Err(Error::InvalidLimits {
+                at,
+                name: name.to_owned(),
+                lower: l.lower,
+                upper: l.upper,
+            })
+        }
+        _ => Ok(()),
     }
 }
 
@@ -437,6 +444,7 @@ impl TryFrom<ChainDescription> for Chain {
         let mut joints = Vec::new();
         let mut pending = Pose::identity();
         for (index, element) in description.elements.into_iter().enumerate() {
+            let at = ChainPart::Element(index);
             let (name, kind, axis, limits) = match element {
                 ChainElement::Fixed {
                     translation_m,
@@ -444,8 +452,8 @@ impl TryFrom<ChainDescription> for Chain {
                 } => {
                     let t = Vector3::from(translation_m);
                     let r = Vector3::from(rotation_vector_rad);
-                    check_vector(index, "translation_m", &t)?;
-                    check_vector(index, "rotation_vector_rad", &r)?;
+                    check_vector(at, "translation_m", &t)?;
+                    check_vector(at, "rotation_vector_rad", &r)?;
                     let angle_rad = stable_norm(&r);
                     if angle_rad > MAX_ROTATION_ANGLE_RAD {
                         return Err(Error::RotationTooLarge {
@@ -455,6 +463,11 @@ impl TryFrom<ChainDescription> for Chain {
                         });
                     }
                     pending *= Isometry3::from_parts(Translation3::from(t), exp_so3(&r));
+                    check_vector(
+                        at,
+                        "the translation composed with the fixed elements before it",
+                        &pending.translation.vector,
+                    )?;
                     continue;
                 }
                 ChainElement::Revolute {
@@ -469,19 +482,21 @@ impl TryFrom<ChainDescription> for Chain {
                 } => (name, JointKind::Prismatic, axis, limits_m),
             };
             let axis_vector = Vector3::from(axis);
-            check_vector(index, "axis", &axis_vector)?;
-            let axis = crate::axis::unit_axis(&axis_vector).ok_or(Error::InvalidAxis {
-                what: "joint axis",
-                value: axis,
-            })?;
+            check_vector(at, "axis", &axis_vector)?;
+            let axis =
+                crate::axis::unit_axis(&axis_vector).ok_or(Error::ZeroAxis { at, value: axis })?;
+            let limits = limits.map(|[lower, upper]| JointLimits { lower, upper });
+            check_limits(at, &name, limits)?;
             joints.push(Joint {
                 name,
                 kind,
                 axis,
                 parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-                limits: limits.map(|[lower, upper]| JointLimits { lower, upper }),
+                limits,
             });
         }
+        // Every value was checked above, numbered by element as the file
+        // numbers them, so `Chain::new` (which numbers by joint) accepts it.
         Chain::new(joints, pending)
     }
 }

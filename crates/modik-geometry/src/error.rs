@@ -39,6 +39,14 @@ pub enum Error {
         /// The value given.
         value: [f64; 3],
     },
+    /// A joint axis of zero length in a chain description.
+    #[error("{at}: axis {value:?} has zero length, so it has no direction")]
+    ZeroAxis {
+        /// The joint's element.
+        at: ChainPart,
+        /// The axis given.
+        value: [f64; 3],
+    },
     /// A fixed element's rotation vector turns by more than
     /// [`MAX_ROTATION_ANGLE_RAD`](crate::MAX_ROTATION_ANGLE_RAD).
     #[error(
@@ -52,11 +60,12 @@ pub enum Error {
         /// Its angle, rad.
         angle_rad: f64,
     },
-    /// A chain element carries a non-finite number.
-    #[error("chain element {index}: {what} is not finite ({value})")]
+    /// A joint, the tool transform or a chain element carries a
+    /// non-finite number.
+    #[error("{at}: {what} is not finite ({value})")]
     NonFinite {
-        /// Index of the element in the chain description.
-        index: usize,
+        /// Where the number is.
+        at: ChainPart,
         /// The offending field.
         what: &'static str,
         /// The value given.
@@ -65,11 +74,12 @@ pub enum Error {
     /// Joint limits with `lower > upper`, non-finite, or so wide that
     /// `upper − lower` overflows.
     #[error(
-        "joint {index} ('{name}'): limits [{lower}, {upper}] are inverted, not finite or too wide (their width must be a finite number)"
+        "{at} ('{name}'): limits [{lower}, {upper}] are inverted, not finite or too wide (their width must be a finite number)"
     )]
     InvalidLimits {
-        /// Index of the joint in the chain.
-        index: usize,
+        /// The joint: by its index in the chain, or by its element in a
+        /// chain description.
+        at: ChainPart,
         /// Joint name.
         name: String,
         /// Lower limit (rad or m).
@@ -77,6 +87,29 @@ pub enum Error {
         /// Upper limit (rad or m).
         upper: f64,
     },
+}
+
+/// Where in a chain a bad value sits, numbered as the user wrote it: by
+/// joint for [`Chain::new`](crate::Chain::new), by element for a
+/// [`ChainDescription`](crate::ChainDescription) (a file).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChainPart {
+    /// Joint `index` of a chain, from 0 at the base.
+    Joint(usize),
+    /// The fixed transform after the last joint.
+    Tool,
+    /// Element `index` of a chain description, from 0 at the base.
+    Element(usize),
+}
+
+impl std::fmt::Display for ChainPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Joint(index) => write!(f, "joint {index}"),
+            Self::Tool => f.write_str("the tool transform"),
+            Self::Element(index) => write!(f, "chain element {index}"),
+        }
+    }
 }
 
 /// Short for `Result<T, modik_geometry::Error>`.

@@ -11,7 +11,7 @@ mod subproblem;
 pub use angle::{angle_between, signed_angle};
 pub use axis::unit_axis;
 pub use chain::{Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits};
-pub use error::{Error, Result};
+pub use error::{ChainPart, Error, Result};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,
     translation, vee_se3,

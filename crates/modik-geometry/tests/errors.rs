@@ -4,8 +4,8 @@
 
 use modik_geometry::nalgebra::{Isometry3, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, Error, Joint, JointKind, JointLimits, Subproblem2Kind,
-    subproblem1, subproblem2,
+    Chain, ChainDescription, ChainElement, ChainPart, Error, Joint, JointKind, JointLimits,
+    Subproblem2Kind, subproblem1, subproblem2,
 };
 
 #[test]
@@ -66,7 +66,13 @@ fn invalid_limits_name_the_joint_and_values() {
     };
     let err = Chain::new(vec![joint], Isometry3::identity()).unwrap_err();
     assert!(
-        matches!(err, Error::InvalidLimits { index: 0, .. }),
+        matches!(
+            err,
+            Error::InvalidLimits {
+                at: ChainPart::Joint(0),
+                ..
+            }
+        ),
         "{err:?}"
     );
     let message = err.to_string();
@@ -96,7 +102,7 @@ fn non_finite_element_names_index_and_field() {
         matches!(
             err,
             Error::NonFinite {
-                index: 1,
+                at: ChainPart::Element(1),
                 what: "translation_m",
                 ..
             }
@@ -116,8 +122,87 @@ fn zero_axis_is_invalid() {
         }],
     };
     let err = Chain::try_from(description).unwrap_err();
-    assert!(matches!(err, Error::InvalidAxis { .. }), "{err:?}");
+    assert!(
+        matches!(
+            err,
+            Error::ZeroAxis {
+                at: ChainPart::Element(0),
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("[0.0, 0.0, 0.0]"), "{err}");
+}
+
+/// Issue 12, class 5: an arm file's errors name the element as the file
+/// numbers it (here element 1, the second joint's limits after a fixed
+/// element), not the joint's index in the chain (0).
+#[test]
+fn a_description_error_names_the_file_element() {
+    let description = ChainDescription {
+        elements: vec![
+            ChainElement::Fixed {
+                translation_m: [0.0, 0.0, 0.3],
+                rotation_vector_rad: [0.0; 3],
+            },
+            ChainElement::Revolute {
+                name: "q1".into(),
+                axis: [0.0, 0.0, 1.0],
+                limits_rad: Some([1.0, -1.0]),
+            },
+        ],
+    };
+    let err = Chain::try_from(description).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::InvalidLimits {
+                at: ChainPart::Element(1),
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let message = err.to_string();
+    assert!(
+        message.starts_with("chain element 1 ('q1')") && message.contains("[1, -1]"),
+        "{message}"
+    );
+}
+
+/// Issue 12, class 5: fixed elements whose translations are finite but whose
+/// composition overflows are refused at the element where it overflows (was
+/// "chain element 0: translation is not finite", numbered by joint).
+#[test]
+fn an_overflowing_composition_names_its_element() {
+    let big = ChainElement::Fixed {
+        translation_m: [1e308, 0.0, 0.0],
+        rotation_vector_rad: [0.0; 3],
+    };
+    let description = ChainDescription {
+        elements: vec![
+            ChainElement::Prismatic {
+                name: "d".into(),
+                axis: [1.0, 0.0, 0.0],
+                limits_m: None,
+            },
+            big.clone(),
+            big,
+        ],
+    };
+    let err = Chain::try_from(description).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::NonFinite {
+                at: ChainPart::Element(2),
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("inf"), "{err}");
 }
 
 /// Issue 12: `[1e200, 0, 0]` is the x axis, not a zero axis.

@@ -126,11 +126,14 @@ axes = [[0.0, 1.0, 0.0]]
     assert!(
         matches!(
             err,
-            Error::Geometry(modik_geometry::Error::NonFinite { index: 1, .. })
+            Error::Geometry(modik_geometry::Error::NonFinite {
+                at: modik_geometry::ChainPart::Joint(1),
+                ..
+            })
         ),
         "{err:?}"
     );
-    assert!(err.to_string().contains("element 1"), "{err}");
+    assert!(err.to_string().contains("joint 1"), "{err}");
 }
 
 #[test]
