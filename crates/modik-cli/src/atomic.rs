@@ -29,43 +29,107 @@ fn forget_temporary(temporary: &Path) {
     }
 }
 
-/// Writes `contents` to `path` atomically: the bytes go to a new temporary
-/// file beside `path`, are flushed to disk, and the temporary file is renamed
-/// over `path`. On failure the temporary file is removed and `path` is left
-/// as it was.
+/// Writes `contents` to `path` atomically ([`AtomicFile`]).
 ///
 /// # Errors
-/// When the directory is missing or not writable, or the disk is full; the
-/// message names `path`.
+/// As [`AtomicFile::create`] and [`AtomicFile::commit`].
+pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(contents)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    file.commit()
+}
+
+/// A file written atomically: the bytes go to a new temporary file beside
+/// the target, and [`AtomicFile::commit`] flushes it to disk and renames it
+/// over the target. Dropped uncommitted (a failure), the temporary file is
+/// removed and the target left as it was.
 ///
 /// A symbolic link is written through: the file it points to is replaced and
 /// the link kept. An existing file keeps its permissions.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
-    let target = match fs::symlink_metadata(path) {
-        Ok(meta) if meta.file_type().is_symlink() => {
-            fs::canonicalize(path).with_context(|| format!("cannot write {}", path.display()))?
-        }
-        _ => path.to_owned(),
-    };
-    let path = target.as_path();
-    let (temporary, mut file) =
-        create_temporary(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let permissions = fs::metadata(path).ok().map(|meta| meta.permissions());
-    let written = file
-        .write_all(contents)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| permissions.map_or(Ok(()), |p| file.set_permissions(p)))
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&temporary, path)
-        });
-    let outcome = written.map_err(|error| {
-        // Best effort: the write already failed, and that is the error to report.
-        let _ = fs::remove_file(&temporary);
-        anyhow::Error::new(error).context(format!("cannot write {}", path.display()))
-    });
-    forget_temporary(&temporary);
-    outcome
+#[derive(Debug)]
+pub struct AtomicFile {
+    /// The file to replace (a link's target).
+    target: PathBuf,
+    temporary: PathBuf,
+    file: Option<io::BufWriter<File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    ///
+    /// # Errors
+    /// When the directory is missing or not writable; the message names
+    /// `path`.
+    pub fn create(path: &Path) -> Result<Self> {
+        let context = || format!("cannot write {}", path.display());
+        let target = match fs::symlink_metadata(path) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                fs::canonicalize(path).with_context(context)?
+            }
+            _ => path.to_owned(),
+        };
+        let (temporary, file) = create_temporary(&target).with_context(context)?;
+        Ok(Self {
+            target,
+            temporary,
+            file: Some(io::BufWriter::new(file)),
+        })
+    }
+
+    /// Flushes the bytes to disk and renames the temporary file over the
+    /// target.
+    ///
+    /// # Errors
+    /// When the disk is full or the rename fails; the message names the
+    /// target, which is left as it was.
+    pub fn commit(mut self) -> Result<()> {
+        let permissions = fs::metadata(&self.target).ok().map(|m| m.permissions());
+        let written = match self.file.take() {
+            Some(buffered) => buffered
+                .into_inner()
+                .map_err(io::IntoInnerError::into_error)
+                .and_then(|file| {
+                    file.sync_all()?;
+                    permissions.map_or(Ok(()), |p| file.set_permissions(p))
+                })
+                .and_then(|()| fs::rename(&self.temporary, &self.target)),
+            None => Ok(()),
+        };
+        written.with_context(|| format!("cannot write {}", self.target.display()))
+    }
+
+    /// The file being replaced (a link's target).
+    pub fn path(&self) -> &Path {
+        &self.target
+    }
+
+    fn buffer(&mut self) -> io::Result<&mut io::BufWriter<File>> {
+        self.file
+            .as_mut()
+            .ok_or_else(|| io::Error::other("the file was already committed"))
+    }
+}
+
+impl io::Write for AtomicFile {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        self.buffer()?.write(bytes)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.buffer()?.flush()
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        // Uncommitted, or the commit failed before its rename: the temporary
+        // file is still there (after a rename the removal finds nothing).
+        // Best effort: the failure is what gets reported.
+        self.file = None;
+        let _ = fs::remove_file(&self.temporary);
+        forget_temporary(&self.temporary);
+    }
 }
 
 /// What identifies a file: its device and inode when it exists (so two

@@ -169,6 +169,9 @@ pub struct RankArgs {
     /// Worker threads (default: one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// No progress on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `modik track`.
@@ -189,7 +192,7 @@ pub struct TrackArgs {
         long,
         value_name = "Q",
         value_delimiter = ',',
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub start: Option<Vec<f64>>,
     /// Write the CSV here instead of standard output.
@@ -205,6 +208,25 @@ pub struct TrackArgs {
     /// The module catalog of `--increments-from` (default: the simple robot).
     #[arg(long, value_name = "FILE", requires = "increments_from")]
     pub catalog: Option<PathBuf>,
+    /// What the arm's joint limits do (arms without limits: nothing).
+    #[arg(long, value_enum, default_value = "enforce")]
+    pub limits: LimitsName,
+    /// No progress on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Joint-limit policies of `modik track`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LimitsName {
+    /// Hold every joint within its limits; a target out of reach within them
+    /// is missed, and its error reported (Newton: the run stops there).
+    Enforce,
+    /// Let joints leave their limits and flag those samples (the behaviour
+    /// before limits were enforced).
+    Report,
+    /// Stop at the first sample that leaves a limit.
+    Reject,
 }
 
 /// Tracking modes.

@@ -124,17 +124,47 @@ pub fn load_arm(file: Option<&FsPath>) -> Result<ArmInput> {
     })
 }
 
+/// The most points a command accepts, and why (for the message).
+#[derive(Debug, Clone, Copy)]
+pub struct PointLimit<'a> {
+    /// The most points.
+    pub max: usize,
+    /// Why, e.g. "fit in 8 GiB on 2 threads".
+    pub reason: &'a str,
+}
+
+impl PointLimit<'_> {
+    /// The library's own limit, [`modik_path::MAX_SAMPLES`].
+    pub const LIBRARY: PointLimit<'static> = PointLimit {
+        max: modik_path::MAX_SAMPLES,
+        reason: "a path may have",
+    };
+
+    fn check(&self, what: &str, count: usize) -> Result<()> {
+        if count > self.max {
+            anyhow::bail!(
+                "{what}: {count} points, more than the {} that {}",
+                self.max,
+                self.reason
+            );
+        }
+        Ok(())
+    }
+}
+
 /// The path the arguments name: a CSV file, or a named curve (by default
 /// `default`) sampled as asked or by the curve's default, with a short
-/// description of its source.
+/// description of its source. A path of more than `limit.max` points is
+/// refused (a curve's before it is sampled).
 ///
 /// # Errors
 /// A message naming the file or the option and the problem.
-pub fn load_path(args: &PathArgs, default: CurveName) -> Result<PathInput> {
+pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit<'_>) -> Result<PathInput> {
     if let Some(file) = &args.path {
         let text = read_text(file)?;
         let path = Path::read_csv(text.as_bytes())
             .map_err(|error| anyhow::anyhow!("{}: {error}", file.display()))?;
+        limit.check(&file.display().to_string(), path.point_count())?;
         return Ok(PathInput {
             path,
             source: file.display().to_string(),
@@ -150,7 +180,12 @@ pub fn load_path(args: &PathArgs, default: CurveName) -> Result<PathInput> {
         Sampling::Step { .. } => "--dt",
         Sampling::Count { .. } => "--points",
     };
-    let path = Path::from_curve(curve(name).as_ref(), &sampling)
+    let curve = curve(name);
+    let count = sampling
+        .count(curve.domain())
+        .map_err(|error| anyhow::anyhow!("{option}: {error}"))?;
+    limit.check(option, count)?;
+    let path = Path::from_curve(curve.as_ref(), &sampling)
         .map_err(|error| anyhow::anyhow!("{option}: {error}"))?;
     let label = match sampling {
         Sampling::Step { dt } => format!("{} at dt = {dt}", curve_label(name)),

@@ -1,8 +1,11 @@
 //! Standard output: what a closed or full one does to a command.
 
-use std::io::{ErrorKind, Write as _};
+use std::io::{self, ErrorKind, Write as _};
+use std::path::Path;
 
 use anyhow::Result;
+
+use crate::atomic::AtomicFile;
 
 /// Standard output was closed by its reader (`modik rank | head -c 10`):
 /// the command ends quietly with [`CLOSED_STATUS`].
@@ -39,13 +42,83 @@ pub fn printable(text: &str) -> String {
 /// Writes `bytes` to standard output and flushes it.
 ///
 /// # Errors
-/// [`StdoutClosed`] when the reader has gone; any other failure (a full
-/// disk behind `> file`) as "cannot write to standard output: …".
+/// [`StdoutClosed`] when the reader has gone; any other failure as "cannot
+/// write to standard output: …".
 pub fn write_stdout(bytes: &[u8]) -> Result<()> {
     let mut out = std::io::stdout().lock();
-    match out.write_all(bytes).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(error) if error.kind() == ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
-        Err(error) => Err(anyhow::Error::new(error).context("cannot write to standard output")),
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .map_err(stdout_error)
+}
+
+/// A failed write to standard output: [`StdoutClosed`] when the reader has
+/// gone, any other failure (a full disk behind `> file`) as "cannot write to
+/// standard output: …".
+fn stdout_error(error: io::Error) -> anyhow::Error {
+    if error.kind() == ErrorKind::BrokenPipe {
+        StdoutClosed.into()
+    } else {
+        anyhow::Error::new(error).context("cannot write to standard output")
+    }
+}
+
+/// Where a streamed result goes: a file written atomically, or standard
+/// output.
+#[derive(Debug)]
+pub enum Sink {
+    /// `-o FILE`.
+    File(AtomicFile),
+    /// Standard output, buffered.
+    Stdout(io::BufWriter<io::Stdout>),
+}
+
+impl Sink {
+    /// The file, or standard output when `None`.
+    ///
+    /// # Errors
+    /// As [`AtomicFile::create`].
+    pub fn open(file: Option<&Path>) -> Result<Self> {
+        Ok(match file {
+            Some(file) => Self::File(AtomicFile::create(file)?),
+            None => Self::Stdout(io::BufWriter::new(io::stdout())),
+        })
+    }
+
+    /// Ends the output: commits the file, or flushes standard output.
+    ///
+    /// # Errors
+    /// As [`AtomicFile::commit`], or a failed write to standard output
+    /// ([`StdoutClosed`] when its reader has gone).
+    pub fn finish(self) -> Result<()> {
+        match self {
+            Self::File(file) => file.commit(),
+            Self::Stdout(mut out) => out.flush().map_err(stdout_error),
+        }
+    }
+
+    /// A failed write to this output, as [`Sink::finish`] reports it.
+    pub fn error(&self, error: io::Error) -> anyhow::Error {
+        match self {
+            Self::File(file) => {
+                anyhow::Error::new(error).context(format!("cannot write {}", file.path().display()))
+            }
+            Self::Stdout(_) => stdout_error(error),
+        }
+    }
+}
+
+impl io::Write for Sink {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        match self {
+            Self::File(file) => file.write(bytes),
+            Self::Stdout(out) => out.write(bytes),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match self {
+            Self::File(file) => file.flush(),
+            Self::Stdout(out) => out.flush(),
+        }
     }
 }

@@ -9,10 +9,11 @@ use modik_search::{
     CostWeights, FollowMethod, Metrics, Ranked, Ranking, SearchSettings, search_with_progress,
 };
 use serde::Serialize;
+use unicode_width::UnicodeWidthStr;
 
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
-use crate::input::{CatalogInput, PathInput, load_catalog, load_path};
+use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 use crate::output::{printable, write_stdout};
 use crate::progress::Progress;
 
@@ -136,10 +137,22 @@ pub fn run(args: &RankArgs) -> Result<()> {
         catalog,
         source: catalog_source,
     } = load_catalog(args.catalog.as_deref())?;
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
+    let dof = catalog.modules().iter().map(|m| m.dof()).sum();
+    let reason = format!(
+        "fit in {} GiB on {threads} threads (about {} bytes a point)",
+        MEMORY_BUDGET_BYTES >> 30,
+        bytes_per_point(threads, dof)
+    );
+    let limit = PointLimit {
+        max: usize::try_from(MEMORY_BUDGET_BYTES / bytes_per_point(threads, dof))
+            .unwrap_or(usize::MAX),
+        reason: &reason,
+    };
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::CurvedSinusoid)?;
+    } = load_path(&args.path, CurveName::CurvedSinusoid, limit)?;
     let settings = settings(args, &catalog);
     let method = match settings.evaluation.method {
         FollowMethod::Auto => "auto",
@@ -148,7 +161,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
         FollowMethod::Track => "track",
     };
     let total = modik_modular::configuration_count(catalog.len()).unwrap_or(u64::MAX);
-    let mut progress = Progress::new(total, "ranking");
+    let mut progress = Progress::new(total, "ranking", args.quiet);
     let searched = with_threads(args.threads, || {
         search_with_progress(&catalog, &path, &settings, &mut |p| progress.set(p.done))
     })?;
@@ -181,6 +194,20 @@ pub fn run(args: &RankArgs) -> Result<()> {
         write_atomically(file, &csv_bytes(&ranking, file)?)?;
     }
     Ok(())
+}
+
+/// The memory a ranking allows itself for the data it keeps per path point,
+/// bytes: a third of a 24 GiB machine.
+const MEMORY_BUDGET_BYTES: u64 = 8 << 30;
+
+/// The bytes a ranking holds per path point on `threads` threads for a
+/// catalog of `dof` joints in all, measured with `/usr/bin/time` (peak
+/// resident memory of `rank --points 400000`): about 100 for the path and its
+/// placed copy, and per thread about 150 for the run of the configuration it
+/// evaluates (the tracker's verification the most) plus 16 per joint (its
+/// values and displacements).
+fn bytes_per_point(threads: usize, dof: usize) -> u64 {
+    100 + threads as u64 * (150 + 16 * dof as u64)
 }
 
 fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings {
@@ -297,10 +324,12 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
             ]
         })
         .collect();
-    let mut widths = header.map(str::len);
+    // Aligned by display width: a CJK character takes two columns, a
+    // combining accent none.
+    let mut widths = header.map(UnicodeWidthStr::width);
     for row in &rows {
         for (width, cell) in widths.iter_mut().zip(row) {
-            *width = (*width).max(cell.len());
+            *width = (*width).max(cell.width());
         }
     }
     let line = |cells: &[&str]| {
@@ -310,7 +339,7 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
             .enumerate()
             .map(|(i, (cell, width))| {
                 // Padded by hand: `format!`'s width is limited to u16::MAX.
-                let pad = " ".repeat(width.saturating_sub(cell.len()));
+                let pad = " ".repeat(width.saturating_sub(cell.width()));
                 if i == 1 {
                     format!("{cell}{pad}")
                 } else {

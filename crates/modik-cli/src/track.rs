@@ -1,22 +1,31 @@
 //! `modik track`: an arm's joint trajectory along a path, with diagnostics.
 
+use std::io;
+use std::ops::ControlFlow;
+
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
-use modik_mapping::{Chain, MappingSettings, PAPER_ARM_Q_START, Task, Trajectory, track};
+use modik_mapping::{
+    Chain, LimitPolicy, MappingSettings, PAPER_ARM_Q_START, Task, TrackedSample, track_each,
+};
 use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
-use modik_search::{ArmMapping, EvaluationSettings, Evaluator, Method, map_onto_arm};
+use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, map_onto_arm};
 
-use crate::atomic::{check_outputs, present, write_atomically};
-use crate::cli::{CurveName, ModeName, TrackArgs};
-use crate::input::{ArmInput, CatalogInput, PathInput, load_arm, load_catalog, load_path};
-use crate::output::write_stdout;
+use crate::atomic::{check_outputs, present};
+use crate::cli::{CurveName, LimitsName, ModeName, TrackArgs};
+use crate::input::{
+    ArmInput, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
+};
+use crate::output::Sink;
+use crate::progress::Progress;
 
 /// Runs `modik track`.
 ///
 /// # Errors
 /// Bad input files or options, and tracking failures (with the sample),
-/// each as one line.
+/// each as one line. A failure at a sample comes after the samples before
+/// it were written.
 pub fn run(args: &TrackArgs) -> Result<()> {
     let inputs = [
         ("arm", &args.arm),
@@ -32,70 +41,108 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::ArmSinusoid)?;
+    } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
     let start = match &args.start {
         Some(values) => values.clone(),
         None if built_in => PAPER_ARM_Q_START.to_vec(),
         None => vec![0.0; chain.dof()],
     };
-    let Tracked { trajectory, task } = match &args.increments_from {
+    let limits = match args.limits {
+        LimitsName::Enforce => LimitPolicy::Enforce,
+        LimitsName::Report => LimitPolicy::Report,
+        LimitsName::Reject => LimitPolicy::Reject,
+    };
+    let mut rows = Rows::new(&chain, Sink::open(args.out.as_deref())?);
+    let mut progress = Progress::new(path.point_count() as u64, "tracking", args.quiet);
+    let (against, outcome) = match &args.increments_from {
         Some(label) => {
             let CatalogInput {
                 catalog,
                 source: catalog_source,
             } = load_catalog(args.catalog.as_deref())?;
-            pipeline(&catalog, label, &path, &chain, start).with_context(|| {
+            let mapping = ArmMapping {
+                limits,
+                ..ArmMapping::paper(start)
+            };
+            let run = pipeline(&catalog, label, &path, &chain, &mapping).with_context(|| {
                 format!("mapping {label} of {catalog_source} on {path_source} onto {arm_source}")
-            })?
+            })?;
+            for (k, step) in run.trajectory.steps().iter().enumerate() {
+                let sample = TrackedSample {
+                    q: run.trajectory.joints(k),
+                    achieved_m: run.trajectory.achieved_m()[k],
+                    diagnostics: *step,
+                };
+                rows.write(&run.task, path.times(), sample)?;
+            }
+            let against = format!(" (against {label}'s tool path moved to the arm's start)");
+            (against, Ok(()))
         }
         None => {
             let settings = match args.mode.unwrap_or(ModeName::Newton) {
                 ModeName::Newton => MappingSettings::reference(),
                 ModeName::ClosedLoop => MappingSettings::reference_closed_loop(),
                 ModeName::OpenLoop => MappingSettings::reference_open_loop(),
-            };
+            }
+            .with_limits(limits);
             let task = Task::from_path(&path);
-            let trajectory = track(&chain, &task, &start, &settings)
-                .with_context(|| format!("tracking {path_source} with {arm_source}"))?;
-            Tracked { trajectory, task }
+            let mut written = Ok(());
+            let tracked = track_each(&chain, &task, &start, &settings, &mut |sample| {
+                progress.set(sample.diagnostics.sample as u64 + 1);
+                written = rows.write(&task, path.times(), sample);
+                if written.is_ok() {
+                    ControlFlow::Continue(())
+                } else {
+                    ControlFlow::Break(())
+                }
+            });
+            written?;
+            let context = format!("tracking {path_source} with {arm_source}");
+            let outcome = match tracked {
+                Ok(_) => Ok(()),
+                // The samples before a failed one are written below.
+                Err(error @ modik_mapping::Error::SampleFailed { .. }) => {
+                    Err(anyhow::Error::new(error).context(context))
+                }
+                // A setup error: nothing was tracked, and nothing is written.
+                Err(error) => return Err(anyhow::Error::new(error).context(context)),
+            };
+            (String::new(), outcome)
         }
     };
-    let bytes = csv_bytes(&chain, &task, path.times(), &trajectory)?;
-    match &args.out {
-        Some(file) => write_atomically(file, &bytes)?,
-        None => write_stdout(&bytes)?,
-    }
-    let summary = trajectory.summary();
-    let against = match &args.increments_from {
-        Some(label) => format!(" (against {label}'s tool path moved to the arm's start)"),
-        None => String::new(),
+    progress.finish();
+    let summary = rows.summary;
+    let samples = summary.samples;
+    let written_to = match &args.out {
+        Some(file) => file.display().to_string(),
+        None => "standard output".to_owned(),
     };
+    // The completed samples are kept, also when a later one failed.
+    rows.finish()?;
+    if let Err(error) = outcome {
+        return Err(error.context(format!(
+            "the {samples} samples before it are written to {written_to}"
+        )));
+    }
     eprintln!(
-        "tracked {} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m{against}, {} flagged",
-        summary.samples,
-        summary.error.mean_m,
-        summary.error.max_m,
-        trajectory.steps().iter().filter(|s| s.is_flagged()).count()
+        "tracked {samples} samples of {path_source} with {arm_source}: mean error {:.3e} m, max {:.3e} m{against}, {} flagged",
+        summary.mean_error_m(),
+        summary.max_error_m,
+        summary.flagged
     );
     Ok(())
 }
 
-/// An arm's joint trajectory and the task it tracked.
-struct Tracked {
-    trajectory: Trajectory,
-    task: Task,
-}
-
 /// The paper's pipeline: `label` of `catalog` follows `path` by the
 /// simple-IK step (the path point as its tool, Table 4's placement), and its
-/// motion is mapped onto `arm` from `start`.
+/// motion is mapped onto `arm` by `mapping`.
 fn pipeline(
     catalog: &Catalog,
     label: &str,
     path: &Path,
     arm: &Chain,
-    start: Vec<f64>,
-) -> Result<Tracked> {
+    mapping: &ArmMapping,
+) -> Result<ArmRun> {
     let configuration = Configuration::parse(catalog, label)?;
     let settings = EvaluationSettings {
         label_style: LabelStyle::Compact,
@@ -103,58 +150,121 @@ fn pipeline(
     };
     let evaluator = Evaluator::new(catalog, path, &settings)?;
     let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
-    let run = map_onto_arm(&followed, arm, &ArmMapping::paper(start))?;
-    Ok(Tracked {
-        trajectory: run.trajectory,
-        task: run.task,
-    })
+    Ok(map_onto_arm(&followed, arm, mapping)?)
 }
 
-/// One row per sample: the diagnostics (from `sample` on), the sample's
-/// time, target and reached position, and the joint values.
-fn csv_bytes(
-    chain: &Chain,
-    task: &Task,
-    times: Option<&[f64]>,
-    trajectory: &Trajectory,
-) -> Result<Vec<u8>> {
-    let steps = trajectory.steps();
-    let Some(first) = steps.first() else {
-        return Ok(Vec::new());
-    };
-    let mut header = diagnostics_header(first)?;
-    for name in ["t", "target_x_m", "target_y_m", "target_z_m"] {
-        header.push(name.to_owned());
+/// The CSV of `modik track`, written as the samples come: one row per
+/// sample with the diagnostics (from `sample` on), the sample's time, target
+/// and reached position, and the joint values.
+struct Rows {
+    writer: csv::Writer<Sink>,
+    /// The names after the diagnostics' own, written before the first row.
+    header: Option<Vec<String>>,
+    summary: Summary,
+}
+
+/// What the closing line reports, accumulated as the rows are written.
+#[derive(Debug, Default, Clone, Copy)]
+struct Summary {
+    samples: usize,
+    error_sum_m: f64,
+    max_error_m: f64,
+    flagged: usize,
+}
+
+impl Summary {
+    fn mean_error_m(&self) -> f64 {
+        if self.samples == 0 {
+            0.0
+        } else {
+            self.error_sum_m / self.samples as f64
+        }
     }
-    for name in ["achieved_x_m", "achieved_y_m", "achieved_z_m"] {
-        header.push(name.to_owned());
+}
+
+impl Rows {
+    fn new(chain: &Chain, sink: Sink) -> Self {
+        let mut header: Vec<String> = [
+            "t",
+            "target_x_m",
+            "target_y_m",
+            "target_z_m",
+            "achieved_x_m",
+            "achieved_y_m",
+            "achieved_z_m",
+        ]
+        .map(str::to_owned)
+        .to_vec();
+        for joint in chain.joints() {
+            let unit = match joint.kind {
+                JointKind::Revolute => "rad",
+                JointKind::Prismatic => "m",
+            };
+            header.push(format!("{}_{unit}", joint.name));
+        }
+        Self {
+            writer: csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(sink),
+            header: Some(header),
+            summary: Summary::default(),
+        }
     }
-    for joint in chain.joints() {
-        let unit = match joint.kind {
-            JointKind::Revolute => "rad",
-            JointKind::Prismatic => "m",
-        };
-        header.push(format!("{}_{unit}", joint.name));
-    }
-    let mut writer = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(Vec::new());
-    writer.write_record(&header)?;
-    for (k, step) in steps.iter().enumerate() {
+
+    /// Writes one sample of `task` (with the path's `times`, if any).
+    fn write(
+        &mut self,
+        task: &Task,
+        times: Option<&[f64]>,
+        sample: TrackedSample<'_>,
+    ) -> Result<()> {
+        let step = sample.diagnostics;
+        let k = step.sample;
+        if let Some(tail) = self.header.take() {
+            let mut header = diagnostics_header(&step)?;
+            header.extend(tail);
+            self.writer
+                .write_record(&header)
+                .map_err(|e| self.error(e))?;
+        }
         let target = task.targets()[k].position_m;
-        let achieved = trajectory.achieved_m()[k];
-        let t = times.map(|t| t[k]);
-        writer.serialize((
-            step,
-            t,
-            [target.x, target.y, target.z],
-            [achieved.x, achieved.y, achieved.z],
-            trajectory.joints(k),
-        ))?;
+        let achieved = sample.achieved_m;
+        self.writer
+            .serialize((
+                step,
+                times.map(|t| t[k]),
+                [target.x, target.y, target.z],
+                [achieved.x, achieved.y, achieved.z],
+                sample.q,
+            ))
+            .map_err(|e| self.error(e))?;
+        let summary = &mut self.summary;
+        summary.samples += 1;
+        summary.error_sum_m += step.position_error_m;
+        summary.max_error_m = summary.max_error_m.max(step.position_error_m);
+        summary.flagged += usize::from(step.is_flagged());
+        Ok(())
     }
-    writer
-        .into_inner()
-        .map_err(|error| anyhow::anyhow!("cannot write the trajectory: {}", error.error()))
+
+    /// Flushes the rows and ends the output.
+    fn finish(mut self) -> Result<()> {
+        if let Err(error) = self.writer.flush() {
+            return Err(self.writer.get_ref().error(error));
+        }
+        match self.writer.into_inner() {
+            Ok(sink) => sink.finish(),
+            Err(error) => Err(error.into_inner().get_ref().error(io::Error::other(
+                "the trajectory's last rows could not be flushed",
+            ))),
+        }
+    }
+
+    fn error(&self, error: csv::Error) -> anyhow::Error {
+        match error.into_kind() {
+            csv::ErrorKind::Io(error) => self.writer.get_ref().error(error),
+            other => anyhow::anyhow!("cannot write the trajectory: {other:?}"),
+        }
+    }
 }
 
 /// The column names of the mapping crate's per-sample diagnostics, as csv

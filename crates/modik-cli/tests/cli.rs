@@ -682,3 +682,171 @@ fn control_characters_in_names_are_escaped_in_the_table() {
     );
     assert!(text.contains("bell\\u{7} \\u{1b}[31mred"), "{text}");
 }
+
+/// The rows of a `modik track` CSV: the header and the records.
+fn track_rows(file: &Path) -> (Vec<String>, Vec<csv::StringRecord>) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    (header, reader.records().map(Result::unwrap).collect())
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).unwrap()
+}
+
+/// Issue 12, class 4: `track` reported joint limits and never enforced
+/// them. An arm whose q3 is limited to 1.405 rad tracks the arm path with
+/// q3 held at the limit by default; `--limits report` is the old behaviour
+/// (q3 beyond its limit, flagged), `--limits reject` stops there.
+#[test]
+fn track_enforces_an_arms_limits_by_default() {
+    let dir = scratch("limits");
+    let arm = stdout(&modik(&dir, &["catalog", "arm"])).replacen(
+        "name = \"q3\"",
+        "name = \"q3\"\nlimits_rad = [-1.0, 1.405]",
+        1,
+    );
+    std::fs::write(dir.join("arm.toml"), arm).unwrap();
+    // The built-in arm's start on its path; a file's arm starts at 0.
+    let start = modik_mapping::PAPER_ARM_Q_START
+        .map(|q| q.to_string())
+        .join(",");
+    let path = [
+        "--curve",
+        "arm-sinusoid",
+        "--dt",
+        "0.001",
+        "--start",
+        &start,
+    ];
+    let run = |limits: Option<&str>, out: &str| {
+        let mut args = vec!["track", "arm.toml", "-o", out];
+        args.extend(path);
+        if let Some(limits) = limits {
+            args.extend(["--limits", limits]);
+        }
+        modik(&dir, &args)
+    };
+    assert_success(&run(None, "enforced.csv"));
+    let (header, rows) = track_rows(&dir.join("enforced.csv"));
+    let (q3, held, error) = (
+        column(&header, "q3_rad"),
+        column(&header, "joints_held"),
+        column(&header, "position_error_m"),
+    );
+    assert!(rows.iter().all(|r| r[q3].parse::<f64>().unwrap() <= 1.405));
+    assert!(rows.iter().any(|r| r[held] == *"1"));
+    // The other five joints still reach every target to Newton's tolerance.
+    assert!(rows.iter().all(|r| r[error].parse::<f64>().unwrap() < 1e-9));
+
+    assert_success(&run(Some("report"), "reported.csv"));
+    let (header, rows) = track_rows(&dir.join("reported.csv"));
+    let q3 = column(&header, "q3_rad");
+    assert!(rows.iter().any(|r| r[q3].parse::<f64>().unwrap() > 1.405));
+
+    let output = run(Some("reject"), "rejected.csv");
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(message.contains("joint 2 ('q3')"), "{message}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 12, class 6: a sample that fails discarded the samples before
+/// it; they are written, the failure named, and the exit status is 1. A
+/// slide limited to 0.5 m cannot reach x = 0.6 m (sample 6).
+#[test]
+fn a_failed_sample_keeps_the_samples_before_it() {
+    let dir = scratch("partial");
+    std::fs::write(
+        dir.join("slides.toml"),
+        r#"
+[[elements]]
+type = "prismatic"
+name = "x"
+axis = [1.0, 0.0, 0.0]
+limits_m = [0.0, 0.5]
+
+[[elements]]
+type = "prismatic"
+name = "y"
+axis = [0.0, 1.0, 0.0]
+"#,
+    )
+    .unwrap();
+    let points: String = (0..=10)
+        .map(|k| format!("{},0,0\n", 0.1 * f64::from(k)))
+        .collect();
+    std::fs::write(dir.join("line.csv"), points).unwrap();
+    std::fs::write(dir.join("q.csv"), "old contents").unwrap();
+    let output = modik(
+        &dir,
+        &["track", "slides.toml", "--path", "line.csv", "-o", "q.csv"],
+    );
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("sample 6: with 'x' held at its limits")
+            && message.contains("the 6 samples before it are written to q.csv"),
+        "{message}"
+    );
+    let (header, rows) = track_rows(&dir.join("q.csv"));
+    assert_eq!(rows.len(), 6);
+    let x = column(&header, "x_m");
+    assert_eq!(rows[5][x].parse::<f64>().unwrap(), 0.5);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 12, class 6: `rank --points 100000000` tried to allocate 10.4 GB;
+/// it is refused before the path is sampled, with the limit and why.
+#[test]
+fn a_ranking_too_large_for_memory_is_refused_before_it_starts() {
+    let dir = scratch("too-many-points");
+    assert_bad_input(
+        &dir,
+        &["rank", "--points", "100000000", "--threads", "2"],
+        &[
+            "--points: 100000000 points, more than the",
+            "fit in 8 GiB on 2 threads",
+        ],
+    );
+}
+
+/// Issue 12, class 4: the table's columns were aligned by bytes, so a label
+/// of wide or combining characters shifted its row; they are aligned by
+/// display width (`模` takes two columns, `e` with a combining accent one).
+#[test]
+fn table_columns_align_by_display_width() {
+    use unicode_width::UnicodeWidthStr as _;
+    let dir = scratch("width");
+    let catalog = stdout(&modik(&dir, &["catalog", "simple-robot"]))
+        .replacen("label = \"1\"", "label = \"模\"", 1)
+        .replacen("label = \"2\"", "label = \"e\\u0301\"", 1);
+    std::fs::write(dir.join("wide.toml"), catalog).unwrap();
+    let output = modik(&dir, &["rank", "wide.toml", "--points", "20"]);
+    assert_success(&output);
+    let text = stdout(&output);
+    // The display width of every row up to its method, the third column.
+    let widths: Vec<usize> = text
+        .lines()
+        .skip(2)
+        .map(|line| {
+            let end = line
+                .find("simple-ik")
+                .or_else(|| line.find("track"))
+                .unwrap();
+            line[..end].width()
+        })
+        .collect();
+    assert!(text.contains("模") && text.contains("e\u{301}"), "{text}");
+    assert!(
+        widths.windows(2).all(|w| w[0] == w[1]),
+        "{widths:?}\n{text}"
+    );
+}

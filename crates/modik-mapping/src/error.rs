@@ -181,6 +181,16 @@ pub enum Error {
         /// Upper limit.
         upper: f64,
     },
+    /// A sample failed while [`LimitPolicy::Enforce`](crate::LimitPolicy::Enforce)
+    /// held joints at their limits: the target is likely out of reach
+    /// within the limits.
+    #[error("with {} held at its limits (the target may be out of reach within them): {error}", held.join(", "))]
+    HeldAtLimits {
+        /// Names of the joints held.
+        held: Vec<String>,
+        /// Why the sample failed.
+        error: Box<Error>,
+    },
     /// Tracking stopped at a sample; the samples before it are kept.
     #[error("sample {sample}: {error}")]
     SampleFailed {
@@ -189,8 +199,11 @@ pub enum Error {
         /// Why it failed (in the message, not a separate source, so that a
         /// chain of causes prints it once).
         error: Box<Error>,
-        /// The trajectory of the samples before `sample`.
-        completed: Box<Trajectory>,
+        /// The trajectory of the samples before `sample`, from
+        /// [`track`](crate::track); `None` from
+        /// [`track_each`](crate::track_each), whose caller was handed each
+        /// of them.
+        completed: Option<Box<Trajectory>>,
     },
 }
 

@@ -26,7 +26,7 @@ pub use step::{
     Damping, LinearStep, NullSpace, RankCutoff, StepSettings, null_space, solve_linearised,
 };
 pub use task::{AngleSum, Target, Task};
-pub use track::track;
+pub use track::{TrackedSample, track, track_each};
 pub use trajectory::{StepDiagnostics, TrackSummary, Trajectory};
 
 pub use modik_geometry::{Chain, nalgebra};

@@ -70,6 +70,14 @@ pub enum LimitPolicy {
     Report,
     /// Stop with [`Error::JointLimit`] at the first violating sample.
     Reject,
+    /// Hold every joint within its limits: after each linear step the joint
+    /// values are clamped into their limits (a projected step), and the
+    /// sample records how many joints were held
+    /// ([`StepDiagnostics::joints_held`](crate::StepDiagnostics::joints_held)).
+    /// A target out of reach within the limits stays missed: its error is
+    /// reported (the one-step modes), or Newton's method does not converge
+    /// ([`Error::NotConverged`]). The start must be within the limits.
+    Enforce,
 }
 
 /// Everything the mapping needs besides the chain, the task and the start.

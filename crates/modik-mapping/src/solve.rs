@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::arm::{ReachBound, reach_bound_m};
 use crate::error::{Error, Result};
-use crate::settings::{CheckedSolver, MappingSettings, TrackingMode};
+use crate::settings::{CheckedSolver, LimitPolicy, MappingSettings, TrackingMode};
 use crate::step::{Gram, gram_step, normal_equations_step, solve_linearised};
 use crate::task::{Target, check_joints};
 
@@ -120,6 +120,9 @@ pub(crate) struct Engine<'a> {
     best_q: Vec<f64>,
     /// The Gram matrix of the last step, when it was solved from it.
     last_gram: Option<Gram>,
+    /// Per joint, whether [`LimitPolicy::Enforce`] held it at a limit during
+    /// the current sample.
+    held: Vec<bool>,
 }
 
 impl<'a> Engine<'a> {
@@ -146,6 +149,7 @@ impl<'a> Engine<'a> {
             delta: vec![0.0; chain.dof()],
             best_q: q.to_vec(),
             last_gram: None,
+            held: vec![false; chain.dof()],
         })
     }
 
@@ -191,6 +195,7 @@ impl<'a> Engine<'a> {
         previous: Option<&Target>,
         q: &mut [f64],
     ) -> Result<SampleSteps> {
+        self.held.fill(false);
         let increment = match (self.settings.mode, previous) {
             (TrackingMode::Newton, _) => return self.newton(target, q),
             (TrackingMode::OpenLoop, None) => {
@@ -260,12 +265,59 @@ impl<'a> Engine<'a> {
     }
 
     /// One linear step at the current evaluation point; adds δ to `q`.
+    ///
+    /// Under [`LimitPolicy::Enforce`] the step is solved without the joints
+    /// held at a limit (their Jacobian columns zeroed, so the minimum-norm
+    /// step leaves them still): first those held earlier in the sample, then
+    /// any joint at a limit that the step would push beyond it, re-solving
+    /// until none is; a joint the step carries past a limit stops at it.
     fn step(
         &mut self,
         target: &Target,
         increment: Increment<'_>,
         with_secondary: bool,
         q: &mut [f64],
+    ) -> Result<StepReport> {
+        loop {
+            for (j, _) in self.held.iter().enumerate().filter(|(_, h)| **h) {
+                self.jacobian6.column_mut(j).fill(0.0);
+            }
+            let report = self.solve_step(target, increment, with_secondary, q)?;
+            if !self.hold_pushed_joints(q) {
+                self.apply(q);
+                return Ok(report);
+            }
+        }
+    }
+
+    /// Under [`LimitPolicy::Enforce`], marks as held the joints at a limit
+    /// that `self.delta` would push beyond it; whether there were any.
+    fn hold_pushed_joints(&mut self, q: &[f64]) -> bool {
+        if self.settings.limits != LimitPolicy::Enforce {
+            return false;
+        }
+        let mut any = false;
+        for (j, joint) in self.chain.joints().iter().enumerate() {
+            if let Some(l) = joint.limits
+                && !self.held[j]
+                && ((q[j] <= l.lower && self.delta[j] < 0.0)
+                    || (q[j] >= l.upper && self.delta[j] > 0.0))
+            {
+                self.held[j] = true;
+                any = true;
+            }
+        }
+        any
+    }
+
+    /// Solves one linear step at the current evaluation point into
+    /// `self.delta`.
+    fn solve_step(
+        &mut self,
+        target: &Target,
+        increment: Increment<'_>,
+        with_secondary: bool,
+        q: &[f64],
     ) -> Result<StepReport> {
         // Whichever path solves this step, it is the sample's last so far.
         self.last_gram = None;
@@ -276,9 +328,6 @@ impl<'a> Engine<'a> {
         if let CheckedSolver::NormalEquations { lambda_m } = self.solver
             && normal_equations_step(&self.jacobian6, &position_rhs, lambda_m, &mut self.delta)
         {
-            for (v, d) in q.iter_mut().zip(&self.delta) {
-                *v += d;
-            }
             return Ok(StepReport {
                 rows: 3,
                 rank: None,
@@ -303,9 +352,6 @@ impl<'a> Engine<'a> {
                 &mut self.delta,
             )
         {
-            for (v, d) in q.iter_mut().zip(&self.delta) {
-                *v += d;
-            }
             self.last_gram = Some(step.gram);
             return Ok(StepReport {
                 rows: 3,
@@ -338,9 +384,7 @@ impl<'a> Engine<'a> {
             None
         };
         let step = solve_linearised(&jacobian, &rhs, secondary.as_ref(), &self.settings.step)?;
-        for (v, d) in q.iter_mut().zip(step.delta.iter()) {
-            *v += d;
-        }
+        self.delta.copy_from_slice(step.delta.as_slice());
         Ok(StepReport {
             rows,
             rank: Some(step.rank),
@@ -349,6 +393,40 @@ impl<'a> Engine<'a> {
             damping_m: step.damping_m,
             linear_residual: Some(step.constraint_residual),
         })
+    }
+}
+
+impl Engine<'_> {
+    /// Adds the step `self.delta` to `q`; under [`LimitPolicy::Enforce`]
+    /// each joint is then clamped into its limits and marked as held.
+    fn apply(&mut self, q: &mut [f64]) {
+        let enforce = self.settings.limits == LimitPolicy::Enforce;
+        for (j, (v, d)) in q.iter_mut().zip(&self.delta).enumerate() {
+            *v += d;
+            if enforce && let Some(l) = self.chain.joints()[j].limits {
+                let clamped = v.clamp(l.lower, l.upper);
+                if clamped != *v {
+                    *v = clamped;
+                    self.held[j] = true;
+                }
+            }
+        }
+    }
+
+    /// Number of joints held at a limit during the current sample.
+    pub(crate) fn joints_held(&self) -> usize {
+        self.held.iter().filter(|&&h| h).count()
+    }
+
+    /// Names of the joints held at a limit during the current sample.
+    pub(crate) fn held_joint_names(&self) -> Vec<String> {
+        self.chain
+            .joints()
+            .iter()
+            .zip(&self.held)
+            .filter(|(_, h)| **h)
+            .map(|(j, _)| format!("'{}'", j.name))
+            .collect()
     }
 }
 

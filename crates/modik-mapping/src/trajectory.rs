@@ -44,13 +44,16 @@ pub struct StepDiagnostics {
     pub limit_violations: usize,
     /// Largest distance outside a limit (rad or m; 0 within).
     pub max_limit_violation: f64,
+    /// Number of joints [`LimitPolicy::Enforce`](crate::LimitPolicy::Enforce)
+    /// held at a limit during this sample (0 under the other policies).
+    pub joints_held: usize,
 }
 
 impl StepDiagnostics {
-    /// Whether the sample is flagged: a joint outside its limits or a
-    /// rank-deficient step.
+    /// Whether the sample is flagged: a joint outside its limits or held at
+    /// one, or a rank-deficient step.
     pub fn is_flagged(&self) -> bool {
-        self.limit_violations > 0 || self.rank_deficient
+        self.limit_violations > 0 || self.joints_held > 0 || self.rank_deficient
     }
 }
 
@@ -69,6 +72,9 @@ pub struct TrackSummary {
     pub total_iterations: usize,
     /// Samples with a joint outside its limits.
     pub limit_violation_samples: usize,
+    /// Samples at which a joint was held at a limit
+    /// ([`LimitPolicy::Enforce`](crate::LimitPolicy::Enforce)).
+    pub held_samples: usize,
     /// Samples whose last step was rank-deficient.
     pub rank_deficient_samples: usize,
     /// The first flagged sample (see [`StepDiagnostics::is_flagged`]).
@@ -170,6 +176,7 @@ impl Trajectory {
                 .fold(0.0, f64::max),
             total_iterations: self.steps.iter().map(|s| s.iterations).sum(),
             limit_violation_samples: self.steps.iter().filter(|s| s.limit_violations > 0).count(),
+            held_samples: self.steps.iter().filter(|s| s.joints_held > 0).count(),
             rank_deficient_samples: self.steps.iter().filter(|s| s.rank_deficient).count(),
             first_flagged_sample: self.steps.iter().position(StepDiagnostics::is_flagged),
             min_sigma: self
@@ -203,6 +210,7 @@ mod tests {
             max_jump_joint: 0,
             limit_violations: 0,
             max_limit_violation: 0.0,
+            joints_held: 0,
         }
     }
 

@@ -53,7 +53,10 @@ fn sample_failure(error: Error) -> (usize, Error, usize) {
             sample,
             error,
             completed,
-        } => (sample, *error, completed.len()),
+        } => {
+            let completed = completed.expect("track keeps the completed samples");
+            (sample, *error, completed.len())
+        }
         other => panic!("expected SampleFailed, got {other:?}"),
     }
 }
@@ -84,7 +87,11 @@ fn malformed_toml_is_a_parse_error_with_the_parsers_message() {
     )
     .unwrap_err();
     assert!(matches!(e, Error::Parse { format: "toml", .. }));
-    assert!(e.to_string().contains("joint axis"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("chain element 0: axis [0.0, 0.0, 0.0] has zero length"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -460,4 +467,97 @@ fn joint_limit_violation_is_flagged_or_rejected() {
     assert_eq!((sample, done), (first, first));
     assert!(matches!(cause, Error::JointLimit { joint: 2, upper, .. } if upper == 1.405));
     assert!(cause.to_string().contains("joint 2 ('q3')"), "{cause}");
+
+    // Issue 12, class 4: enforced, q3 is held at its upper limit from the
+    // first sample that crossed it, and the other joints still reach the
+    // targets (the arm is redundant for a position).
+    let enforce = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
+    let held = track(&arm, &task, &PAPER_ARM_Q_START, &enforce).unwrap();
+    let summary = held.summary();
+    assert_eq!(summary.limit_violation_samples, 0);
+    assert_eq!(summary.first_flagged_sample, Some(first));
+    assert!(summary.held_samples > 0);
+    assert_eq!(held.steps()[first].joints_held, 1);
+    for k in 0..held.len() {
+        assert!(
+            held.joints(k)[2] <= 1.405,
+            "sample {k}: {:?}",
+            held.joints(k)
+        );
+    }
+    // Newton's tolerance, at every sample.
+    assert!(summary.error.max_m < 1e-9, "{}", summary.error.max_m);
+}
+
+/// Issue 12, class 4: a slide limited to [0, 0.5] m along a path to 1 m
+/// (with an unlimited y slide, so that the reach sphere does not refuse the
+/// path first).
+/// Enforced, the closed loop holds it at 0.5 m and reports the error of
+/// every sample beyond; Newton's method stops at the first sample beyond
+/// with the samples before it; reported (the old behaviour), the slide runs
+/// past its limit.
+#[test]
+fn an_enforced_limit_holds_the_joint_and_reports_the_error() {
+    let slide = chain_from_toml(
+        r#"
+        [[elements]]
+        type = "prismatic"
+        name = "x"
+        axis = [1.0, 0.0, 0.0]
+        limits_m = [0.0, 0.5]
+
+        [[elements]]
+        type = "prismatic"
+        name = "y"
+        axis = [0.0, 1.0, 0.0]
+        "#,
+    )
+    .unwrap();
+    let points: Vec<_> = (0..=10)
+        .map(|k| Point3::new(0.1 * f64::from(k), 0.0, 0.0))
+        .collect();
+    let task = arm_task(&points);
+    let closed = MappingSettings::reference_closed_loop();
+    let held = track(
+        &slide,
+        &task,
+        &[0.0, 0.0],
+        &closed.clone().with_limits(LimitPolicy::Enforce),
+    )
+    .unwrap();
+    for (k, point) in points.iter().enumerate() {
+        let expected_error = (point.x - 0.5).max(0.0);
+        let step = &held.steps()[k];
+        assert!(held.joints(k)[0] <= 0.5, "sample {k}");
+        // The damped step (λ = 1e-4 m) falls short of each 0.1 m increment by
+        // λ² of it, 1e-9 m, which the next sample's feedback takes back.
+        assert!(
+            (step.position_error_m - expected_error).abs() < 2e-9,
+            "sample {k}: {}",
+            step.position_error_m
+        );
+        assert_eq!(
+            step.joints_held,
+            usize::from(point.x > 0.5 + 1e-12),
+            "sample {k}"
+        );
+        assert_eq!(step.limit_violations, 0);
+    }
+    let reported = track(&slide, &task, &[0.0, 0.0], &closed).unwrap();
+    assert!(reported.joints(10)[0] > 0.99, "{:?}", reported.joints(10));
+    assert!(reported.summary().limit_violation_samples > 0);
+
+    let newton = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
+    let (sample, cause, done) =
+        sample_failure(track(&slide, &task, &[0.0, 0.0], &newton).unwrap_err());
+    assert_eq!((sample, done), (6, 6), "{cause}");
+    assert!(
+        matches!(&cause, Error::HeldAtLimits { held, error }
+            if held == &["'x'"] && matches!(**error, Error::RankDeficient { .. })),
+        "{cause:?}"
+    );
+    assert!(
+        cause.to_string().starts_with("with 'x' held at its limits"),
+        "{cause}"
+    );
 }

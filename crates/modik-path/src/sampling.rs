@@ -71,19 +71,33 @@ impl Sampling {
     /// [`Error::TooManySamples`].
     pub fn times(&self, interval: Interval) -> Result<Vec<f64>> {
         let Interval { t0, t1 } = interval.validate()?;
-        let (count, step) = match *self {
+        let (count, step) = self.count_and_step(t0, t1)?;
+        let mut times: Vec<f64> = (0..count).map(|k| t0 + k as f64 * step).collect();
+        if let (Sampling::Count { .. }, Some(last)) = (self, times.last_mut()) {
+            *last = t1;
+        }
+        Ok(times)
+    }
+
+    /// The number of samples [`Sampling::times`] gives over `interval`,
+    /// without making them (to refuse a run too large before it starts).
+    ///
+    /// # Errors
+    /// As [`Sampling::times`].
+    pub fn count(&self, interval: Interval) -> Result<usize> {
+        let Interval { t0, t1 } = interval.validate()?;
+        Ok(self.count_and_step(t0, t1)?.0)
+    }
+
+    fn count_and_step(&self, t0: f64, t1: f64) -> Result<(usize, f64)> {
+        Ok(match *self {
             Sampling::Step { dt } => (step_count(t0, t1, dt)?, dt),
             Sampling::Count { n } => {
                 check_count(n as u64)?;
                 // n ≥ 2 here, so the divisor is non-zero.
                 (n, (t1 - t0) / (n - 1) as f64)
             }
-        };
-        let mut times: Vec<f64> = (0..count).map(|k| t0 + k as f64 * step).collect();
-        if let (Sampling::Count { .. }, Some(last)) = (self, times.last_mut()) {
-            *last = t1;
-        }
-        Ok(times)
+        })
     }
 }
 

@@ -59,6 +59,25 @@ pub enum Error {
     /// The mapping onto an arm failed.
     #[error(transparent)]
     Mapping(Box<modik_mapping::Error>),
+    /// A configuration's numbers overflow: a cost term, the cost or an
+    /// error is not finite (the inputs' magnitudes, e.g. a mass of 1e300 kg
+    /// or a weight of 1e308, exceed what a double holds).
+    #[error(
+        "configuration {label}: its {quantity} is {value}, not a finite number (cost terms: actuation {:.3e} kg m², inertia {:.3e} kg m² rad², error {:.3e} m²; weights: actuation {:e}, inertia {:e}, error {:e}): reduce the masses, ranges or weights",
+        terms.actuation, terms.inertia, terms.error, weights.actuation, weights.inertia, weights.error
+    )]
+    NonFiniteMetric {
+        /// The configuration's label.
+        label: String,
+        /// Which number.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The cost terms, unweighted.
+        terms: crate::CostTerms,
+        /// The weights.
+        weights: crate::CostWeights,
+    },
     /// The planar method was asked for on a path that is not planar.
     #[error("configuration {label}: the planar method needs a planar path")]
     NotPlanar {

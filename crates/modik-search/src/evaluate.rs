@@ -191,6 +191,28 @@ pub struct Metrics {
     pub min_sigma: Option<f64>,
 }
 
+impl Metrics {
+    /// The first number that is not finite, by name, or `None` when every
+    /// number is finite (as every [`Evaluation`] guarantees).
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        let t = &self.cost_terms;
+        [
+            ("actuation cost term", t.actuation),
+            ("inertia cost term", t.inertia),
+            ("error cost term", t.error),
+            ("cost", self.cost),
+            ("mean error", self.mean_error_m),
+            ("max error", self.max_error_m),
+            ("rms error", self.rms_error_m),
+            ("1-norm error", self.one_norm_error_m),
+            ("max joint jump", self.max_joint_jump),
+            ("smallest singular value", self.min_sigma.unwrap_or(0.0)),
+        ]
+        .into_iter()
+        .find(|(_, value)| !value.is_finite())
+    }
+}
+
 /// What one configuration does on the path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
@@ -313,8 +335,10 @@ impl<'a> Evaluator<'a> {
     /// settings' method.
     ///
     /// # Errors
-    /// [`Error::Configuration`] when the start values do not fit it, and
-    /// [`Error::Tracker`] when the tracker fails on it.
+    /// [`Error::Configuration`] when the start values do not fit it,
+    /// [`Error::Tracker`] when the tracker fails on it, and
+    /// [`Error::NonFiniteMetric`] when its numbers overflow (every number of
+    /// an `Ok` evaluation is finite).
     ///
     /// # Panics
     /// If the configuration was not built for this evaluator's catalog.
@@ -332,7 +356,7 @@ impl<'a> Evaluator<'a> {
             modules: configuration.len(),
             dof: followed.robot.dof(),
             method: followed.method,
-            screen: self.metrics(&followed),
+            screen: self.metrics(&followed, || label.clone())?,
             operations_per_step,
             evaluated_as: label.clone(),
             label,
@@ -355,7 +379,7 @@ impl<'a> Evaluator<'a> {
         }
         let followed = self.follow(&evaluation.configuration, Some(Method::Track))?;
         Ok(Evaluation {
-            verified: Some(self.metrics(&followed)),
+            verified: Some(self.metrics(&followed, || evaluation.label.clone())?),
             ..evaluation
         })
     }
@@ -456,14 +480,18 @@ impl<'a> Evaluator<'a> {
     }
 
     /// The numbers of a followed configuration.
-    fn metrics(&self, followed: &Followed) -> Metrics {
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMetric`] when a number overflows.
+    fn metrics(&self, followed: &Followed, label: impl FnOnce() -> String) -> Result<Metrics> {
         let run = &followed.run;
         let tol = self.settings.reach_tol_m;
         let errors = &run.error.per_sample_m;
         let followed_count = errors.iter().filter(|&&e| e <= tol).count();
         let cost_terms = CostTerms::of_run(&followed.robot, run);
-        Metrics {
-            cost: cost_terms.weighted(&self.settings.weights),
+        let weights = self.settings.weights;
+        let metrics = Metrics {
+            cost: cost_terms.weighted(&weights),
             cost_terms,
             mean_error_m: run.error.mean_m,
             max_error_m: run.error.max_m,
@@ -475,6 +503,16 @@ impl<'a> Evaluator<'a> {
             max_joint_jump: run.max_joint_jump().map_or(0.0, |j| j.size),
             limit_steps: run.clamped_steps.len(),
             min_sigma: followed.min_sigma,
+        };
+        match metrics.first_non_finite() {
+            None => Ok(metrics),
+            Some((quantity, value)) => Err(Error::NonFiniteMetric {
+                label: label(),
+                quantity,
+                value,
+                terms: cost_terms,
+                weights,
+            }),
         }
     }
 }

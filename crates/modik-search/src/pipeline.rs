@@ -3,7 +3,9 @@
 //! arm through the angle-sum rows of Eq. (28) and the null-space step.
 
 use modik_geometry::{Chain, JointKind};
-use modik_mapping::{MappingSettings, SecondaryObjective, StepSettings, Task, Trajectory, track};
+use modik_mapping::{
+    LimitPolicy, MappingSettings, SecondaryObjective, StepSettings, Task, Trajectory, track,
+};
 use modik_modular::ModuleKind;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -21,18 +23,22 @@ pub struct ArmMapping {
     pub damping_m: f64,
     /// Gain of the null-space drift towards the start posture, per sample.
     pub posture_gain: f64,
+    /// What the arm's joint limits do.
+    pub limits: LimitPolicy,
 }
 
 impl ArmMapping {
     /// The paper's mapping read soundly (SPEC §6): one damped step per
     /// sample with error feedback (closed loop, λ = 1e-4 as the peer
     /// benchmarks), the angle sums of Eq. (28), and a null-space drift
-    /// towards the start posture with gain 0.1.
+    /// towards the start posture with gain 0.1; joint limits reported, not
+    /// enforced (the paper's arm has none).
     pub fn paper(q_start: Vec<f64>) -> Self {
         Self {
             q_start,
             damping_m: 1e-4,
             posture_gain: 0.1,
+            limits: LimitPolicy::Report,
         }
     }
 
@@ -44,6 +50,7 @@ impl ArmMapping {
                 reference: self.q_start.clone(),
                 gain: self.posture_gain,
             })
+            .with_limits(self.limits)
     }
 }
 

@@ -400,6 +400,40 @@ fn invalid_weight_names_the_weight_and_value() {
     );
 }
 
+/// Issue 12, class 4: a cost that overflows (a 1e300 kg slide moved 0.5 m,
+/// weighted by 1e10) is an error naming the configuration, the number and
+/// the terms; it was written as JSON `null` and CSV `inf`.
+#[test]
+fn a_cost_that_overflows_is_an_error_not_an_infinite_number() {
+    let mut slide = module("1", "prismatic", Some(vec![[1.0, 0.0, 0.0]]));
+    slide.mass_kg = 1e300;
+    let catalog = catalog(vec![slide]);
+    let points = (0..11)
+        .map(|k| Point3::new(1.0 + 0.05 * f64::from(k), 0.0, 0.0))
+        .collect();
+    let path = Path::new(points).unwrap();
+    let mut settings = SearchSettings::for_catalog(&catalog);
+    settings.evaluation.placement = Placement::PathAtTool;
+    settings.evaluation.weights.actuation = 1e10;
+    let error = search(&catalog, &path, &settings).unwrap_err();
+    assert!(
+        matches!(&error, Error::NonFiniteMetric { label, quantity: "cost", value, .. }
+            if label == "(1)" && value.is_infinite()),
+        "{error:?}"
+    );
+    let message = error.to_string();
+    assert!(
+        message.contains("configuration (1): its cost is inf")
+            && message.contains("actuation 1e10"),
+        "{message}"
+    );
+    // Unweighted, the same configuration's numbers are finite.
+    settings.evaluation.weights.actuation = 1.0;
+    let ranking = search(&catalog, &path, &settings).unwrap();
+    let screen = &ranking.results[0].evaluation.screen;
+    assert_eq!(screen.first_non_finite(), None, "{screen:?}");
+}
+
 #[test]
 fn invalid_reach_tolerance_names_the_value() {
     let mut settings = SearchSettings::simple_robot();
