@@ -143,6 +143,38 @@ pub fn configuration_count(n: usize) -> Option<u64> {
     Some(total)
 }
 
+/// The index of the configuration `modules` of a pool of `n` modules in the
+/// enumeration order of [`Configurations`]: shorter configurations first,
+/// each size in lexicographic order. [`Configurations::starting_at`] is its
+/// inverse.
+///
+/// Valid while the pool's configuration count fits in `u64`
+/// ([`configuration_count`]) and `modules` are distinct indices below `n`.
+pub fn enumeration_index(n: usize, modules: &[usize]) -> u64 {
+    let k = modules.len();
+    // Configurations shorter than k: Σ_{j<k} n!/(n−j)!.
+    let mut index = 0u64;
+    let mut term = 1u64;
+    for j in 0..k.saturating_sub(1) {
+        term *= (n - j) as u64;
+        index += term;
+    }
+    // Lexicographic rank among the k-permutations of n.
+    let mut used = vec![false; n];
+    for (i, &m) in modules.iter().enumerate() {
+        let smaller_unused = (0..m).filter(|&v| !used[v]).count() as u64;
+        index += smaller_unused * completions(n, k, i);
+        used[m] = true;
+    }
+    index
+}
+
+/// Number of ways to fill places `i + 1 .. k` of a k-permutation of `n`
+/// once its first `i + 1` places are chosen: `(n−i−1)!/(n−k)!`.
+fn completions(n: usize, k: usize, i: usize) -> u64 {
+    ((n - k + 1)..n - i).map(|v| v as u64).product()
+}
+
 /// Every k-permutation of a pool of `n` modules, for k = 1..n: shorter
 /// configurations first, each size in lexicographic order of the indices —
 /// `(0) (1) … (0 1) (0 2) … (n−1 … 0)`. Deterministic, lazy (nothing is
@@ -155,6 +187,8 @@ pub struct Configurations {
     used: Vec<bool>,
     remaining: Option<u64>,
     started: bool,
+    /// `current` is the next configuration to yield (not yet yielded).
+    pending: bool,
     finished: bool,
 }
 
@@ -167,8 +201,50 @@ impl Configurations {
             used: vec![false; n],
             remaining: configuration_count(n),
             started: false,
+            pending: false,
             finished: n == 0,
         }
+    }
+
+    /// The configurations of a pool of `n` modules from the one at `index`
+    /// of the enumeration on ([`enumeration_index`] is the inverse), found
+    /// without enumerating those before it: a shard of the index space is
+    /// `starting_at(n, start).take(end − start)`. Empty when `index` is past
+    /// the last configuration or the count does not fit in `u64`.
+    pub fn starting_at(n: usize, index: u64) -> Self {
+        let mut configurations = Self::new(n);
+        let Some(total) = configurations.remaining else {
+            configurations.finished = true;
+            return configurations;
+        };
+        if index >= total {
+            configurations.finished = true;
+            configurations.remaining = Some(0);
+            return configurations;
+        }
+        // The size k: skip the configurations shorter than it.
+        let (mut k, mut rest, mut count_k) = (1, index, n as u64);
+        while rest >= count_k {
+            rest -= count_k;
+            k += 1;
+            count_k *= (n - k + 1) as u64;
+        }
+        // The lexicographic digits of `rest` among the k-permutations.
+        for i in 0..k {
+            let per_digit = completions(n, k, i);
+            let digit = rest / per_digit;
+            rest %= per_digit;
+            let value = (0..n)
+                .filter(|&v| !configurations.used[v])
+                .nth(usize::try_from(digit).unwrap_or(usize::MAX))
+                .unwrap_or(0);
+            configurations.current.push(value);
+            configurations.used[value] = true;
+        }
+        configurations.started = true;
+        configurations.pending = true;
+        configurations.remaining = Some(total - index);
+        configurations
     }
 
     /// Advances `current` to the next k-permutation of the same size;
@@ -215,6 +291,8 @@ impl Iterator for Configurations {
         if !self.started {
             self.started = true;
             self.start_size(1);
+        } else if self.pending {
+            self.pending = false;
         } else if !self.advance_same_size() {
             let k = self.current.len() + 1;
             if k > self.n {
@@ -240,3 +318,70 @@ impl Iterator for Configurations {
 }
 
 impl std::iter::FusedIterator for Configurations {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enumeration_index_is_the_position_in_the_enumeration() {
+        for n in 1..=5 {
+            for (position, configuration) in Configurations::new(n).enumerate() {
+                assert_eq!(
+                    enumeration_index(n, configuration.indices()),
+                    position as u64,
+                    "{configuration:?} of n = {n}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn starting_at_an_index_continues_the_enumeration_from_there() {
+        for n in 1..=4 {
+            let all: Vec<Configuration> = Configurations::new(n).collect();
+            for start in 0..=all.len() + 1 {
+                let tail = Configurations::starting_at(n, start as u64);
+                assert_eq!(
+                    tail.size_hint().0,
+                    all.len().saturating_sub(start),
+                    "n = {n}, start {start}"
+                );
+                let tail: Vec<Configuration> = tail.collect();
+                assert_eq!(tail, all[start.min(all.len())..], "n = {n}, start {start}");
+            }
+        }
+    }
+
+    /// 20 modules: about 6.6e18 configurations, the most that fit in u64.
+    const LARGEST_POOL: usize = 20;
+
+    fn largest_total() -> u64 {
+        configuration_count(LARGEST_POOL).expect("fits in u64")
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn unranking_inverts_ranking_in_a_pool_of_twenty(index in 0..largest_total()) {
+            let n = LARGEST_POOL;
+            let mut from = Configurations::starting_at(n, index);
+            let configuration = from.next().expect("index below the count");
+            proptest::prop_assert_eq!(enumeration_index(n, configuration.indices()), index);
+            if index + 1 < largest_total() {
+                let next = from.next().expect("a successor");
+                proptest::prop_assert_eq!(enumeration_index(n, next.indices()), index + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn the_ends_of_a_pool_of_twenty() {
+        let n = LARGEST_POOL;
+        let total = largest_total();
+        let first = Configurations::starting_at(n, 0).next().expect("first");
+        assert_eq!(first.indices(), [0]);
+        let last = Configurations::starting_at(n, total - 1).next().expect("last");
+        assert_eq!(last.indices(), (0..n).rev().collect::<Vec<_>>());
+        assert!(Configurations::starting_at(n, total).next().is_none());
+    }
+}

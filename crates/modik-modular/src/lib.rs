@@ -14,7 +14,9 @@ mod simple;
 mod split;
 
 pub use catalog::{Catalog, CatalogDescription, SlotDescription};
-pub use configuration::{Configuration, Configurations, LabelStyle, configuration_count};
+pub use configuration::{
+    Configuration, Configurations, LabelStyle, configuration_count, enumeration_index,
+};
 pub use error::{Error, Format, Location, Result};
 pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
 pub use ops::{OpCount, ReferenceOperations, StepOperations};

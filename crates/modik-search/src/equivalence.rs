@@ -151,50 +151,9 @@ fn next_permutation(values: &mut [usize]) -> bool {
     true
 }
 
-/// The index of the k-permutation `modules` of a pool of `n` modules in the
-/// enumeration order of [`modik_modular::Configurations`]: shorter
-/// configurations first, each size in lexicographic order.
-///
-/// Valid while the pool's configuration count fits in `u64` (checked by the
-/// caller).
-pub(crate) fn enumeration_index(n: usize, modules: &[usize]) -> u64 {
-    let k = modules.len();
-    // Configurations shorter than k: Σ_{j<k} n!/(n−j)!.
-    let mut index = 0u64;
-    let mut term = 1u64;
-    for j in 0..k.saturating_sub(1) {
-        term *= (n - j) as u64;
-        index += term;
-    }
-    // Lexicographic rank among the k-permutations of n.
-    let mut used = vec![false; n];
-    for (i, &m) in modules.iter().enumerate() {
-        let smaller_unused = (0..m).filter(|&v| !used[v]).count() as u64;
-        // Number of completions of the remaining k − i − 1 places from the
-        // n − i − 1 unused values: (n−i−1)!/(n−k)!.
-        let completions: u64 = ((n - k + 1)..n - i).map(|v| v as u64).product();
-        index += smaller_unused * completions;
-        used[m] = true;
-    }
-    index
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn enumeration_index_is_the_position_in_the_enumeration() {
-        for n in 1..=5 {
-            for (position, configuration) in modik_modular::Configurations::new(n).enumerate() {
-                assert_eq!(
-                    enumeration_index(n, configuration.indices()),
-                    position as u64,
-                    "{configuration:?} of n = {n}"
-                );
-            }
-        }
-    }
 
     #[test]
     fn next_permutation_visits_every_ordering_once() {

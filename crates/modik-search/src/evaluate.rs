@@ -4,14 +4,13 @@
 use modik_mapping::{ClosestSettings, track_closest};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
-    LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, follow_planar, follow_simple,
+    LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index, follow_planar, follow_simple,
     planar_applies, simple_ik_applies,
 };
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
 
 use crate::cost::{CostTerms, CostWeights};
-use crate::equivalence::enumeration_index;
 use crate::error::{Error, Result};
 
 /// How configurations are screened.

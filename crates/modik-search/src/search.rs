@@ -1,11 +1,13 @@
 //! Ranking every configuration of a pool.
 
-use modik_modular::{Catalog, Configuration, JointStart, LabelStyle, configuration_count};
+use modik_modular::{
+    Catalog, Configuration, JointStart, LabelStyle, configuration_count, enumeration_index,
+};
 use modik_path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::cost::CostWeights;
-use crate::equivalence::{Classifier, enumeration_index};
+use crate::equivalence::Classifier;
 use crate::error::{Error, Result};
 use crate::evaluate::{Evaluation, EvaluationSettings, Evaluator};
 use crate::sort::SortKey;
