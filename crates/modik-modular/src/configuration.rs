@@ -380,7 +380,9 @@ mod tests {
         let total = largest_total();
         let first = Configurations::starting_at(n, 0).next().expect("first");
         assert_eq!(first.indices(), [0]);
-        let last = Configurations::starting_at(n, total - 1).next().expect("last");
+        let last = Configurations::starting_at(n, total - 1)
+            .next()
+            .expect("last");
         assert_eq!(last.indices(), (0..n).rev().collect::<Vec<_>>());
         assert!(Configurations::starting_at(n, total).next().is_none());
     }

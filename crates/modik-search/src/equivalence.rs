@@ -112,23 +112,45 @@ impl Classifier {
     }
 
     /// Every member of the class of `representative`, itself first, as
-    /// module index sequences: every ordering of its run.
-    pub(crate) fn members(&self, representative: &Configuration) -> Vec<Vec<usize>> {
-        let modules = representative.indices();
-        let Some(run) = self.run(modules) else {
-            return vec![modules.to_vec()];
-        };
-        let mut ordering = modules[run.clone()].to_vec();
-        ordering.sort_unstable();
-        let mut members = Vec::new();
-        loop {
-            let mut member = modules.to_vec();
-            member[run.clone()].copy_from_slice(&ordering);
-            members.push(member);
-            if !next_permutation(&mut ordering) {
-                return members;
-            }
+    /// module index sequences: every ordering of its run, in lexicographic
+    /// order (so in enumeration order), made one at a time.
+    pub(crate) fn members(&self, representative: &Configuration) -> Members {
+        let modules = representative.indices().to_vec();
+        let run = self.run(&modules).unwrap_or(0..0);
+        Members {
+            modules,
+            run,
+            started: false,
         }
+    }
+
+    /// The number of members of the class of `representative`: the
+    /// orderings of its run, `r!` for a run of `r` modules (`None` beyond
+    /// `u64`).
+    pub(crate) fn class_size(&self, representative: &Configuration) -> Option<u64> {
+        let run = self.run(representative.indices()).unwrap_or(0..0);
+        (1..=run.len() as u64).try_fold(1u64, u64::checked_mul)
+    }
+}
+
+/// The members of one class ([`Classifier::members`]).
+#[derive(Debug, Clone)]
+pub(crate) struct Members {
+    /// The current member; the representative's run is sorted ascending.
+    modules: Vec<usize>,
+    run: std::ops::Range<usize>,
+    started: bool,
+}
+
+impl Iterator for Members {
+    type Item = Vec<usize>;
+
+    fn next(&mut self) -> Option<Vec<usize>> {
+        if self.started && !next_permutation(&mut self.modules[self.run.clone()]) {
+            return None;
+        }
+        self.started = true;
+        Some(self.modules.clone())
     }
 }
 
@@ -210,6 +232,6 @@ mod tests {
         let c321 = Configuration::new(&catalog, vec![2, 1, 0]).expect("valid");
         assert!(classifier.is_representative(&c312));
         assert!(classifier.is_representative(&c321));
-        assert_eq!(classifier.members(&c312).len(), 1);
+        assert_eq!(classifier.members(&c312).count(), 1);
     }
 }

@@ -78,6 +78,23 @@ pub enum Error {
         /// The weights.
         weights: crate::CostWeights,
     },
+    /// A shard index that is not below the shard count.
+    #[error(
+        "shard {index} of {count}: the index must be below the count (shards are 0 to {count} − 1)"
+    )]
+    InvalidShard {
+        /// The index given.
+        index: u64,
+        /// The count given.
+        count: u64,
+    },
+    /// The parts given to `merge` are not each shard of one split exactly
+    /// once.
+    #[error("cannot merge: {problem}")]
+    ShardsIncomplete {
+        /// What is wrong, with the shard numbers.
+        problem: String,
+    },
     /// The planar method was asked for on a path that is not planar.
     #[error("configuration {label}: the planar method needs a planar path")]
     NotPlanar {

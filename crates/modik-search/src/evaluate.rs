@@ -4,8 +4,8 @@
 use modik_mapping::{ClosestSettings, track_closest};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
-    LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index, follow_planar, follow_simple,
-    planar_applies, simple_ik_applies,
+    LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index,
+    follow_planar, follow_simple, planar_applies, simple_ik_applies,
 };
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};

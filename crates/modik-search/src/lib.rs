@@ -17,7 +17,8 @@ pub use evaluate::{
 };
 pub use pipeline::{ArmMapping, ArmRun, arm_task, map_onto_arm};
 pub use search::{
-    Ranked, Ranking, SearchProgress, SearchSettings, Verify, search, search_with_progress,
+    Ranked, Ranking, SearchProgress, SearchSettings, Shard, ShardRanking, Verify, merge, search,
+    search_shard, search_with_progress,
 };
 pub use sort::{SortKey, UnknownSortKey};
 pub use topk::{TopK, compare_keys};

@@ -1,7 +1,10 @@
 //! Ranking every configuration of a pool.
 
+use std::ops::Range;
+
 use modik_modular::{
-    Catalog, Configuration, JointStart, LabelStyle, configuration_count, enumeration_index,
+    Catalog, Configuration, Configurations, JointStart, LabelStyle, configuration_count,
+    enumeration_index,
 };
 use modik_path::Path;
 use serde::{Deserialize, Serialize};
@@ -111,10 +114,66 @@ pub struct Ranking {
 /// How far a search has got.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SearchProgress {
-    /// Configurations covered so far.
+    /// Configurations of the enumeration walked so far.
     pub done: u64,
-    /// Configurations of the pool.
+    /// Configurations to walk (the pool's, or the shard's).
     pub total: u64,
+}
+
+/// One of `count` contiguous parts of a pool's enumeration, to split one
+/// search over processes or machines ([`search_shard`], then [`merge`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Shard {
+    /// Which part, from 0.
+    pub index: u64,
+    /// Number of parts.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole enumeration as one part.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Part `index` of `count`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidShard`] unless `index < count`.
+    pub fn new(index: u64, count: u64) -> Result<Self> {
+        if index >= count {
+            return Err(Error::InvalidShard { index, count });
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The enumeration indices of this part of `total` configurations:
+    /// `[⌊i T / N⌋, ⌊(i + 1) T / N⌋)`, so that the parts tile `0..T` and
+    /// differ in length by at most one.
+    pub fn range(&self, total: u64) -> Range<u64> {
+        let at = |i: u64| (u128::from(i) * u128::from(total) / u128::from(self.count)) as u64;
+        at(self.index)..at(self.index + 1)
+    }
+}
+
+/// What a search of one [`Shard`] found: the best results of its part by
+/// the screen, to be merged with the other parts' ([`merge`]). The exact
+/// tracker verifies after the merge (except under [`Verify::All`], where
+/// every configuration is verified as it is screened).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardRanking {
+    /// Which part.
+    pub shard: Shard,
+    /// Configurations of the whole pool.
+    pub configurations: u64,
+    /// The part's enumeration indices.
+    pub range: Range<u64>,
+    /// Configurations covered: those of the classes whose representative
+    /// is in the part (members of a class may lie in other parts).
+    pub covered: u64,
+    /// Evaluations run.
+    pub evaluated: u64,
+    /// The best results by the screen, best first: as many as the ranking
+    /// keeps and verifies.
+    pub results: Vec<Evaluation>,
 }
 
 /// Evaluates every configuration of `catalog` on `path` and ranks them:
@@ -127,7 +186,8 @@ pub struct SearchProgress {
 /// `ThreadPool::install` to choose the threads). The enumeration is
 /// streamed: at most a chunk of configurations and the best
 /// [`SearchSettings::top`] results are held at a time. The ranking does not
-/// depend on the number of threads.
+/// depend on the number of threads, nor on how the work is split into
+/// shards: it is [`merge`] of the one [`Shard::WHOLE`].
 ///
 /// # Errors
 /// Those of [`Evaluator::new`], and the first [`Error::Configuration`] in
@@ -147,31 +207,46 @@ pub fn search_with_progress(
     settings: &SearchSettings,
     progress: &mut dyn FnMut(SearchProgress),
 ) -> Result<Ranking> {
+    let part = search_shard(catalog, path, settings, Shard::WHOLE, progress)?;
+    merge(catalog, path, settings, vec![part])
+}
+
+/// Screens the configurations of one part of `catalog`'s enumeration on
+/// `path`: each [`Shard`] of a split search is run by this function (on
+/// any machine), and [`merge`] joins the parts into the ranking [`search`]
+/// gives.
+///
+/// # Errors
+/// As [`search`].
+pub fn search_shard(
+    catalog: &Catalog,
+    path: &Path,
+    settings: &SearchSettings,
+    shard: Shard,
+    progress: &mut dyn FnMut(SearchProgress),
+) -> Result<ShardRanking> {
     let evaluator = Evaluator::new(catalog, path, &settings.evaluation)?;
-    let total = configuration_count(catalog.len()).ok_or(Error::PoolTooLarge {
+    let configurations = configuration_count(catalog.len()).ok_or(Error::PoolTooLarge {
         modules: catalog.len(),
     })?;
-    let per_position_start = matches!(settings.evaluation.start, JointStart::Values(_));
-    let classifier = Classifier::new(catalog, settings.deduplicate && !per_position_start);
+    let shard = Shard::new(shard.index, shard.count)?;
+    let range = shard.range(configurations);
+    let classifier = classifier(catalog, settings);
     let style = settings.evaluation.label_style;
     let sort_by = settings.sort_by;
-
-    let keep = match settings.verify {
-        Verify::Best(k) => settings.top.max(k),
-        Verify::None | Verify::All => settings.top,
-    };
     let verify_all = settings.verify == Verify::All;
-    let mut top = TopK::new(keep);
-    let mut evaluated = 0u64;
+    let mut top = TopK::new(kept(settings));
+    let (mut evaluated, mut covered) = (0u64, 0u64);
     // Read by the progress callback between chunks, written by the sink.
-    let covered = std::cell::Cell::new(0u64);
+    let walked = std::cell::Cell::new(0u64);
     let mut failure: Option<Error> = None;
-    let representatives = catalog
-        .configurations()
-        .filter(|c| classifier.is_representative(c));
+    let representatives = Configurations::starting_at(catalog.len(), range.start)
+        .take(usize::try_from(range.end - range.start).unwrap_or(usize::MAX))
+        .zip(range.clone())
+        .filter(|(c, _)| classifier.is_representative(c));
     evaluate_streamed(
         representatives,
-        |configuration| {
+        |(configuration, _)| {
             let screened = evaluator.evaluate(configuration)?;
             if verify_all {
                 evaluator.verify(screened)
@@ -179,7 +254,8 @@ pub fn search_with_progress(
                 Ok(screened)
             }
         },
-        |configuration, result| {
+        |(configuration, index), result| {
+            walked.set(index + 1 - range.start);
             if failure.is_some() {
                 return;
             }
@@ -191,25 +267,76 @@ pub fn search_with_progress(
                 }
             };
             evaluated += 1;
+            covered += classifier.class_size(&configuration).unwrap_or(u64::MAX);
+            let key = sort_by.value(&evaluation);
+            // Every member shares the key, and the representative has the
+            // smallest index of its class: if it is not kept, none is.
+            if !top.admits(key, evaluation.index) {
+                return;
+            }
             for indices in classifier.members(&configuration) {
-                covered.set(covered.get() + 1);
-                let member = if indices == configuration.indices() {
-                    evaluation.clone()
-                } else {
-                    relabel(catalog, &evaluation, indices, style)
-                };
-                top.push(sort_by.value(&member), member.index, member);
+                let index = enumeration_index(catalog.len(), &indices);
+                top.push_with(key, index, || {
+                    if indices == configuration.indices() {
+                        evaluation.clone()
+                    } else {
+                        relabel(catalog, &evaluation, indices, style)
+                    }
+                });
             }
         },
         &mut |_| {
             progress(SearchProgress {
-                done: covered.get(),
-                total,
+                done: walked.get(),
+                total: range.end - range.start,
             })
         },
     );
     if let Some(error) = failure {
         return Err(error);
+    }
+    progress(SearchProgress {
+        done: range.end - range.start,
+        total: range.end - range.start,
+    });
+    Ok(ShardRanking {
+        shard,
+        configurations,
+        range,
+        covered,
+        evaluated,
+        results: top.into_sorted_vec(),
+    })
+}
+
+/// Joins the parts of a split search ([`search_shard`] with the same pool,
+/// path and settings for every [`Shard`] of one count) into the ranking
+/// [`search`] gives on one machine, and verifies its best K by the exact
+/// tracker.
+///
+/// # Errors
+/// [`Error::ShardsIncomplete`] unless the parts are each shard of one count
+/// exactly once for this pool; those of [`Evaluator::new`] and of the
+/// verification.
+pub fn merge(
+    catalog: &Catalog,
+    path: &Path,
+    settings: &SearchSettings,
+    parts: Vec<ShardRanking>,
+) -> Result<Ranking> {
+    let evaluator = Evaluator::new(catalog, path, &settings.evaluation)?;
+    let configurations = configuration_count(catalog.len()).ok_or(Error::PoolTooLarge {
+        modules: catalog.len(),
+    })?;
+    check_parts(&parts, configurations)?;
+    let sort_by = settings.sort_by;
+    let mut top = TopK::new(kept(settings));
+    let mut evaluated = 0u64;
+    for part in parts {
+        evaluated += part.evaluated;
+        for evaluation in part.results {
+            top.push(sort_by.value(&evaluation), evaluation.index, evaluation);
+        }
     }
     let mut kept = top.into_sorted_vec();
     if let Verify::Best(k) = settings.verify {
@@ -224,8 +351,8 @@ pub fn search_with_progress(
             compare_keys(sort_by.value(a), sort_by.value(b)).then(a.index.cmp(&b.index))
         });
         kept.splice(0..0, verified);
-        kept.truncate(settings.top);
     }
+    kept.truncate(settings.top);
     let verified_count = kept.iter().filter(|e| e.verified.is_some()).count() as u64;
     let results = kept
         .into_iter()
@@ -236,13 +363,77 @@ pub fn search_with_progress(
         })
         .collect();
     Ok(Ranking {
-        configurations: total,
+        configurations,
         evaluated,
         verified: verified_count,
         sort_by,
         weights: settings.evaluation.weights,
         results,
     })
+}
+
+/// The classifier the settings ask for: never with explicit start values,
+/// which are per position.
+fn classifier(catalog: &Catalog, settings: &SearchSettings) -> Classifier {
+    let per_position_start = matches!(settings.evaluation.start, JointStart::Values(_));
+    Classifier::new(catalog, settings.deduplicate && !per_position_start)
+}
+
+/// How many results a part keeps: the ranking's, and those verified.
+fn kept(settings: &SearchSettings) -> usize {
+    match settings.verify {
+        Verify::Best(k) => settings.top.max(k),
+        Verify::None | Verify::All => settings.top,
+    }
+}
+
+/// Checks that `parts` are each shard of one count exactly once, for a pool
+/// of `configurations`, and that together they cover every configuration.
+fn check_parts(parts: &[ShardRanking], configurations: u64) -> Result<()> {
+    let count = parts.first().map_or(1, |p| p.shard.count);
+    let mut seen = vec![
+        false;
+        usize::try_from(count)
+            .unwrap_or(usize::MAX)
+            .min(parts.len() + 1)
+    ];
+    let mut problem = None;
+    for part in parts {
+        let index = usize::try_from(part.shard.index).ok();
+        if part.shard.count != count {
+            problem = Some(format!(
+                "shard {}/{} among shards of {count}",
+                part.shard.index, part.shard.count
+            ));
+        } else if part.configurations != configurations {
+            problem = Some(format!(
+                "shard {}/{count} is of a pool of {} configurations, not {configurations}",
+                part.shard.index, part.configurations
+            ));
+        } else if let Some(slot) = index.and_then(|i| seen.get_mut(i)) {
+            if std::mem::replace(slot, true) {
+                problem = Some(format!("shard {}/{count} is given twice", part.shard.index));
+            }
+        } else {
+            problem = Some(format!("{} parts of {count} shards", parts.len()));
+        }
+        if problem.is_some() {
+            break;
+        }
+    }
+    if problem.is_none() && (parts.len() as u64) != count {
+        problem = Some(format!("{} of {count} shards given", parts.len()));
+    }
+    let covered: u64 = parts.iter().map(|p| p.covered).fold(0, u64::saturating_add);
+    if problem.is_none() && covered != configurations {
+        problem = Some(format!(
+            "the shards cover {covered} of {configurations} configurations (were they run with the same settings?)"
+        ));
+    }
+    match problem {
+        Some(problem) => Err(Error::ShardsIncomplete { problem }),
+        None => Ok(()),
+    }
 }
 
 /// The evaluation of `representative` reported for the identical

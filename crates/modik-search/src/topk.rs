@@ -92,15 +92,34 @@ impl<T> TopK<T> {
     /// Offers an item with its ranking key and enumeration index; keeps it
     /// if it is among the best `capacity` seen so far.
     pub fn push(&mut self, key: f64, index: u64, item: T) {
-        if self.capacity == 0 {
+        self.push_with(key, index, || item);
+    }
+
+    /// Whether an item with this key and index would be kept now.
+    pub fn admits(&self, key: f64, index: u64) -> bool {
+        if self.heap.len() < self.capacity {
+            return true;
+        }
+        self.heap.peek().is_some_and(|worst| {
+            compare_keys(key, worst.key)
+                .then(index.cmp(&worst.index))
+                .is_lt()
+        })
+    }
+
+    /// [`TopK::push`] with the item made only when it is kept.
+    pub fn push_with(&mut self, key: f64, index: u64, item: impl FnOnce() -> T) {
+        if !self.admits(key, index) {
             return;
         }
-        let entry = Entry { key, index, item };
+        let entry = Entry {
+            key,
+            index,
+            item: item(),
+        };
         if self.heap.len() < self.capacity {
             self.heap.push(entry);
-        } else if let Some(mut worst) = self.heap.peek_mut()
-            && entry < *worst
-        {
+        } else if let Some(mut worst) = self.heap.peek_mut() {
             *worst = entry;
         }
     }

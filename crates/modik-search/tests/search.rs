@@ -13,7 +13,8 @@ use modik_modular::{
 use modik_path::nalgebra::Point3;
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, PlanarSinusoid, Sampling, map_path};
 use modik_search::{
-    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, SortKey, evaluate, search,
+    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, Shard, ShardRanking,
+    SortKey, evaluate, merge, search, search_shard,
 };
 use modik_testkit::tol;
 
@@ -163,6 +164,73 @@ fn ranking_is_identical_on_one_and_two_threads() {
     let (one, two) = (on(1), on(2));
     assert_eq!(one.configurations, 1956);
     assert_eq!(one, two);
+}
+
+/// Issue 13: a search split into N shards and merged is the search on one
+/// machine, exactly (every number, label and rank), for every sort key, in
+/// whatever order the parts arrive.
+#[test]
+fn merged_shards_equal_one_search() {
+    let catalog = six_module_pool();
+    let path = curved(0.1);
+    for sort_by in SortKey::ALL {
+        let settings = SearchSettings {
+            sort_by,
+            top: 40,
+            ..SearchSettings::for_catalog(&catalog)
+        };
+        let whole = search(&catalog, &path, &settings).unwrap();
+        for count in [1, 2, 3, 7] {
+            let mut parts: Vec<ShardRanking> = (0..count)
+                .map(|index| {
+                    let shard = Shard::new(index, count).unwrap();
+                    search_shard(&catalog, &path, &settings, shard, &mut |_| {}).unwrap()
+                })
+                .collect();
+            let ranges: Vec<_> = parts.iter().map(|p| p.range.clone()).collect();
+            assert_eq!(ranges.first().unwrap().start, 0);
+            assert_eq!(ranges.last().unwrap().end, 1956);
+            assert!(ranges.windows(2).all(|w| w[0].end == w[1].start), "{ranges:?}");
+            parts.reverse();
+            let merged = merge(&catalog, &path, &settings, parts).unwrap();
+            assert_eq!(merged, whole, "{sort_by}, {count} shards");
+        }
+    }
+}
+
+/// Issue 13: merge refuses parts that are not each shard of one split once.
+#[test]
+fn merge_refuses_missing_repeated_or_mixed_shards() {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.1);
+    let settings = SearchSettings::simple_robot();
+    let part = |index, count| {
+        search_shard(
+            &catalog,
+            &path,
+            &settings,
+            Shard::new(index, count).unwrap(),
+            &mut |_| {},
+        )
+        .unwrap()
+    };
+    let problem = |parts| match merge(&catalog, &path, &settings, parts).unwrap_err() {
+        Error::ShardsIncomplete { problem } => problem,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(problem(vec![part(0, 3), part(2, 3)]), "2 of 3 shards given");
+    assert_eq!(
+        problem(vec![part(0, 2), part(0, 2)]),
+        "shard 0/2 is given twice"
+    );
+    assert_eq!(
+        problem(vec![part(0, 2), part(1, 3)]),
+        "shard 1/3 among shards of 2"
+    );
+    assert!(matches!(
+        Shard::new(3, 3),
+        Err(Error::InvalidShard { index: 3, count: 3 })
+    ));
 }
 
 #[test]
