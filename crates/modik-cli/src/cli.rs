@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use modik_search::{SortKey, Verify};
+use modik_search::{Shard, SortKey, Verify};
 
 /// Rank configurations of a modular robot on a path, track a path with an
 /// arm, and print the built-in catalogs.
@@ -28,6 +28,9 @@ pub enum Command {
     /// Print a built-in catalog or arm as a file to copy and edit (with no
     /// name: list them).
     Catalog(CatalogArgs),
+    /// Join the parts of a ranking split with `rank --shard I/N` into the
+    /// ranking one `rank` gives, and verify its best by the exact tracker.
+    Merge(MergeArgs),
 }
 
 /// Where the path comes from.
@@ -172,6 +175,35 @@ pub struct RankArgs {
     /// No progress on stderr.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Rank only part I of N of the configurations (I from 0) and write it
+    /// to `--json` for `modik merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard, requires = "json", conflicts_with = "csv")]
+    pub shard: Option<Shard>,
+    /// Rank up to N configurations (default 100000000) and at any estimated
+    /// time (default: refuse an estimate over an hour).
+    #[arg(long, value_name = "N")]
+    pub max_configurations: Option<u64>,
+}
+
+/// Arguments of `modik merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The parts: the `--json` files of `rank --shard I/N` for every I.
+    #[arg(value_name = "PART", required = true)]
+    pub parts: Vec<PathBuf>,
+    /// Keep the best K, K ≥ 1, at most the parts' own `--top` (default:
+    /// the parts').
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
+    pub top: Option<u64>,
+    /// Also write the ranking as JSON (schema: docs/search-json.md).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Also write the ranking as CSV, one row per configuration.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Worker threads of the verification (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 /// Arguments of `modik track`.
@@ -288,4 +320,14 @@ fn parse_verify(text: &str) -> Result<Verify, String> {
             .map(Verify::Best)
             .map_err(|_| format!("'{text}' is not a number of configurations, 'all' or 'none'")),
     }
+}
+
+fn parse_shard(text: &str) -> Result<Shard, String> {
+    let bad = || format!("'{text}' is not a shard I/N with 0 ≤ I < N, e.g. 0/4");
+    let (index, count) = text.split_once('/').ok_or_else(bad)?;
+    let (index, count) = (
+        index.trim().parse().map_err(|_| bad())?,
+        count.trim().parse().map_err(|_| bad())?,
+    );
+    Shard::new(index, count).map_err(|_| bad())
 }

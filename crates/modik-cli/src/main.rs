@@ -5,6 +5,7 @@ mod atomic;
 mod catalog;
 mod cli;
 mod input;
+mod merge;
 mod output;
 mod progress;
 mod rank;
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
         Command::Rank(args) => rank::run(args),
         Command::Track(args) => track::run(args),
         Command::Catalog(args) => catalog::run(args),
+        Command::Merge(args) => merge::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

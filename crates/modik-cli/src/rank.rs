@@ -3,10 +3,16 @@
 use std::fmt::Write as _;
 use std::path::Path as FsPath;
 
+use std::time::{Duration, Instant};
+
 use anyhow::{Context as _, Result};
-use modik_modular::{BranchRule, JointStart, Placement};
+use modik_modular::{
+    BranchRule, Catalog, Configurations, JointStart, Placement, configuration_count,
+};
+use modik_path::Path;
 use modik_search::{
-    CostWeights, FollowMethod, Metrics, Ranked, Ranking, SearchSettings, search_with_progress,
+    CostWeights, Evaluator, FollowMethod, Metrics, Ranked, Ranking, SearchSettings, Shard,
+    ShardRanking, merge, search_shard,
 };
 use serde::Serialize;
 use unicode_width::UnicodeWidthStr;
@@ -153,47 +159,185 @@ pub fn run(args: &RankArgs) -> Result<()> {
         path,
         source: path_source,
     } = load_path(&args.path, CurveName::CurvedSinusoid, limit)?;
-    let settings = settings(args, &catalog);
-    let method = match settings.evaluation.method {
-        FollowMethod::Auto => "auto",
-        FollowMethod::SimpleIk(_) => "simple-ik",
-        FollowMethod::Planar(_) => "planar",
-        FollowMethod::Track => "track",
-    };
-    let total = modik_modular::configuration_count(catalog.len()).unwrap_or(u64::MAX);
-    let mut progress = Progress::new(total, "ranking", args.quiet);
-    let searched = with_threads(args.threads, || {
-        search_with_progress(&catalog, &path, &settings, &mut |p| progress.set(p.done))
+    let total = configuration_count(catalog.len()).with_context(|| {
+        format!(
+            "{catalog_source}: a pool of {} modules has more than 2^64 configurations",
+            catalog.len()
+        )
     })?;
-    progress.finish();
-    let ranking = searched.with_context(|| format!("{catalog_source} on {path_source}"))?;
+    let settings = settings(args, &catalog, total);
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let range = shard.range(total);
+    let context = || format!("{catalog_source} on {path_source}");
+    let part = with_threads(args.threads, || -> Result<ShardRanking> {
+        let evaluator = Evaluator::new(&catalog, &path, &settings.evaluation)?;
+        say_before_doing(&evaluator, &range, threads, args)?;
+        let mut progress = Progress::new(range.end - range.start, "ranking", args.quiet);
+        let part = search_shard(&catalog, &path, &settings, shard, &mut |p| {
+            progress.set(p.done);
+        });
+        progress.finish();
+        Ok(part?)
+    })?
+    .with_context(context)?;
+    let inputs = Inputs {
+        catalog: &catalog,
+        catalog_source: &catalog_source,
+        path: &path,
+        path_source: &path_source,
+        settings: &settings,
+    };
+    if args.shard.is_some() {
+        let file = args.json.as_deref().context("--shard needs --json")?;
+        return crate::merge::write_part(&inputs, part, file);
+    }
+    let ranking = with_threads(args.threads, || {
+        merge(&catalog, &path, &settings, vec![part])
+    })?
+    .with_context(context)?;
+    report(&ranking, &inputs, args.json.as_deref(), args.csv.as_deref())
+}
 
-    write_stdout(table(&ranking, catalog.name(), &path_source, path.point_count()).as_bytes())?;
-    if let Some(file) = &args.json {
+/// What a ranking was computed from, as its outputs name it.
+pub struct Inputs<'a> {
+    /// The pool.
+    pub catalog: &'a Catalog,
+    /// Where it was read from.
+    pub catalog_source: &'a str,
+    /// The path.
+    pub path: &'a Path,
+    /// Where it was read from.
+    pub path_source: &'a str,
+    /// The search's settings.
+    pub settings: &'a SearchSettings,
+}
+
+/// Prints `ranking` as a table and writes the `--json` and `--csv` files
+/// asked for.
+///
+/// # Errors
+/// When an output cannot be written.
+pub fn report(
+    ranking: &Ranking,
+    inputs: &Inputs<'_>,
+    json: Option<&FsPath>,
+    csv: Option<&FsPath>,
+) -> Result<()> {
+    let Inputs {
+        catalog,
+        catalog_source,
+        path,
+        path_source,
+        settings,
+    } = inputs;
+    write_stdout(table(ranking, catalog.name(), path_source, path.point_count()).as_bytes())?;
+    if let Some(file) = json {
+        let method = match settings.evaluation.method {
+            FollowMethod::Auto => "auto",
+            FollowMethod::SimpleIk(_) => "simple-ik",
+            FollowMethod::Planar(_) => "planar",
+            FollowMethod::Track => "track",
+        };
         let document = Document {
             schema: JSON_SCHEMA,
             catalog: CatalogInfo {
                 name: catalog.name(),
-                source: &catalog_source,
+                source: catalog_source,
                 modules: catalog.len(),
             },
             path: PathInfo {
-                source: &path_source,
+                source: path_source,
                 points: path.point_count(),
             },
             method,
             placement: settings.evaluation.placement.name(),
-            ranking: &ranking,
+            ranking,
         };
         let mut text = serde_json::to_string_pretty(&document)
             .context("cannot serialise the ranking as json")?;
         text.push('\n');
         write_atomically(file, text.as_bytes())?;
     }
-    if let Some(file) = &args.csv {
-        write_atomically(file, &csv_bytes(&ranking, file)?)?;
+    if let Some(file) = csv {
+        write_atomically(file, &csv_bytes(ranking, file)?)?;
     }
     Ok(())
+}
+
+/// Configurations `rank` takes on without `--max-configurations`.
+const MAX_CONFIGURATIONS: u64 = 100_000_000;
+
+/// The longest estimated run `rank` starts without `--max-configurations`.
+const MAX_ESTIMATE: Duration = Duration::from_secs(3600);
+
+/// Runs taking longer than this by the estimate are announced.
+const ANNOUNCE_ESTIMATE: Duration = Duration::from_secs(10);
+
+/// How many configurations, at most, are timed for the estimate.
+const TIMED: u64 = 64;
+
+/// How long the timing may take at most.
+const TIMING: Duration = Duration::from_millis(300);
+
+/// Before the bulk of the work: the number of configurations of `range`
+/// and an estimate of the time, from the measured rate of up to [`TIMED`]
+/// of them spread over the range. Refuses more than
+/// [`MAX_CONFIGURATIONS`], or an estimate over [`MAX_ESTIMATE`], unless
+/// `--max-configurations` says otherwise; announces long runs on stderr.
+fn say_before_doing(
+    evaluator: &Evaluator<'_>,
+    range: &std::ops::Range<u64>,
+    threads: usize,
+    args: &RankArgs,
+) -> Result<()> {
+    let count = range.end - range.start;
+    let n = evaluator.catalog().len();
+    let started = Instant::now();
+    let mut timed = 0u64;
+    while timed < TIMED.min(count) && started.elapsed() < TIMING {
+        // Spread over the range: sizes differ in cost.
+        let index = range.start + timed * count / TIMED.min(count);
+        if let Some(configuration) = Configurations::starting_at(n, index).next() {
+            // Only the time counts here; a failure is reported by the run.
+            let _ = evaluator.evaluate(&configuration);
+        }
+        timed += 1;
+    }
+    let per_second = timed as f64 / started.elapsed().as_secs_f64().max(1e-9) * threads as f64;
+    let estimate = Duration::from_secs_f64((count as f64 / per_second).min(1e15));
+    let said = format!(
+        "{count} configurations at about {per_second:.0} a second on {threads} threads (timed on {timed}): up to {} (identical ones are evaluated once, so it may take less)",
+        human(estimate)
+    );
+    let limit = args.max_configurations.unwrap_or(MAX_CONFIGURATIONS);
+    if count > limit {
+        anyhow::bail!(
+            "{said}; that is more than the {limit} configurations allowed: raise the limit with --max-configurations {count}, split the run with --shard I/N, or use fewer modules"
+        );
+    }
+    if args.max_configurations.is_none() && estimate > MAX_ESTIMATE {
+        anyhow::bail!(
+            "{said}; that is longer than the hour allowed: allow it with --max-configurations {count}, or split the run with --shard I/N"
+        );
+    }
+    if estimate > ANNOUNCE_ESTIMATE && !args.quiet {
+        eprintln!("ranking {said}");
+    }
+    Ok(())
+}
+
+/// A duration for people: `42 s`, `3.5 min`, `2.1 h`, `4.0 days`.
+fn human(duration: Duration) -> String {
+    let seconds = duration.as_secs_f64();
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 172_800.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1} days", seconds / 86_400.0)
+    }
 }
 
 /// The memory a ranking allows itself for the data it keeps per path point,
@@ -210,7 +354,14 @@ fn bytes_per_point(threads: usize, dof: usize) -> u64 {
     100 + threads as u64 * (150 + 16 * dof as u64)
 }
 
-fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings {
+/// Results kept without `--top` when a pool has more configurations than
+/// [`KEEP_ALL_UP_TO`].
+const DEFAULT_TOP: usize = 100;
+
+/// Pools of up to this many configurations keep every result by default.
+const KEEP_ALL_UP_TO: u64 = 100_000;
+
+fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {
     let mut settings = SearchSettings::for_catalog(catalog);
     let evaluation = &mut settings.evaluation;
     evaluation.method = match args.method {
@@ -235,15 +386,17 @@ fn settings(args: &RankArgs, catalog: &modik_modular::Catalog) -> SearchSettings
         error: args.weight_error,
     };
     settings.sort_by = args.sort_by;
-    settings.top = args
-        .top
-        .map_or(usize::MAX, |k| usize::try_from(k).unwrap_or(usize::MAX));
+    settings.top = match args.top {
+        Some(k) => usize::try_from(k).unwrap_or(usize::MAX),
+        None if total > KEEP_ALL_UP_TO => DEFAULT_TOP,
+        None => usize::MAX,
+    };
     settings.deduplicate = !args.no_dedup;
     settings
 }
 
 /// Runs `f` on a pool of `threads` threads, or on the global pool.
-fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
+pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
     match threads {
         None => Ok(f()),
         Some(0) => anyhow::bail!("--threads: must be at least 1"),

@@ -850,3 +850,88 @@ fn table_columns_align_by_display_width() {
         "{widths:?}\n{text}"
     );
 }
+
+/// Issue 13: `rank --shard I/N` parts joined by `modik merge` give the
+/// ranking of one `rank`, byte for byte in the table, the JSON and the CSV,
+/// for N = 1, 2, 3 and 7, with the verification after the merge.
+#[test]
+fn merged_shards_equal_one_rank_byte_for_byte() {
+    let dir = scratch("shards");
+    let pool = stdout(&modik(&dir, &["catalog", "simple-robot"]))
+        + "
+[[modules]]
+label = \"5\"
+kind = \"prismatic\"
+axes = [[1.0, 0.0, 0.0]]
+ranges = [[-1.0, 1.0]]
+mass_kg = 5.0
+end_effector_m = [0.1, 0.0, 0.0]
+";
+    std::fs::write(dir.join("pool.toml"), pool).unwrap();
+    let common = [
+        "pool.toml",
+        "--points",
+        "30",
+        "--top",
+        "50",
+        "--verify",
+        "5",
+    ];
+    let mut whole = vec!["rank"];
+    whole.extend(common);
+    whole.extend(["--json", "whole.json", "--csv", "whole.csv"]);
+    let single = modik(&dir, &whole);
+    assert_success(&single);
+    let read = |name: &str| std::fs::read(dir.join(name)).unwrap();
+    for count in [1, 2, 3, 7] {
+        let mut parts = Vec::new();
+        for index in 0..count {
+            let shard = format!("{index}/{count}");
+            let part = format!("part-{index}-of-{count}.json");
+            let mut args = vec!["rank", "--shard", &shard, "--json", &part];
+            args.extend(common);
+            let output = modik(&dir, &args);
+            assert_success(&output);
+            assert!(stdout(&output).starts_with(&format!("shard {shard}: configurations ")));
+            parts.push(part);
+        }
+        let mut args = vec!["merge", "--json", "merged.json", "--csv", "merged.csv"];
+        args.extend(parts.iter().rev().map(String::as_str));
+        let merged = modik(&dir, &args);
+        assert_success(&merged);
+        assert_eq!(stdout(&merged), stdout(&single), "{count} shards: table");
+        assert!(
+            read("merged.json") == read("whole.json"),
+            "{count} shards: json"
+        );
+        assert!(
+            read("merged.csv") == read("whole.csv"),
+            "{count} shards: csv"
+        );
+    }
+    // A missing part is refused, naming it.
+    assert_bad_input(
+        &dir,
+        &["merge", "part-0-of-3.json", "part-2-of-3.json"],
+        &["cannot merge: 2 of 3 shards given"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 13: a pool of 12 modules (1.3e9 configurations) is refused at once
+/// with its count and an estimate, unless the limit is raised.
+#[test]
+fn a_pool_of_12_is_refused_with_its_count_and_estimate() {
+    let dir = scratch("pool-12");
+    let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../catalogs/pool-12.toml");
+    assert_bad_input(
+        &dir,
+        &["rank", catalog.to_str().unwrap()],
+        &[
+            "1302061344 configurations at about",
+            "a second on",
+            "more than the 100000000 configurations allowed",
+            "--max-configurations 1302061344",
+        ],
+    );
+}

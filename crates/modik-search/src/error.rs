@@ -89,9 +89,9 @@ pub enum Error {
         count: u64,
     },
     /// The parts given to `merge` are not each shard of one split exactly
-    /// once.
+    /// once, or hold results that are not configurations of the pool.
     #[error("cannot merge: {problem}")]
-    ShardsIncomplete {
+    CannotMerge {
         /// What is wrong, with the shard numbers.
         problem: String,
     },

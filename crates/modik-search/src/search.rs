@@ -315,7 +315,7 @@ pub fn search_shard(
 /// tracker.
 ///
 /// # Errors
-/// [`Error::ShardsIncomplete`] unless the parts are each shard of one count
+/// [`Error::CannotMerge`] unless the parts are each shard of one count
 /// exactly once for this pool; those of [`Evaluator::new`] and of the
 /// verification.
 pub fn merge(
@@ -329,6 +329,7 @@ pub fn merge(
         modules: catalog.len(),
     })?;
     check_parts(&parts, configurations)?;
+    check_results(catalog, &parts)?;
     let sort_by = settings.sort_by;
     let mut top = TopK::new(kept(settings));
     let mut evaluated = 0u64;
@@ -387,6 +388,31 @@ fn kept(settings: &SearchSettings) -> usize {
     }
 }
 
+/// Checks that every result of `parts` is a configuration of `catalog` at
+/// its own enumeration index (parts may come from files).
+fn check_results(catalog: &Catalog, parts: &[ShardRanking]) -> Result<()> {
+    for part in parts {
+        for evaluation in &part.results {
+            let indices = evaluation.configuration.indices();
+            let valid = Configuration::new(catalog, indices.to_vec()).is_ok()
+                && enumeration_index(catalog.len(), indices) == evaluation.index;
+            if !valid {
+                return Err(Error::CannotMerge {
+                    problem: format!(
+                        "shard {}/{}: result {} ({:?}, index {}) is not a configuration of this pool at its index",
+                        part.shard.index,
+                        part.shard.count,
+                        evaluation.label,
+                        indices,
+                        evaluation.index
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Checks that `parts` are each shard of one count exactly once, for a pool
 /// of `configurations`, and that together they cover every configuration.
 fn check_parts(parts: &[ShardRanking], configurations: u64) -> Result<()> {
@@ -431,7 +457,7 @@ fn check_parts(parts: &[ShardRanking], configurations: u64) -> Result<()> {
         ));
     }
     match problem {
-        Some(problem) => Err(Error::ShardsIncomplete { problem }),
+        Some(problem) => Err(Error::CannotMerge { problem }),
         None => Ok(()),
     }
 }

@@ -190,7 +190,10 @@ fn merged_shards_equal_one_search() {
             let ranges: Vec<_> = parts.iter().map(|p| p.range.clone()).collect();
             assert_eq!(ranges.first().unwrap().start, 0);
             assert_eq!(ranges.last().unwrap().end, 1956);
-            assert!(ranges.windows(2).all(|w| w[0].end == w[1].start), "{ranges:?}");
+            assert!(
+                ranges.windows(2).all(|w| w[0].end == w[1].start),
+                "{ranges:?}"
+            );
             parts.reverse();
             let merged = merge(&catalog, &path, &settings, parts).unwrap();
             assert_eq!(merged, whole, "{sort_by}, {count} shards");
@@ -215,7 +218,7 @@ fn merge_refuses_missing_repeated_or_mixed_shards() {
         .unwrap()
     };
     let problem = |parts| match merge(&catalog, &path, &settings, parts).unwrap_err() {
-        Error::ShardsIncomplete { problem } => problem,
+        Error::CannotMerge { problem } => problem,
         other => panic!("{other:?}"),
     };
     assert_eq!(problem(vec![part(0, 3), part(2, 3)]), "2 of 3 shards given");
