@@ -103,9 +103,10 @@ impl Splitter {
     /// from where it is at `q` towards `goal`: their world directions at `q`,
     /// `goal − x` shared per direction in proportion to the ranges and
     /// clamped. A prismatic joint translates everything after it and turns
-    /// nothing, so the tool reaches `x + Σ_j s_j w_j` exactly; returns that
-    /// point and whether a range cut an increment. `frames` and `increments`
-    /// are scratch space of one entry per joint.
+    /// nothing, so the tool reaches `x + Σ_j s_j w_j` in exact arithmetic;
+    /// returns where the chain's forward kinematics puts it at the new joint
+    /// values, and whether a range cut an increment. `frames` and
+    /// `increments` are scratch space of one entry per joint.
     pub(crate) fn translate(
         &mut self,
         chain: &Chain,
@@ -123,22 +124,15 @@ impl Splitter {
         }
         increments.iter_mut().for_each(|v| *v = 0.0);
         let clamped = self.split_vector(&(goal.coords - from), increments);
-        let reached = from + self.shift(increments);
         for (value, inc) in q.iter_mut().zip(increments.iter()) {
             *value += inc;
         }
+        // The tool where the chain puts it at the new joint values, not the
+        // predicted `from + Σ s_j w_j`: the two differ by the round-off of
+        // the joint values, which an ill-conditioned split makes large (two
+        // slides turned nearly parallel take opposite increments of 1e8 m).
+        let reached = chain.forward_kinematics(q).translation.vector;
         (reached.into(), clamped)
-    }
-
-    /// `Σ_j s_j w_j` over the pushed joints, with increments `s_j` from
-    /// `increments` (indexed by joint), m.
-    #[inline]
-    pub(crate) fn shift(&self, increments: &[f64]) -> Vector3<f64> {
-        let mut shift = Vector3::zeros();
-        for e in &self.entries {
-            shift += e.direction * increments[e.joint];
-        }
-        shift
     }
 
     /// Sorts the pushed joints into groups of parallel directions (one

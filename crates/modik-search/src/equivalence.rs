@@ -1,10 +1,19 @@
 //! Configurations that are provably identical in everything the search
 //! reports, so that one evaluation serves them all.
 
-use modik_modular::{Catalog, Configuration, ModuleKind};
+use modik_modular::{Catalog, Configuration, Configurations, ModuleKind};
 use nalgebra::Vector3;
 
-/// Decides which positions of a configuration may be permuted.
+/// Decides which configurations are the same robot: those that differ by
+/// *identical modules* or by the order of a *run*.
+///
+/// Two modules of a catalog are identical when everything but their label
+/// is equal, bit for bit (kind, axes, ranges, mass, inertia, centre of mass,
+/// end effector). Putting one in place of the other (at the same position,
+/// with the same slot) builds the same chain with the same masses: every
+/// number the search reports is computed by the same operations on the same
+/// values, so it is equal bit for bit. A configuration may use a module or
+/// any unused module identical to it.
 ///
 /// A configuration has a *run* when every one of its prismatic modules is
 /// *translational* (every axis a signed basis vector of the module frame),
@@ -56,6 +65,11 @@ pub(crate) struct Classifier {
     massless: Vec<bool>,
     /// Per configuration position: the slot is a pure translation.
     slot_translational: Vec<bool>,
+    /// Per catalog module: its identity, the smallest index of the modules
+    /// identical to it (itself when there is none).
+    identity: Vec<usize>,
+    /// Per identity (indexed by it): the identical modules, ascending.
+    identical: Vec<Vec<usize>>,
     enabled: bool,
 }
 
@@ -68,6 +82,28 @@ impl Classifier {
             .iter()
             .map(|m| m.kind() == ModuleKind::Prismatic)
             .collect();
+        // Everything but the label, with every number's bits (`Debug`
+        // prints the shortest string that reads back to the same double,
+        // and −0 apart from 0).
+        let key = |i: usize| {
+            let mut description = modules[i].description();
+            description.label.clear();
+            format!("{description:?}")
+        };
+        let keys: Vec<String> = (0..modules.len()).map(key).collect();
+        let identity: Vec<usize> = (0..modules.len())
+            .map(|i| {
+                if enabled {
+                    (0..=i).find(|&j| keys[j] == keys[i]).unwrap_or(i)
+                } else {
+                    i
+                }
+            })
+            .collect();
+        let mut identical = vec![Vec::new(); modules.len()];
+        for (module, &id) in identity.iter().enumerate() {
+            identical[id].push(module);
+        }
         Self {
             translational: modules
                 .iter()
@@ -79,11 +115,15 @@ impl Classifier {
             slot_translational: (0..modules.len())
                 .map(|position| catalog.slot(position).rotation.angle() == 0.0)
                 .collect(),
+            identity,
+            identical,
             enabled,
         }
     }
 
     /// The run of a configuration's module sequence, as a position range.
+    /// Identical modules have the same run, so the run of every member of a
+    /// class is at the same positions.
     fn run(&self, modules: &[usize]) -> Option<std::ops::Range<usize>> {
         if !self.enabled {
             return None;
@@ -103,54 +143,196 @@ impl Classifier {
         (eligible && (!after_revolute || massless)).then_some(run)
     }
 
-    /// Whether `configuration` is its class's representative: the member
-    /// whose run is in ascending module order, which is also the member that
-    /// comes first in the enumeration.
-    pub(crate) fn is_representative(&self, configuration: &Configuration) -> bool {
-        let modules = configuration.indices();
-        self.run(modules).is_none_or(|run| modules[run].is_sorted())
+    /// The representative of the class of `modules`: its first member in
+    /// the enumeration (the lexicographically smallest, all members having
+    /// one length). Each identity's appearances take that identity's
+    /// smallest modules in order, then the run is sorted: sorting a
+    /// sequence of pointwise smallest values gives the smallest arrangement.
+    fn canonical(&self, modules: &[usize]) -> Vec<usize> {
+        let mut used = vec![0usize; self.identity.len()];
+        let mut canonical: Vec<usize> = modules
+            .iter()
+            .map(|&m| {
+                let id = self.identity[m];
+                used[id] += 1;
+                self.identical[id][used[id] - 1]
+            })
+            .collect();
+        if let Some(run) = self.run(modules) {
+            canonical[run].sort_unstable();
+        }
+        canonical
     }
 
-    /// Every member of the class of `representative`, itself first, as
-    /// module index sequences: every ordering of its run, in lexicographic
-    /// order (so in enumeration order), made one at a time.
+    /// Whether `configuration` is its class's representative
+    /// ([`Classifier::canonical`]), which is also the member that comes
+    /// first in the enumeration.
+    pub(crate) fn is_representative(&self, configuration: &Configuration) -> bool {
+        let modules = configuration.indices();
+        self.canonical(modules) == modules
+    }
+
+    /// Every member of the class of `representative`, as module index
+    /// sequences, made one at a time: every arrangement of the identities of
+    /// its run, and for each, every choice of the identical modules for the
+    /// positions of each identity.
     pub(crate) fn members(&self, representative: &Configuration) -> Members {
-        let modules = representative.indices().to_vec();
-        let run = self.run(&modules).unwrap_or(0..0);
+        let modules = representative.indices();
+        let run = self.run(modules).unwrap_or(0..0);
+        let pattern: Vec<usize> = modules.iter().map(|&m| self.identity[m]).collect();
+        let mut arrangement = pattern[run.clone()].to_vec();
+        arrangement.sort_unstable();
+        let mut ids: Vec<usize> = pattern.clone();
+        ids.sort_unstable();
+        ids.dedup();
+        let choices = ids
+            .into_iter()
+            .map(|id| {
+                let appearances = pattern.iter().filter(|&&p| p == id).count();
+                Choice::new(id, self.identical[id].len(), appearances)
+            })
+            .collect();
         Members {
-            modules,
+            identical: self.identical.clone(),
+            pattern,
             run,
+            arrangement,
+            choices,
             started: false,
         }
     }
 
-    /// The number of members of the class of `representative`: the
-    /// orderings of its run, `r!` for a run of `r` modules (`None` beyond
-    /// `u64`).
+    /// The number of members of the class of `representative` (`None`
+    /// beyond `u64`): the distinct arrangements of its run's identities
+    /// `r! / Π_C r_C!` times, per identity `C` appearing `j_C` times among
+    /// `s_C` identical modules, the ordered choices `s_C! / (s_C − j_C)!`.
     pub(crate) fn class_size(&self, representative: &Configuration) -> Option<u64> {
-        let run = self.run(representative.indices()).unwrap_or(0..0);
-        (1..=run.len() as u64).try_fold(1u64, u64::checked_mul)
+        let modules = representative.indices();
+        let run = self.run(modules).unwrap_or(0..0);
+        let factorial = |n: usize| (1..=n as u64).try_fold(1u64, u64::checked_mul);
+        let falling =
+            |s: usize, j: usize| ((s - j + 1) as u64..=s as u64).try_fold(1u64, u64::checked_mul);
+        let mut size = factorial(run.len())?;
+        let mut ids: Vec<usize> = modules.iter().map(|&m| self.identity[m]).collect();
+        ids.sort_unstable();
+        for group in ids.chunk_by(|a, b| a == b) {
+            let id = group[0];
+            let in_run = modules[run.clone()]
+                .iter()
+                .filter(|&&m| self.identity[m] == id)
+                .count();
+            size /= factorial(in_run)?;
+            size = size.checked_mul(falling(self.identical[id].len(), group.len())?)?;
+        }
+        Some(size)
+    }
+}
+
+/// The ordered choices of `appearances` modules among the `count` identical
+/// modules of one identity, as indices into their list, in lexicographic
+/// order: the configurations of that size in [`Configurations`]'s
+/// enumeration of `count` modules.
+#[derive(Debug, Clone)]
+struct Choice {
+    id: usize,
+    count: usize,
+    appearances: usize,
+    current: Configurations,
+    chosen: Vec<usize>,
+}
+
+impl Choice {
+    fn new(id: usize, count: usize, appearances: usize) -> Self {
+        let mut choice = Self {
+            id,
+            count,
+            appearances,
+            current: Configurations::new(0),
+            chosen: Vec::new(),
+        };
+        choice.reset();
+        choice
+    }
+
+    /// Back to the first choice.
+    fn reset(&mut self) {
+        // The configurations of `count` modules shorter than `appearances`
+        // come first: Σ_{j < appearances} count!/(count − j)!.
+        let shorter: u64 = (1..self.appearances)
+            .map(|j| ((self.count - j + 1) as u64..=self.count as u64).product::<u64>())
+            .sum();
+        self.current = Configurations::starting_at(self.count, shorter);
+        self.advance();
+    }
+
+    /// The next choice; false after the last (of this size).
+    fn advance(&mut self) -> bool {
+        match self.current.next() {
+            Some(next) if next.len() == self.appearances => {
+                self.chosen = next.indices().to_vec();
+                true
+            }
+            _ => false,
+        }
     }
 }
 
 /// The members of one class ([`Classifier::members`]).
 #[derive(Debug, Clone)]
 pub(crate) struct Members {
-    /// The current member; the representative's run is sorted ascending.
-    modules: Vec<usize>,
+    /// Per identity, its identical modules.
+    identical: Vec<Vec<usize>>,
+    /// Per position, the identity there (outside the run; inside it, the
+    /// current arrangement decides).
+    pattern: Vec<usize>,
     run: std::ops::Range<usize>,
+    /// The current arrangement of identities in the run.
+    arrangement: Vec<usize>,
+    /// Per identity present, the current choice of its modules.
+    choices: Vec<Choice>,
     started: bool,
+}
+
+impl Members {
+    /// Advances the odometer of choices, then the arrangement; false after
+    /// the last member.
+    fn advance(&mut self) -> bool {
+        for choice in self.choices.iter_mut().rev() {
+            if choice.advance() {
+                return true;
+            }
+            choice.reset();
+        }
+        next_permutation(&mut self.arrangement)
+    }
 }
 
 impl Iterator for Members {
     type Item = Vec<usize>;
 
     fn next(&mut self) -> Option<Vec<usize>> {
-        if self.started && !next_permutation(&mut self.modules[self.run.clone()]) {
+        if self.started && !self.advance() {
             return None;
         }
         self.started = true;
-        Some(self.modules.clone())
+        let mut taken = vec![0usize; self.choices.len()];
+        let member = (0..self.pattern.len())
+            .map(|position| {
+                let id = if self.run.contains(&position) {
+                    self.arrangement[position - self.run.start]
+                } else {
+                    self.pattern[position]
+                };
+                let c = self
+                    .choices
+                    .iter()
+                    .position(|c| c.id == id)
+                    .expect("every identity of the pattern has a choice");
+                taken[c] += 1;
+                self.identical[id][self.choices[c].chosen[taken[c] - 1]]
+            })
+            .collect();
+        Some(member)
     }
 }
 
@@ -222,6 +404,102 @@ mod tests {
             })
             .count();
         assert_eq!(representatives, 7 + 15 + split);
+    }
+
+    /// Every configuration is in exactly one class, each class's size is
+    /// the count of its members, and its representative is its first
+    /// member in the enumeration.
+    fn assert_classes_partition(catalog: &Catalog) -> usize {
+        let classifier = Classifier::new(catalog, true);
+        let n = catalog.len();
+        let mut covered = Vec::new();
+        let mut representatives = 0;
+        for representative in catalog.configurations() {
+            if !classifier.is_representative(&representative) {
+                continue;
+            }
+            representatives += 1;
+            let members: Vec<Vec<usize>> = classifier.members(&representative).collect();
+            assert_eq!(
+                classifier.class_size(&representative),
+                Some(members.len() as u64),
+                "{representative:?}"
+            );
+            let first = members
+                .iter()
+                .map(|m| modik_modular::enumeration_index(n, m))
+                .min();
+            assert_eq!(
+                first,
+                Some(modik_modular::enumeration_index(
+                    n,
+                    representative.indices()
+                )),
+                "{representative:?}: {members:?}"
+            );
+            covered.extend(members);
+        }
+        covered.sort();
+        let mut all: Vec<Vec<usize>> = catalog
+            .configurations()
+            .map(|c| c.indices().to_vec())
+            .collect();
+        all.sort();
+        assert_eq!(covered, all);
+        representatives
+    }
+
+    #[test]
+    fn identical_modules_and_runs_partition_the_configurations() {
+        let slide = |label: &str, axis: [f64; 3], mass_kg: f64| modik_modular::ModuleDescription {
+            label: label.to_owned(),
+            kind: "prismatic".to_owned(),
+            axes: Some(vec![axis]),
+            ranges: None,
+            mass_kg,
+            inertia_kg_m2: [[0.0; 3]; 3],
+            centre_of_mass_m: [0.0; 3],
+            end_effector_m: [0.0; 3],
+        };
+        let revolute = modik_modular::ModuleDescription {
+            kind: "revolute".to_owned(),
+            axes: Some(vec![[0.0, 0.0, 1.0]]),
+            end_effector_m: [0.1, 0.0, 0.0],
+            ..slide("r", [0.0, 0.0, 1.0], 2.0)
+        };
+        let description = modik_modular::CatalogDescription {
+            name: "pairs".to_owned(),
+            slots: Vec::new(),
+            modules: vec![
+                slide("x", [1.0, 0.0, 0.0], 0.0),
+                slide("y", [0.0, 1.0, 0.0], 0.0),
+                modik_modular::ModuleDescription {
+                    label: "r".to_owned(),
+                    ..revolute.clone()
+                },
+                slide("X", [1.0, 0.0, 0.0], 0.0),
+                modik_modular::ModuleDescription {
+                    label: "R".to_owned(),
+                    ..revolute
+                },
+            ],
+        };
+        let pairs = Catalog::from_description(description.clone()).expect("valid");
+        // x ≡ X and r ≡ R; the slides commute (massless).
+        let with_pairs = assert_classes_partition(&pairs);
+        // The same with X along −x and R a little heavier: no identical
+        // modules, so more classes.
+        let mut distinct = description;
+        distinct.modules[3].axes = Some(vec![[-1.0, 0.0, 0.0]]);
+        distinct.modules[4].mass_kg = 2.5;
+        let distinct = Catalog::from_description(distinct).expect("valid");
+        let without_pairs = assert_classes_partition(&distinct);
+        assert!(
+            with_pairs < without_pairs,
+            "{with_pairs} vs {without_pairs}"
+        );
+        assert_classes_partition(&Catalog::simple_robot());
+        assert_classes_partition(&Catalog::three_stage_robot());
     }
 
     #[test]

@@ -73,12 +73,29 @@ fn slot() -> impl Strategy<Value = SlotDescription> {
         })
 }
 
+/// A pool of up to 6 modules, some of them copies of others (identical
+/// modules under another label).
 fn pool() -> impl Strategy<Value = Catalog> {
     (
         proptest::collection::vec(module_description(), 1..=5),
-        proptest::collection::vec(slot(), 0..=5),
+        proptest::collection::vec(any::<proptest::sample::Index>(), 0..=2),
+        proptest::collection::vec(slot(), 0..=6),
     )
-        .prop_map(|(modules, slots)| numbered_catalog(modules, slots))
+        .prop_map(|(mut modules, copies, slots)| {
+            for copy in copies {
+                if modules.len() < 6 {
+                    modules.push(modules[copy.index(modules.len())].clone());
+                }
+            }
+            numbered_catalog(modules, slots)
+        })
+}
+
+/// What makes two modules identical: everything but the label.
+fn identity(catalog: &Catalog, module: usize) -> String {
+    let mut description = catalog.modules()[module].description();
+    description.label.clear();
+    format!("{description:?}")
 }
 
 /// A short planar sinusoid in the x–z plane away from the origin.
@@ -113,24 +130,36 @@ fn check_permuted_run(
     for k in 0..followed.run.trajectory.sample_count() {
         let sample = followed.run.trajectory.sample(k);
         let mut permuted = vec![0.0; sample.len()];
+        // Each of the member's modules takes the joints of a module
+        // identical to it in the representative (or itself), at the same
+        // position where there is one (outside a run, identical modules
+        // stand at the same positions; inside it, any identical one
+        // commutes with the rest).
+        let mut taken = vec![false; representative.modules];
         for (position, &module) in member.configuration.indices().iter().enumerate() {
-            let source = representative
-                .configuration
-                .indices()
-                .iter()
-                .position(|&m| m == module)
+            let source = (0..representative.modules)
+                .filter(|&p| !taken[p])
+                .filter(|&p| {
+                    identity(catalog, representative.configuration.indices()[p])
+                        == identity(catalog, module)
+                })
+                .min_by_key(|&p| p != position)
                 .unwrap();
+            taken[source] = true;
             for (a, b) in to.joints_of(position).zip(from.joints_of(source)) {
                 permuted[a] = sample[b];
             }
         }
         let reached = chain.forward_kinematics(&permuted).translation.vector;
         // The member's chain sums the same offsets and joint motions in
-        // another order.
+        // another order: their round-off scales with the terms summed, of
+        // which the joint values are the largest (an ill-conditioned split
+        // can drive slides to 1e8 m and back).
         let target = followed.run.generated[k].coords;
+        let terms: f64 = permuted.iter().map(|v| v.abs()).sum();
         let gap = (reached - target).norm();
         assert!(
-            gap <= tol::REORDERED * (1.0 + target.norm()),
+            gap <= tol::REORDERED * (1.0 + target.norm() + terms),
             "{} sample {k}: {gap}",
             member.label
         );
@@ -173,6 +202,16 @@ proptest! {
             prop_assert_eq!(fast.method, representative.method);
             prop_assert_eq!(fast.operations_per_step, slow.operations_per_step);
             check_permuted_run(&catalog, &path, &settings.evaluation, fast, representative);
+            // A member that differs from its representative only by
+            // identical modules, position by position, is the same robot:
+            // followed on its own, its numbers are its representative's bit
+            // for bit.
+            let same_robot = fast.configuration.indices().iter()
+                .zip(representative.configuration.indices())
+                .all(|(&a, &b)| identity(&catalog, a) == identity(&catalog, b));
+            if same_robot {
+                prop_assert_eq!(slow.screen, representative.screen, "{}", fast.label);
+            }
         }
     }
 
