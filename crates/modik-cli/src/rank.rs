@@ -428,10 +428,15 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
     let mut out = String::new();
     let evaluated = if ranking.evaluated == ranking.configurations {
         String::new()
-    } else {
+    } else if ranking.pruned == 0 {
         format!(
             " ({} evaluated, the rest provably identical)",
             ranking.evaluated
+        )
+    } else {
+        format!(
+            " ({} evaluated, {} skipped by a bound on their {}, the rest provably identical)",
+            ranking.evaluated, ranking.pruned, ranking.sort_by
         )
     };
     // Writing to a String cannot fail.

@@ -1,7 +1,7 @@
 //! Evaluating one configuration on a path: a pure function of (pool,
 //! configuration, path, settings).
 
-use modik_mapping::{ClosestSettings, track_closest};
+use modik_mapping::{ClosestSettings, reach_bound_m, track_closest};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
     LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index,
@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cost::{CostTerms, CostWeights};
 use crate::error::{Error, Result};
+use crate::sort::SortKey;
 
 /// How configurations are screened.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -459,6 +460,63 @@ impl<'a> Evaluator<'a> {
             method,
             min_sigma,
         })
+    }
+
+    /// A lower bound on `sort_by`'s key of every evaluation of
+    /// `configuration` (screened or verified, by any method), from its reach
+    /// alone, without following the path: the tool stays within the sphere
+    /// of [`reach_bound_m`] (every slide within its range, as every method
+    /// keeps it), so each sample's error is at least the target's distance
+    /// beyond that sphere, `d_k`. Then the error term is at least `½ Σ d_k²`,
+    /// the cost at least the weighted error term (the other terms are
+    /// non-negative), the mean and largest errors at least the mean and
+    /// largest `d_k`. For the other keys, and for a configuration with an
+    /// unlimited slide (unbounded reach) or that cannot be built, the bound
+    /// is `−∞` (none).
+    pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
+        let none = f64::NEG_INFINITY;
+        if !matches!(
+            sort_by,
+            SortKey::Cost | SortKey::Error | SortKey::MeanError | SortKey::MaxError
+        ) {
+            return none;
+        }
+        let Ok(robot) = ModularRobot::new(self.catalog, configuration) else {
+            return none;
+        };
+        let Ok(q_start) = self.settings.start.resolve(&robot) else {
+            return none;
+        };
+        let Ok(placed) = self
+            .settings
+            .placement
+            .place(robot.chain(), &self.path, &q_start)
+        else {
+            return none;
+        };
+        let Some(reach) = reach_bound_m(&placed.chain) else {
+            return none;
+        };
+        let (mut sum, mut sum_sq, mut max) = (0.0, 0.0, 0.0f64);
+        for target in &placed.targets {
+            let distance = reach.distance_m(target);
+            // The round-off of the forward kinematics (a few ulps of the
+            // lengths involved) may put the tool a hair outside the sphere.
+            let slack =
+                64.0 * f64::EPSILON * (reach.centre_m.coords.norm() + reach.radius_m + distance);
+            let beyond = (distance - reach.radius_m - slack).max(0.0);
+            sum += beyond;
+            sum_sq += beyond * beyond;
+            max = max.max(beyond);
+        }
+        let error_term = 0.5 * sum_sq;
+        match sort_by {
+            SortKey::Cost => self.settings.weights.error * error_term,
+            SortKey::Error => error_term,
+            SortKey::MeanError => sum / placed.targets.len() as f64,
+            SortKey::MaxError => max,
+            SortKey::Actuation | SortKey::Inertia | SortKey::Operations => none,
+        }
     }
 
     /// The method the settings choose for `robot` started at `q_start`.

@@ -1,6 +1,7 @@
 //! Ranking every configuration of a pool.
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
 
 use modik_modular::{
     Catalog, Configuration, Configurations, JointStart, LabelStyle, configuration_count,
@@ -35,6 +36,11 @@ pub struct SearchSettings {
     pub deduplicate: bool,
     /// Which configurations the exact tracker verifies after the screen.
     pub verify: Verify,
+    /// Skip configurations that a lower bound on their key shows cannot be
+    /// among the results ([`Evaluator::lower_bound`]); the results are the
+    /// same either way (a property test checks it), only fewer are
+    /// evaluated.
+    pub prune: bool,
 }
 
 /// Which configurations the exact tracker verifies.
@@ -79,6 +85,7 @@ impl SearchSettings {
             top: usize::MAX,
             deduplicate: true,
             verify: Verify::DEFAULT,
+            prune: true,
         }
     }
 }
@@ -99,8 +106,14 @@ pub struct Ranking {
     /// Number of configurations of the pool, all of which were covered.
     pub configurations: u64,
     /// Number of evaluations actually run (fewer than `configurations` when
-    /// identical configurations were evaluated once).
+    /// identical configurations were evaluated once, or bounds pruned some).
+    /// Depends on how a split search was split (each part prunes by its own
+    /// best), unlike the results.
     pub evaluated: u64,
+    /// Configurations (representatives of classes) not evaluated because a
+    /// lower bound on their key showed they could not be among the results
+    /// ([`Evaluator::lower_bound`]). Depends on the split, as `evaluated`.
+    pub pruned: u64,
     /// Number of results verified by the exact tracker.
     pub verified: u64,
     /// What the ranking is sorted by.
@@ -171,6 +184,9 @@ pub struct ShardRanking {
     pub covered: u64,
     /// Evaluations run.
     pub evaluated: u64,
+    /// Representatives not evaluated because a lower bound on their key
+    /// ([`Evaluator::lower_bound`]) showed they could not be kept.
+    pub pruned: u64,
     /// The best results by the screen, best first: as many as the ranking
     /// keeps and verifies.
     pub results: Vec<Evaluation>,
@@ -236,38 +252,58 @@ pub fn search_shard(
     let sort_by = settings.sort_by;
     let verify_all = settings.verify == Verify::All;
     let mut top = TopK::new(kept(settings));
-    let (mut evaluated, mut covered) = (0u64, 0u64);
+    let (mut evaluated, mut covered, mut pruned) = (0u64, 0u64, 0u64);
     // Read by the progress callback between chunks, written by the sink.
     let walked = std::cell::Cell::new(0u64);
-    let mut failure: Option<Error> = None;
-    let representatives = Configurations::starting_at(catalog.len(), range.start)
-        .take(usize::try_from(range.end - range.start).unwrap_or(usize::MAX))
-        .zip(range.clone())
+    // The failure of the configuration first in the enumeration.
+    let mut failure: Option<(u64, Error)> = None;
+    // Longest configurations first: they reach furthest, so their results
+    // fill the selection with small errors early and the lower bounds of
+    // the shorter ones can prune them. The selection does not depend on the
+    // order.
+    let representatives = longest_first(catalog.len(), &range)
+        .inspect(|_| walked.set(walked.get() + 1))
         .filter(|(c, _)| classifier.is_representative(c));
+    // The key of the worst kept result once the selection is full (+∞
+    // before): a configuration whose lower bound exceeds it cannot be kept,
+    // and is not evaluated. Written by the sink between chunks, read by the
+    // chunk's evaluations, so what is pruned does not depend on the threads.
+    let threshold = AtomicU64::new(f64::INFINITY.to_bits());
     evaluate_streamed(
         representatives,
         |(configuration, _)| {
+            if settings.prune {
+                let bound = evaluator.lower_bound(configuration, sort_by);
+                if bound > f64::from_bits(threshold.load(AtomicOrdering::Relaxed)) {
+                    return Ok(None);
+                }
+            }
             let screened = evaluator.evaluate(configuration)?;
             if verify_all {
-                evaluator.verify(screened)
+                evaluator.verify(screened).map(Some)
             } else {
-                Ok(screened)
+                Ok(Some(screened))
             }
         },
         |(configuration, index), result| {
-            walked.set(index + 1 - range.start);
-            if failure.is_some() {
-                return;
-            }
+            covered += classifier.class_size(&configuration).unwrap_or(u64::MAX);
             let evaluation = match result {
-                Ok(evaluation) => evaluation,
+                Ok(Some(evaluation)) => evaluation,
+                Ok(None) => {
+                    pruned += 1;
+                    return;
+                }
                 Err(error) => {
-                    failure = Some(error);
+                    if failure.as_ref().is_none_or(|(first, _)| index < *first) {
+                        failure = Some((index, error));
+                    }
                     return;
                 }
             };
+            if failure.is_some() {
+                return;
+            }
             evaluated += 1;
-            covered += classifier.class_size(&configuration).unwrap_or(u64::MAX);
             let key = sort_by.value(&evaluation);
             // Every member shares the key, and the representative has the
             // smallest index of its class: if it is not kept, none is.
@@ -284,6 +320,9 @@ pub fn search_shard(
                     }
                 });
             }
+            if let Some(worst) = top.worst_key() {
+                threshold.store(worst.to_bits(), AtomicOrdering::Relaxed);
+            }
         },
         &mut |_| {
             progress(SearchProgress {
@@ -292,7 +331,7 @@ pub fn search_shard(
             })
         },
     );
-    if let Some(error) = failure {
+    if let Some((_, error)) = failure {
         return Err(error);
     }
     progress(SearchProgress {
@@ -305,8 +344,34 @@ pub fn search_shard(
         range,
         covered,
         evaluated,
+        pruned,
         results: top.into_sorted_vec(),
     })
+}
+
+/// The configurations of `range` of a pool of `n` modules with their
+/// enumeration indices, the longest first (each length in enumeration
+/// order).
+fn longest_first(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Configuration, u64)> {
+    // The index range of each length: P(n, 1), P(n, 2), … configurations.
+    let mut lengths = Vec::with_capacity(n);
+    let (mut start, mut count) = (0u64, 1u64);
+    for k in 1..=n {
+        count = count.saturating_mul((n - k + 1) as u64);
+        let end = start.saturating_add(count);
+        lengths.push(start.max(range.start)..end.min(range.end));
+        start = end;
+    }
+    lengths
+        .into_iter()
+        .rev()
+        .filter(|part| part.start < part.end)
+        .flat_map(move |part| {
+            let length = usize::try_from(part.end - part.start).unwrap_or(usize::MAX);
+            Configurations::starting_at(n, part.start)
+                .take(length)
+                .zip(part)
+        })
 }
 
 /// Joins the parts of a split search ([`search_shard`] with the same pool,
@@ -332,9 +397,10 @@ pub fn merge(
     check_results(catalog, &parts)?;
     let sort_by = settings.sort_by;
     let mut top = TopK::new(kept(settings));
-    let mut evaluated = 0u64;
+    let (mut evaluated, mut pruned) = (0u64, 0u64);
     for part in parts {
         evaluated += part.evaluated;
+        pruned += part.pruned;
         for evaluation in part.results {
             top.push(sort_by.value(&evaluation), evaluation.index, evaluation);
         }
@@ -366,6 +432,7 @@ pub fn merge(
     Ok(Ranking {
         configurations,
         evaluated,
+        pruned,
         verified: verified_count,
         sort_by,
         weights: settings.evaluation.weights,

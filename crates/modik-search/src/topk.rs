@@ -95,6 +95,15 @@ impl<T> TopK<T> {
         self.push_with(key, index, || item);
     }
 
+    /// The key of the worst kept item once the selection is full (`None`
+    /// before): an item with a larger key cannot be kept.
+    pub fn worst_key(&self) -> Option<f64> {
+        if self.heap.len() < self.capacity {
+            return None;
+        }
+        self.heap.peek().map(|worst| worst.key)
+    }
+
     /// Whether an item with this key and index would be kept now.
     pub fn admits(&self, key: f64, index: u64) -> bool {
         if self.heap.len() < self.capacity {

@@ -91,6 +91,44 @@ fn pool() -> impl Strategy<Value = Catalog> {
         })
 }
 
+/// A pool of 3 to 7 modules whose slides all have ranges. Revolute modules
+/// (screened by the exact tracker, the slow method) are replaced by the
+/// rotary module, so that 2 × 7 exhaustive searches of up to 13,699
+/// configurations fit the test's time; the bound does not depend on the
+/// method.
+fn limited_pool() -> impl Strategy<Value = Catalog> {
+    (
+        proptest::collection::vec(module_description(), 3..=7),
+        proptest::collection::vec(slot(), 0..=3),
+    )
+        .prop_map(|(modules, slots)| {
+            let modules = modules
+                .into_iter()
+                .map(|mut m| {
+                    if m.kind == "revolute" {
+                        m.kind = "rotary_zx".to_owned();
+                        m.axes = None;
+                        m.ranges = None;
+                    }
+                    let dof = m.axes.as_ref().map_or(2, Vec::len);
+                    if m.kind == "prismatic" && m.ranges.is_none() {
+                        m.ranges = Some(vec![[-0.1, 0.6]; dof]);
+                    }
+                    m
+                })
+                .collect();
+            numbered_catalog(modules, slots)
+        })
+}
+
+/// A short sinusoid `offset` m further out than [`path`]'s, out of the reach
+/// of some configurations.
+fn far_path(offset: f64) -> Path {
+    let start = Point3::new(0.3 + offset, 0.2, 0.4);
+    let curve = PlanarSinusoid::paper(start, Interval::new(start.x, start.x + 0.4));
+    Path::from_curve(&curve, &Sampling::Count { n: 8 }).unwrap()
+}
+
 /// What makes two modules identical: everything but the label.
 fn identity(catalog: &Catalog, module: usize) -> String {
     let mut description = catalog.modules()[module].description();
@@ -233,4 +271,93 @@ proptest! {
         all.truncate(k);
         prop_assert_eq!(top.into_sorted_vec(), all);
     }
+}
+
+/// Pruning by lower bounds keeps exactly the top K of the exhaustive search
+/// of `catalog` on `path` by `sort_by`, and evaluates the rest.
+fn check_pruning(catalog: &Catalog, path: &Path, sort_by: modik_search::SortKey, top: usize) {
+    let settings = SearchSettings {
+        sort_by,
+        top,
+        verify: modik_search::Verify::None,
+        ..SearchSettings::for_catalog(catalog)
+    };
+    let pruned = search(catalog, path, &settings).unwrap();
+    let exhaustive = search(
+        catalog,
+        path,
+        &SearchSettings {
+            prune: false,
+            ..settings
+        },
+    )
+    .unwrap();
+    assert_eq!(exhaustive.pruned, 0);
+    assert_eq!(pruned.results, exhaustive.results, "{sort_by}, top {top}");
+    assert_eq!(pruned.evaluated + pruned.pruned, exhaustive.evaluated);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// Issue 13: pruning keeps the exhaustive top K on random pools of up
+    /// to 7 modules (every slide limited, so that reach is bounded) and a
+    /// path partly beyond the reach of the smaller configurations, by a
+    /// random sort key (the test below takes every key on one pool).
+    #[test]
+    fn pruned_top_k_equals_exhaustive_top_k(
+        catalog in limited_pool(),
+        sort_by in proptest::sample::select(modik_search::SortKey::ALL.to_vec()),
+        top in 1usize..12,
+        offset in 0.0..1.5f64,
+    ) {
+        check_pruning(&catalog, &far_path(offset), sort_by, top);
+    }
+}
+
+/// Issue 13: pruning keeps the exhaustive top K by every sort key, and
+/// prunes: a pool of six slides and a rotary module whose small
+/// configurations cannot reach a path 1 m out.
+#[test]
+fn pruning_keeps_the_top_k_by_every_key() {
+    let slide = |axis: [f64; 3], mass_kg: f64| ModuleDescription {
+        label: String::new(),
+        kind: "prismatic".to_owned(),
+        axes: Some(vec![axis]),
+        ranges: Some(vec![[-0.1, 0.5]]),
+        mass_kg,
+        inertia_kg_m2: [[0.0; 3]; 3],
+        centre_of_mass_m: [0.0; 3],
+        end_effector_m: [0.05, 0.0, 0.0],
+    };
+    let rotary = ModuleDescription {
+        kind: "rotary_zx".to_owned(),
+        axes: None,
+        ranges: None,
+        end_effector_m: [0.1, 0.0, 0.0],
+        ..slide([1.0, 0.0, 0.0], 2.0)
+    };
+    let catalog = numbered_catalog(
+        vec![
+            slide([1.0, 0.0, 0.0], 1.0),
+            slide([0.0, 1.0, 0.0], 2.0),
+            slide([0.0, 0.0, 1.0], 3.0),
+            rotary,
+            slide([1.0, 0.0, 0.0], 4.0),
+            slide([0.0, 0.0, 1.0], 0.5),
+        ],
+        Vec::new(),
+    );
+    let path = far_path(1.0);
+    for sort_by in modik_search::SortKey::ALL {
+        check_pruning(&catalog, &path, sort_by, 10);
+    }
+    let settings = SearchSettings {
+        top: 10,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    // The longest configurations come first and reach the path; the
+    // shortest cannot, by more than the best ten miss it.
+    let ranking = search(&catalog, &path, &settings).unwrap();
+    assert!(ranking.pruned > 0, "{} pruned", ranking.pruned);
 }
