@@ -12,7 +12,9 @@ use std::process::Command;
 /// (non-dev) dependencies: the graph drawn in docs/architecture.md, read
 /// from the manifests. Dev-dependencies are not listed (the library
 /// crates' tests use modik-testkit, which depends on no modik crate).
-const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 9] = [
+/// modik-fuzz (the fuzz targets, not published) sits beside the CLI: no
+/// crate depends on it.
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 10] = [
     ("modik-geometry", &[]),
     ("modik-testkit", &[]),
     ("modik-path", &["modik-geometry"]),
@@ -30,6 +32,16 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 9] = [
     ),
     (
         "modik-cli",
+        &[
+            "modik-geometry",
+            "modik-mapping",
+            "modik-modular",
+            "modik-path",
+            "modik-search",
+        ],
+    ),
+    (
+        "modik-fuzz",
         &[
             "modik-geometry",
             "modik-mapping",

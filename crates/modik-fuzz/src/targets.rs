@@ -1,0 +1,383 @@
+//! The fuzz targets: one checking function per entry point. Each panics
+//! when its property fails (a panic inside the library is a finding too);
+//! bolero's `#[test]`s and cargo-fuzz's targets call these and nothing
+//! else.
+
+use std::sync::OnceLock;
+
+use bolero_generator::TypeGenerator;
+use modik_geometry::{
+    Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits, Pose, subproblem1,
+    subproblem2, unit_axis,
+};
+use modik_mapping::{
+    ClosestSettings, LimitPolicy, MappingSettings, Task, TrackingMode, chain_from_json,
+    chain_from_toml, track_closest,
+};
+use modik_modular::{Catalog, JointStart, Placement};
+use modik_path::{MapSettings, Path, Samples, map_path};
+use modik_search::{SearchSettings, SortKey, Verify};
+use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
+
+use crate::finite::first_non_finite;
+use crate::input::{CatalogInput, ChainInput, Num, PointsInput, vector};
+
+/// Fields that may be `+inf` in an `Ok` result, as documented where they
+/// are defined: a step's condition number is infinite at a singularity
+/// (`modik_mapping::StepReport::condition_number`).
+const MAY_BE_INFINITE: [&str; 1] = ["condition_number"];
+
+/// Panics naming `what` if `value` holds a non-finite number.
+#[track_caller]
+fn assert_finite<T: std::fmt::Debug + ?Sized>(what: &str, value: &T) {
+    if let Some(found) = first_non_finite(value, &MAY_BE_INFINITE) {
+        panic!("{what} returned Ok with a non-finite number: {found}");
+    }
+}
+
+/// The text of `data`, invalid UTF-8 replaced (the readers take `&str`).
+fn text(data: &[u8]) -> std::borrow::Cow<'_, str> {
+    String::from_utf8_lossy(data)
+}
+
+// ---------------------------------------------------------------------------
+// Readers of text.
+// ---------------------------------------------------------------------------
+
+/// `text_readers`: the catalog reader (`Catalog::from_toml_str`,
+/// `from_json_str`) and the arm reader (`chain_from_toml`,
+/// `chain_from_json`) on the same arbitrary text. Property: no panic; an
+/// `Ok` catalog or chain is finite, and a catalog written back
+/// (`to_toml_string`) reads again.
+pub fn text_readers(data: &[u8]) {
+    let text = text(data);
+    for catalog in [Catalog::from_toml_str(&text), Catalog::from_json_str(&text)]
+        .into_iter()
+        .flatten()
+    {
+        check_catalog(&catalog);
+    }
+    for chain in [chain_from_toml(&text), chain_from_json(&text)]
+        .into_iter()
+        .flatten()
+    {
+        assert_finite("the arm reader", &chain);
+    }
+}
+
+fn check_catalog(catalog: &Catalog) {
+    assert_finite("the catalog reader", catalog);
+    let written = catalog.to_toml_string();
+    if let Err(error) = Catalog::from_toml_str(&written) {
+        panic!("a catalog written by to_toml_string does not read back: {error}\n{written}");
+    }
+}
+
+/// `catalog_fields`: a generated catalog of at most 3 modules (any kind,
+/// any numbers in every field) written as TOML and as JSON and read back
+/// by `Catalog::from_toml_str` and `from_json_str`, so that the fuzzer
+/// exercises validation past the parser. Property: as [`text_readers`].
+pub fn catalog_fields(input: &CatalogInput) {
+    let description = input.description();
+    // The TOML and JSON writers refuse some descriptions (JSON has no NaN:
+    // it writes `null`, which the reader then refuses); those are skipped.
+    if let Ok(toml) = toml::to_string(&description)
+        && let Ok(catalog) = Catalog::from_toml_str(&toml)
+    {
+        check_catalog(&catalog);
+    }
+    if let Ok(json) = serde_json::to_string(&description)
+        && let Ok(catalog) = Catalog::from_json_str(&json)
+    {
+        check_catalog(&catalog);
+    }
+    if let Ok(catalog) = Catalog::from_description(description) {
+        check_catalog(&catalog);
+    }
+}
+
+/// `path_csv`: the path CSV reader (`Samples::read_csv`) on arbitrary
+/// bytes, then `Path::from_samples` and the path-based map (`map_path`,
+/// `MapSettings::fig4`). Property: no panic; every `Ok` is finite.
+pub fn path_csv(data: &[u8]) {
+    let Ok(samples) = Samples::read_csv(data) else {
+        return;
+    };
+    assert_finite("Samples::read_csv", &samples);
+    let Ok(path) = Path::from_samples(samples) else {
+        return;
+    };
+    assert_finite("Path::from_samples", &path);
+    if let Ok(map) = map_path(&path, &MapSettings::fig4()) {
+        assert_finite("map_path", &map);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Geometry.
+// ---------------------------------------------------------------------------
+
+/// Input of [`subproblems`]: two axes and two points, any numbers.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct SubproblemInput {
+    /// The first axis (normalised with `unit_axis`; skipped if it has none).
+    pub axis1: [Num; 3],
+    /// The second axis.
+    pub axis2: [Num; 3],
+    /// The point rotated.
+    pub p: [Num; 3],
+    /// The point to reach.
+    pub q: [Num; 3],
+}
+
+/// `subproblems`: subproblem 1 about `axis1` from `p` to `q`, and
+/// subproblem 2 about `axis1`, `axis2`. Property: no panic; an `Ok` angle,
+/// solution pair or angle pair is finite.
+pub fn subproblems(input: &SubproblemInput) {
+    let (p, q) = (
+        Vector3::from(vector(&input.p)),
+        Vector3::from(vector(&input.q)),
+    );
+    let Some(a1) = unit_axis(&Vector3::from(vector(&input.axis1))) else {
+        return;
+    };
+    if let Ok(angle) = subproblem1(&a1, &p, &q) {
+        assert_finite("subproblem1", &angle);
+    }
+    let Some(a2) = unit_axis(&Vector3::from(vector(&input.axis2))) else {
+        return;
+    };
+    if let Ok(solution) = subproblem2(&a1, &a2, &p, &q) {
+        assert_finite("subproblem2", &solution);
+        assert_finite("Subproblem2::solutions", &solution.solutions());
+        assert_finite("Subproblem2::smallest", &solution.smallest());
+    }
+}
+
+/// Sum of the magnitudes that forward kinematics adds up: every fixed
+/// translation and every prismatic joint value (rotations are unit).
+fn reach_sum(joints: &[Joint], tool: &Pose, q: &[f64]) -> f64 {
+    let offsets: f64 = joints
+        .iter()
+        .map(|j| j.parent_from_joint.translation.vector.abs().sum())
+        .sum();
+    let slides: f64 = joints
+        .iter()
+        .zip(q)
+        .filter(|(j, _)| j.kind == JointKind::Prismatic)
+        .map(|(_, v)| v.abs())
+        .sum();
+    offsets + slides + tool.translation.vector.abs().sum()
+}
+
+/// Forward kinematics, joint frames and the Jacobian of `chain` at `q`;
+/// finite whenever every joint value is finite and the magnitudes they add
+/// up stay far from overflow (below 1e300).
+fn check_kinematics(chain: &Chain, q: &[f64]) {
+    let fk = chain.forward_kinematics(q);
+    let mut frames = vec![Pose::identity(); chain.dof()];
+    let tool = chain.joint_frames_into(q, &mut frames);
+    let jacobian: Matrix6xX<f64> = chain.jacobian(q);
+    let _ = chain.within_limits(q);
+    let bounded = q.iter().all(|v| v.is_finite())
+        && reach_sum(chain.joints(), chain.last_from_tool(), q) < 1e300;
+    if bounded {
+        assert_finite("Chain::forward_kinematics", &fk);
+        assert_finite("Chain::joint_frames_into", &(&frames, &tool));
+        assert_finite("Chain::jacobian", &jacobian);
+    }
+}
+
+/// `chain`: a generated arm (at most 8 elements, any numbers) through the
+/// arm reader's validation (`Chain::try_from` its file form, and the file
+/// written as TOML through `chain_from_toml`), and the same joints through
+/// `Chain::new` directly (fixed transforms from any rotation vector, axes
+/// normalised by nalgebra, limits as given). Property: no panic; an `Ok`
+/// chain is finite, and so are its forward kinematics, joint frames and
+/// Jacobian at finite joint values whose magnitudes add up to less than
+/// 1e300.
+pub fn chain(input: &ChainInput) {
+    let description = input.description();
+    if let Ok(toml) = toml::to_string(&description)
+        && let Ok(chain) = chain_from_toml(&toml)
+    {
+        assert_finite("chain_from_toml", &chain);
+        check_kinematics(&chain, &input.joint_values(chain.dof()));
+    }
+    if let Ok(chain) = Chain::try_from(description.clone()) {
+        assert_finite("Chain::try_from(ChainDescription)", &chain);
+        check_kinematics(&chain, &input.joint_values(chain.dof()));
+    }
+    let (joints, tool) = raw_joints(&description);
+    if let Ok(chain) = Chain::new(joints, tool) {
+        assert_finite("Chain::new", &chain);
+        check_kinematics(&chain, &input.joint_values(chain.dof()));
+    }
+}
+
+/// The description's joints without the reader's checks: fixed transforms
+/// composed from nalgebra's own rotation (any angle), axes normalised by
+/// nalgebra (NaN for a zero or overflowing axis, which `Chain::new` must
+/// refuse).
+fn raw_joints(description: &ChainDescription) -> (Vec<Joint>, Pose) {
+    let mut joints = Vec::new();
+    let mut pending = Pose::identity();
+    for element in &description.elements {
+        let (name, kind, axis, limits) = match element {
+            ChainElement::Fixed {
+                translation_m,
+                rotation_vector_rad,
+            } => {
+                pending *= Isometry3::from_parts(
+                    Translation3::from(Vector3::from(*translation_m)),
+                    UnitQuaternion::from_scaled_axis(Vector3::from(*rotation_vector_rad)),
+                );
+                continue;
+            }
+            ChainElement::Revolute {
+                name,
+                axis,
+                limits_rad,
+            } => (name, JointKind::Revolute, axis, limits_rad),
+            ChainElement::Prismatic {
+                name,
+                axis,
+                limits_m,
+            } => (name, JointKind::Prismatic, axis, limits_m),
+        };
+        joints.push(Joint {
+            name: name.clone(),
+            kind,
+            axis: nalgebra::Unit::new_normalize(Vector3::from(*axis)),
+            parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
+            limits: limits.map(|[lower, upper]| JointLimits { lower, upper }),
+        });
+    }
+    (joints, pending)
+}
+
+// ---------------------------------------------------------------------------
+// Whole runs.
+// ---------------------------------------------------------------------------
+
+/// One worker thread for the search, built once: fuzzing runs one input at
+/// a time, and the machine's cores belong to the fuzzer.
+fn pool() -> &'static rayon::ThreadPool {
+    static POOL: OnceLock<rayon::ThreadPool> = OnceLock::new();
+    POOL.get_or_init(|| {
+        match rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .thread_name(|_| "modik-fuzz-search".to_owned())
+            .build()
+        {
+            Ok(pool) => pool,
+            Err(error) => panic!("cannot start the search's thread: {error}"),
+        }
+    })
+}
+
+/// Input of [`search`].
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct SearchInput {
+    /// The pool (at most 3 modules).
+    pub catalog: CatalogInput,
+    /// The path (at most 6 points).
+    pub path: PointsInput,
+    /// `Absolute`, `PathAtTool`, `ToolAtPath` (`placement % 3`).
+    pub placement: u8,
+    /// Joints start at the lower end (`false`) or the middle of their ranges.
+    pub start_middle: bool,
+    /// Verify none, the best `n % 4`, or all (`verify % 6`: 0 none, 5 all).
+    pub verify: u8,
+    /// Sort by cost, max error or operations (`sort % 3`).
+    pub sort: u8,
+}
+
+/// `search`: a whole `modik_search::search` on a generated pool of at most
+/// 3 modules and a path of at most 6 points, with generated placement,
+/// start, verification and sort key. Property: no panic; an `Ok` ranking is
+/// finite (condition numbers may be `+inf`, as documented).
+pub fn search(input: &SearchInput) {
+    let Ok(catalog) = Catalog::from_description(input.catalog.description()) else {
+        return;
+    };
+    let Ok(path) = Path::new(input.path.points()) else {
+        return;
+    };
+    let mut settings = SearchSettings::for_catalog(&catalog);
+    settings.evaluation.placement = match input.placement % 3 {
+        0 => Placement::Absolute,
+        1 => Placement::PathAtTool,
+        _ => Placement::ToolAtPath,
+    };
+    if input.start_middle {
+        settings.evaluation.start = JointStart::Middle;
+    }
+    settings.verify = match input.verify % 6 {
+        0 => Verify::None,
+        5 => Verify::All,
+        n => Verify::Best(usize::from(n - 1)),
+    };
+    settings.sort_by = match input.sort % 3 {
+        0 => SortKey::Cost,
+        1 => SortKey::MaxError,
+        _ => SortKey::Operations,
+    };
+    if let Ok(ranking) = pool().install(|| modik_search::search(&catalog, &path, &settings)) {
+        assert_finite("modik_search::search", &ranking);
+    }
+}
+
+/// Input of [`track`].
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct TrackInput {
+    /// The arm (at most 8 elements) and its start joint values.
+    pub chain: ChainInput,
+    /// The path (at most 6 points).
+    pub path: PointsInput,
+    /// Newton, closed loop or open loop (`mode % 3`).
+    pub mode: u8,
+    /// Enforce joint limits (`LimitPolicy::Reject`) or report them.
+    pub reject_limits: bool,
+}
+
+/// `track`: `modik_mapping::track` of a generated arm (at most 8 elements)
+/// through a path of at most 6 points from generated start values, in a
+/// generated mode, and the exact tracker (`track_closest`) on the same
+/// input. Property: no panic; an `Ok` trajectory is finite (condition
+/// numbers may be `+inf`, as documented).
+pub fn track(input: &TrackInput) {
+    let Ok(chain) = Chain::try_from(input.chain.description()) else {
+        return;
+    };
+    let Ok(path) = Path::new(input.path.points()) else {
+        return;
+    };
+    let q_start = input.chain.joint_values(chain.dof());
+    let mode = match input.mode % 3 {
+        0 => TrackingMode::Newton,
+        1 => TrackingMode::ClosedLoop,
+        _ => TrackingMode::OpenLoop,
+    };
+    let limits = if input.reject_limits {
+        LimitPolicy::Reject
+    } else {
+        LimitPolicy::Report
+    };
+    let settings = MappingSettings::reference()
+        .with_mode(mode)
+        .with_limits(limits);
+    let task = Task::from_path(&path);
+    if let Ok(trajectory) = modik_mapping::track(&chain, &task, &q_start, &settings) {
+        assert_finite("modik_mapping::track", &trajectory);
+        assert_finite("Trajectory::summary", &trajectory.summary());
+    }
+    if let Ok(closest) = track_closest(
+        &chain,
+        path.points(),
+        &q_start,
+        &ClosestSettings::reference(),
+    ) {
+        assert_finite("modik_mapping::track_closest", &closest);
+    }
+}
