@@ -11,6 +11,13 @@ use crate::error::{Error, Result};
 use crate::se3::Pose;
 use crate::so3::{MAX_ROTATION_ANGLE_RAD, exp_so3, stable_norm};
 
+/// The largest translation component a chain file's fixed element may
+/// give, m: the bound of a path's coordinates (`modik_path::MAX_COORDINATE_M`).
+/// A robot is far smaller, and squares of larger lengths (distances, errors,
+/// Jacobian products) would leave the range in which they are accurate and
+/// finite, so the reader refuses them where they are written.
+pub const MAX_TRANSLATION_M: f64 = 1e6;
+
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -446,6 +453,12 @@ impl TryFrom<ChainDescription> for Chain {
                     let r = Vector3::from(rotation_vector_rad);
                     check_vector(index, "translation_m", &t)?;
                     check_vector(index, "rotation_vector_rad", &r)?;
+                    if t.amax() > MAX_TRANSLATION_M {
+                        return Err(Error::TranslationTooLarge {
+                            index,
+                            value: translation_m,
+                        });
+                    }
                     let angle_rad = stable_norm(&r);
                     if angle_rad > MAX_ROTATION_ANGLE_RAD {
                         return Err(Error::RotationTooLarge {

@@ -18,6 +18,17 @@ pub enum Error {
         /// Length of the projection.
         projected_norm: f64,
     },
+    /// A subproblem's point has a coordinate beyond
+    /// [`MAX_SUBPROBLEM_COORDINATE`](crate::MAX_SUBPROBLEM_COORDINATE).
+    #[error(
+        "subproblem point {what} = {value:?} has a coordinate beyond the ±1e100 accepted (its squares would overflow)"
+    )]
+    PointTooLarge {
+        /// Which point (`"u"`, `"v"`, `"p"` or `"q"`).
+        what: &'static str,
+        /// The point given.
+        value: [f64; 3],
+    },
     /// The two axes of subproblem 2 are parallel (|a₁ × a₂| vanishes).
     #[error(
         "axes {first:?} and {second:?} are parallel (|a1 x a2| = {cross_norm:e}): subproblem 2 needs two distinct axes"
@@ -51,6 +62,17 @@ pub enum Error {
         value: [f64; 3],
         /// Its angle, rad.
         angle_rad: f64,
+    },
+    /// A fixed element's translation has a component beyond
+    /// [`MAX_TRANSLATION_M`](crate::MAX_TRANSLATION_M).
+    #[error(
+        "chain element {index}: translation_m {value:?} has a component beyond the ±1e6 m accepted (is the file in the wrong unit?)"
+    )]
+    TranslationTooLarge {
+        /// Index of the element in the chain description.
+        index: usize,
+        /// The translation given, m.
+        value: [f64; 3],
     },
     /// A chain element carries a non-finite number.
     #[error("chain element {index}: {what} is not finite ({value})")]

@@ -10,7 +10,9 @@ mod subproblem;
 
 pub use angle::{angle_between, signed_angle};
 pub use axis::unit_axis;
-pub use chain::{Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits};
+pub use chain::{
+    Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits, MAX_TRANSLATION_M,
+};
 pub use error::{Error, Result};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,
@@ -20,7 +22,8 @@ pub use so3::{
     MAX_ROTATION_ANGLE_RAD, exp_so3, hat, log_so3, rot_about, rot_x, rot_y, rot_z, stable_norm, vee,
 };
 pub use subproblem::{
-    AnglePair, Branch, Solution, Subproblem2, Subproblem2Kind, subproblem1, subproblem2,
+    AnglePair, Branch, MAX_SUBPROBLEM_COORDINATE, Solution, Subproblem2, Subproblem2Kind,
+    subproblem1, subproblem2,
 };
 
 pub use nalgebra;

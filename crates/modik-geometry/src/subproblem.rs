@@ -11,6 +11,27 @@ use crate::error::{Error, Result};
 /// geometry worth solving.
 const DEGENERACY_RELATIVE_TOL: f64 = 256.0 * f64::EPSILON;
 
+/// The largest coordinate a subproblem's points may have (in any length
+/// unit). The solution is built from squares and products of the points
+/// divided by `|a₁ × a₂|²`, which is at least `(256 ε)²` for axes that are
+/// not parallel: below 1e100 every such product stays below 1e254, far
+/// from overflow, so every solution returned is finite. Larger points are
+/// refused ([`Error::PointTooLarge`]) rather than answered with NaN.
+pub const MAX_SUBPROBLEM_COORDINATE: f64 = 1e100;
+
+/// [`Error::PointTooLarge`] when a coordinate of `v` exceeds
+/// [`MAX_SUBPROBLEM_COORDINATE`] in magnitude.
+#[inline]
+fn check_point(what: &'static str, v: &Vector3<f64>) -> Result<()> {
+    if v.amax() > MAX_SUBPROBLEM_COORDINATE {
+        return Err(Error::PointTooLarge {
+            what,
+            value: array(v),
+        });
+    }
+    Ok(())
+}
+
 fn array(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
@@ -26,8 +47,11 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 ///
 /// # Errors
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
-/// axis and any angle serves).
+/// axis and any angle serves); [`Error::PointTooLarge`] for a coordinate
+/// beyond [`MAX_SUBPROBLEM_COORDINATE`].
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
+    check_point("u", u)?;
+    check_point("v", v)?;
     Arguments::of(Axis::of(axis), u, v).map(Arguments::angle)
 }
 
@@ -285,13 +309,17 @@ impl Magnitude {
 ///
 /// # Errors
 /// [`Error::ParallelAxes`] when `a₁ ∥ a₂`; [`Error::ZeroProjection`] when `p`
-/// lies on `a₂` or `q` on `a₁` (an angle is then undetermined).
+/// lies on `a₂` or `q` on `a₁` (an angle is then undetermined);
+/// [`Error::PointTooLarge`] for a coordinate beyond
+/// [`MAX_SUBPROBLEM_COORDINATE`].
 pub fn subproblem2(
     a1: &Unit<Vector3<f64>>,
     a2: &Unit<Vector3<f64>>,
     p: &Vector3<f64>,
     q: &Vector3<f64>,
 ) -> Result<Subproblem2> {
+    check_point("p", p)?;
+    check_point("q", q)?;
     let (a1, a2) = (Axis::of(a1), Axis::of(a2));
     let (u1, u2) = (a1.unit(), a2.unit());
     let a3 = u1.cross(&u2);

@@ -52,6 +52,35 @@ fn subproblem2_without_exact_rotation_is_approximate() {
     assert_eq!(plus.angles, minus.angles);
 }
 
+/// Found by the fuzzer (`subproblems`, docs/fuzzing.md): a point at 8e153
+/// squared to infinity, and subproblem 2 returned `Ok` with γ² = −inf (or
+/// NaN) in its kind.
+#[test]
+fn subproblem_points_whose_squares_would_overflow_are_refused() {
+    let (a1, a2) = (
+        modik_geometry::unit_axis(&Vector3::new(1.0, 1.0, 0.0)).unwrap(),
+        Vector3::y_axis(),
+    );
+    let big = Vector3::new(7.960885958403417e153, 0.0, 0.0);
+    let err = subproblem2(&a1, &a2, &Vector3::z(), &big).unwrap_err();
+    assert!(
+        matches!(err, Error::PointTooLarge { what: "q", value } if value[0] == big.x),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("1e100"), "{err}");
+    let err = subproblem1(&Vector3::z_axis(), &big, &Vector3::x()).unwrap_err();
+    assert!(
+        matches!(err, Error::PointTooLarge { what: "u", .. }),
+        "{err:?}"
+    );
+    // At the bound the solution is finite.
+    let edge = Vector3::new(0.0, 0.0, 1e100);
+    let solution = subproblem2(&a1, &a2, &edge, &edge).unwrap();
+    for s in solution.solutions() {
+        assert!(s.angles.theta_1.is_finite() && s.angles.theta_2.is_finite());
+    }
+}
+
 #[test]
 fn invalid_limits_name_the_joint_and_values() {
     let joint = Joint {
@@ -156,6 +185,35 @@ fn a_rotation_of_1e200_rad_is_refused() {
         "{err:?}"
     );
     assert!(err.to_string().contains("element 1"), "{err}");
+}
+
+/// Found by the fuzzer (`track`, docs/fuzzing.md): a fixed element of
+/// 2.7e154 m loaded, and the tracker's error `|x − p(q)|` then overflowed
+/// to +inf in an `Ok` result.
+#[test]
+fn a_translation_beyond_a_million_metres_is_refused() {
+    let description = |x: f64| ChainDescription {
+        elements: vec![
+            ChainElement::Revolute {
+                name: "q1".into(),
+                axis: [0.0, 0.0, 1.0],
+                limits_rad: None,
+            },
+            ChainElement::Fixed {
+                translation_m: [0.0, x, 0.0],
+                rotation_vector_rad: [0.0; 3],
+            },
+        ],
+    };
+    let err = Chain::try_from(description(2.6815615859885194e154)).unwrap_err();
+    assert!(
+        matches!(err, Error::TranslationTooLarge { index: 1, value } if value[1] == 2.6815615859885194e154),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("element 1"), "{err}");
+    assert!(err.to_string().contains("1e6 m"), "{err}");
+    assert!(Chain::try_from(description(-1e6)).is_ok());
+    assert!(Chain::try_from(description(-1.000001e6)).is_err());
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! joint ranges enforced, the closest reachable point where a target is out
 //! of reach.
 
-use modik_geometry::{Chain, JointKind, JointLimits};
+use modik_geometry::{Chain, JointKind, JointLimits, MAX_TRANSLATION_M};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::settings::LimitPolicy;
 use crate::step::{Gram, positive};
 use crate::svd::{SvdKind, svd};
-use crate::task::check_joints;
+use crate::task::check_start;
 use crate::track::check_limits;
 
 /// Settings of [`track_closest`].
@@ -76,7 +76,7 @@ pub struct ClosestSample {
     /// Joints held at an end of their range by the last step.
     pub held_joints: usize,
     /// Smallest singular value of the 3 × n position Jacobian at `q_k`
-    /// (the `min(3, n)`-th), m or 1.
+    /// (the `min(3, n)`-th; 0 for a chain without joints), m or 1.
     pub sigma_min: f64,
 }
 
@@ -166,6 +166,14 @@ const MAX_DAMPING: f64 = 1e6;
 /// `c² |e|`, ≈ 1e-12 of the error.
 const STATIONARY_COSINE: f64 = 1e-6;
 
+/// Largest turn of a revolute joint in one linear step, rad (half a turn): a
+/// longer step says nothing its first-order model can vouch for (a turn by
+/// θ and by θ + 2πk is one pose). A step that would turn a joint further is
+/// scaled down as a whole, keeping its direction; without this a joint
+/// whose column is tiny (its lever arm 1e-154 m) was turned by 1e154 rad,
+/// and the costs built from the joint motion overflowed.
+const MAX_REVOLUTE_STEP_RAD: f64 = std::f64::consts::PI;
+
 /// How far a revolute joint is nudged off a stall, rad: far enough that its
 /// column leaves the error's normal plane by a measurable amount (the
 /// error's decrease is then first order, about this times the lever arm),
@@ -201,8 +209,9 @@ const NUDGE_GAIN: f64 = 1e-9;
 ///
 /// # Errors
 /// [`Error::InvalidSetting`], [`Error::DofMismatch`],
-/// [`Error::NonFiniteJoint`], [`Error::JointLimit`] for a start outside
-/// the ranges, [`Error::NonFiniteTarget`], and [`Error::SvdFailed`].
+/// [`Error::NonFiniteJoint`], [`Error::JointTooLarge`], [`Error::JointLimit`]
+/// for a start outside the ranges, [`Error::NonFiniteTarget`],
+/// [`Error::TargetTooLarge`], and [`Error::SvdFailed`].
 pub fn track_closest(
     chain: &Chain,
     targets: &[Point3<f64>],
@@ -217,7 +226,7 @@ pub fn track_closest(
             found: q_start.len(),
         });
     }
-    check_joints(q_start)?;
+    check_start(chain, q_start)?;
     check_limits(chain, LimitPolicy::Reject, q_start)?;
     for (sample, target) in targets.iter().enumerate() {
         if let Some(&value) = target.iter().find(|v| !v.is_finite()) {
@@ -226,6 +235,9 @@ pub fn track_closest(
                 what: "position",
                 value,
             });
+        }
+        if let Some(&value) = target.iter().find(|v| v.abs() > MAX_TRANSLATION_M) {
+            return Err(Error::TargetTooLarge { sample, value });
         }
     }
     let mut solver = Solver::new(chain, q_start);
@@ -454,6 +466,7 @@ impl<'a> Solver<'a> {
         let mut remaining = *error;
         loop {
             self.solve_free(&remaining, damping);
+            self.bound_revolute_step();
             // A free joint whose step leaves its range goes to its end and
             // is held; the others are solved again for what remains.
             let mut bounded = false;
@@ -480,6 +493,23 @@ impl<'a> Solver<'a> {
             if self.free[j] {
                 self.trial_q[j] = self.q[j] + self.delta[j];
             }
+        }
+    }
+
+    /// Scales `delta` so that no revolute joint turns by more than
+    /// [`MAX_REVOLUTE_STEP_RAD`]; a step that is not finite becomes zero
+    /// (the damping then rises, as for a step that does not help).
+    fn bound_revolute_step(&mut self) {
+        let largest = self
+            .revolute
+            .iter()
+            .map(|&j| self.delta[j].abs())
+            .fold(0.0, f64::max);
+        if !(largest.is_finite() && self.delta.iter().all(|d| d.is_finite())) {
+            self.delta.iter_mut().for_each(|d| *d = 0.0);
+        } else if largest > MAX_REVOLUTE_STEP_RAD {
+            let scale = MAX_REVOLUTE_STEP_RAD / largest;
+            self.delta.iter_mut().for_each(|d| *d *= scale);
         }
     }
 
@@ -546,7 +576,8 @@ impl<'a> Solver<'a> {
         }
     }
 
-    /// The `min(3, n)`-th singular value of the position Jacobian at `q`:
+    /// The `min(3, n)`-th singular value of the position Jacobian at `q`
+    /// (0 without joints):
     /// from [`Gram`] where it is well conditioned (relative accuracy better
     /// than 1e-7); in closed form for one joint (`|c|`) and two
     /// (`σ₂ = |a × b| / σ₁`, since `σ₁ σ₂` is the area `|a × b|` and
@@ -557,6 +588,9 @@ impl<'a> Solver<'a> {
         }
         let dof = self.q.len();
         match dof {
+            // A 3 × 0 matrix: no direction can be moved, so every row
+            // singular value is zero (as for the rows beyond n).
+            0 => return Ok(0.0),
             1 => return Ok(self.column(0).norm()),
             2 => {
                 let (a, b) = (self.column(0), self.column(1));

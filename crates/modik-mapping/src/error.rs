@@ -48,6 +48,30 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// A start joint value beyond what its joint admits: a prismatic joint
+    /// beyond ±[`MAX_TRANSLATION_M`](modik_geometry::MAX_TRANSLATION_M), a
+    /// revolute one beyond
+    /// ±[`MAX_ROTATION_ANGLE_RAD`](modik_geometry::MAX_ROTATION_ANGLE_RAD).
+    #[error("joint {joint} value {value:e} {unit} is beyond the ±{max:e} {unit} accepted")]
+    JointTooLarge {
+        /// Index of the joint.
+        joint: usize,
+        /// The value given.
+        value: f64,
+        /// The largest magnitude accepted.
+        max: f64,
+        /// `"m"` or `"rad"`.
+        unit: &'static str,
+    },
+    /// A target position with a coordinate beyond
+    /// ±[`MAX_TRANSLATION_M`](modik_geometry::MAX_TRANSLATION_M).
+    #[error("target {sample}: coordinate {value:e} m is beyond the ±1e6 m accepted")]
+    TargetTooLarge {
+        /// Index of the target.
+        sample: usize,
+        /// The coordinate given, m.
+        value: f64,
+    },
     /// A matrix or vector handed to the linearised step holds a NaN or an
     /// infinity.
     #[error("{what} entry {index} is not finite ({value})")]

@@ -8,7 +8,7 @@ use crate::arm::{ReachBound, reach_bound_m};
 use crate::error::{Error, Result};
 use crate::settings::{CheckedSolver, MappingSettings, TrackingMode};
 use crate::step::{Gram, gram_step, normal_equations_step, solve_linearised};
-use crate::task::{Target, check_joints};
+use crate::task::{Target, check_start};
 
 /// What one linear step reported.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -65,7 +65,7 @@ pub struct Solution {
 ///
 /// # Errors
 /// [`Error::DofMismatch`], [`Error::NonFiniteJoint`],
-/// [`Error::NonFiniteTarget`], [`Error::AngleSumJointOutOfRange`],
+/// [`Error::JointTooLarge`], [`Error::NonFiniteTarget`], [`Error::AngleSumJointOutOfRange`],
 /// [`Error::InvalidSetting`], [`Error::SolverUnsupported`],
 /// [`Error::Unreachable`] (outside the reach sphere of [`reach_bound_m`]),
 /// [`Error::RankDeficient`] (an undamped step at a singularity) and
@@ -133,7 +133,7 @@ impl<'a> Engine<'a> {
                 found: q.len(),
             });
         }
-        check_joints(q)?;
+        check_start(chain, q)?;
         let mut jacobian6 = Matrix6xX::zeros(chain.dof());
         let pose = chain.jacobian_into(q, &mut jacobian6);
         Ok(Self {

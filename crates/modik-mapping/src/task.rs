@@ -62,6 +62,10 @@ impl Target {
         if let Some(&v) = self.position_m.coords.iter().find(|v| !v.is_finite()) {
             return Err(non_finite("position", v));
         }
+        let limit = modik_geometry::MAX_TRANSLATION_M;
+        if let Some(&value) = self.position_m.coords.iter().find(|v| v.abs() > limit) {
+            return Err(Error::TargetTooLarge { sample, value });
+        }
         match self.angle_sums.iter().find(|s| !s.value_rad.is_finite()) {
             Some(s) => Err(non_finite("angle sum", s.value_rad)),
             None => Ok(()),
@@ -102,8 +106,8 @@ impl Task {
     /// A task from its targets.
     ///
     /// # Errors
-    /// [`Error::EmptyTask`], [`Error::NonFiniteTarget`] and
-    /// [`Error::AngleSumStructureChanged`].
+    /// [`Error::EmptyTask`], [`Error::NonFiniteTarget`],
+    /// [`Error::TargetTooLarge`] and [`Error::AngleSumStructureChanged`].
     pub fn new(targets: Vec<Target>) -> Result<Self> {
         let first = targets.first().ok_or(Error::EmptyTask)?;
         for (sample, target) in targets.iter().enumerate() {
@@ -201,6 +205,27 @@ impl Task {
     pub fn is_empty(&self) -> bool {
         self.targets.is_empty()
     }
+}
+
+/// Checks that every start value of `chain`'s joints is finite and within
+/// what its joint admits ([`Error::JointTooLarge`]).
+pub(crate) fn check_start(chain: &modik_geometry::Chain, q: &[f64]) -> Result<()> {
+    check_joints(q)?;
+    for (joint, (j, &value)) in chain.joints().iter().zip(q).enumerate() {
+        let (max, unit) = match j.kind {
+            modik_geometry::JointKind::Prismatic => (modik_geometry::MAX_TRANSLATION_M, "m"),
+            modik_geometry::JointKind::Revolute => (modik_geometry::MAX_ROTATION_ANGLE_RAD, "rad"),
+        };
+        if value.abs() > max {
+            return Err(Error::JointTooLarge {
+                joint,
+                value,
+                max,
+                unit,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Checks that every joint value is finite.

@@ -243,3 +243,17 @@ fn joints_that_cannot_move_the_tool_leave_the_step_at_zero() {
     assert!((track.samples()[0].error_m - 0.4).abs() <= tol::REPLAY);
     assert!((track.samples()[1].error_m - (0.16f64 + 0.04).sqrt()).abs() <= tol::REPLAY);
 }
+
+#[test]
+fn a_chain_without_joints_reports_a_zero_sigma_min() {
+    // Found by the fuzzer (`track`, docs/fuzzing.md): the smallest singular
+    // value of a 3 × 0 Jacobian was the empty minimum, +inf.
+    let chain = chain(vec![link(0.5, 0.0, 0.0)]);
+    let targets = [Point3::new(0.125, 0.0, 0.0), Point3::new(0.25, 0.0, 0.0)];
+    let track = track_closest(&chain, &targets, &[], &ClosestSettings::reference()).unwrap();
+    for sample in track.samples() {
+        assert_eq!(sample.sigma_min, 0.0);
+        assert_eq!(sample.status, SampleStatus::Closest);
+    }
+    assert!((track.samples()[0].error_m - 0.375).abs() <= tol::REPLAY);
+}

@@ -128,6 +128,69 @@ fn non_finite_start_is_an_error_naming_the_joint() {
     assert!(e.to_string().contains("joint 2"), "{e}");
 }
 
+/// Found by the fuzzer (`track`, docs/fuzzing.md): a slide started at
+/// 5.1e258 m, and `track_closest` returned `Ok` with an error of +inf.
+#[test]
+fn start_values_beyond_their_joints_bound_are_errors_naming_the_joint() {
+    let slides = parallel_slides();
+    let e = modik_mapping::track_closest(
+        &slides,
+        &[Point3::origin()],
+        &[0.0, 5.14854793056385e258],
+        &modik_mapping::ClosestSettings::reference(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::JointTooLarge { joint: 1, value, unit: "m", .. } if value == 5.14854793056385e258),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("joint 1"), "{e}");
+    let task = arm_task(&[Point3::origin()]);
+    let e = track(&slides, &task, &[-2e6, 0.0], &MappingSettings::reference()).unwrap_err();
+    assert!(matches!(e, Error::JointTooLarge { joint: 0, .. }), "{e:?}");
+    let mut q = PAPER_ARM_Q_START;
+    q[3] = 1e4;
+    let e = solve(
+        &paper_arm(),
+        &Target::position(start_position()),
+        &q,
+        &MappingSettings::reference(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::JointTooLarge {
+                joint: 3,
+                unit: "rad",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn targets_beyond_a_million_metres_are_errors_naming_the_sample() {
+    let e = Task::from_points(&[Point3::origin(), Point3::new(0.0, 0.0, -1e300)]).unwrap_err();
+    assert!(
+        matches!(e, Error::TargetTooLarge { sample: 1, value } if value == -1e300),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("target 1"), "{e}");
+    let e = modik_mapping::track_closest(
+        &parallel_slides(),
+        &[Point3::origin(), Point3::new(2e6, 0.0, 0.0)],
+        &[0.0, 0.0],
+        &modik_mapping::ClosestSettings::reference(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::TargetTooLarge { sample: 1, .. }),
+        "{e:?}"
+    );
+}
+
 #[test]
 fn non_finite_matrix_entry_is_an_error_naming_the_entry() {
     let mut a = DMatrix::from_element(3, 6, 0.5);

@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 use crate::configuration::Configurations;
 use crate::error::{Error, Format, Result};
 use crate::module::{
-    Locator, Module, ModuleDescription, box_inertia, check_finite, disk_inertia_about_y,
-    validate_module,
+    Locator, Module, ModuleDescription, box_inertia, check_finite, check_length,
+    disk_inertia_about_y, validate_module,
 };
 
 /// A slot: the fixed transform that places the module at one position of a
@@ -347,7 +347,7 @@ fn validate(description: CatalogDescription, lines: Option<&LineLookup<'_>>) -> 
     let mut slots = Vec::with_capacity(slot_descriptions.len());
     for (index, s) in slot_descriptions.iter().enumerate() {
         let locator = Locator::new(index, lines);
-        check_finite(&s.translation_m, || locator.at("slots", "translation_m"))?;
+        check_length(&s.translation_m, || locator.at("slots", "translation_m"))?;
         check_finite(&s.rotation_vector_rad, || {
             locator.at("slots", "rotation_vector_rad")
         })?;

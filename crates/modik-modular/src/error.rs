@@ -156,6 +156,53 @@ pub enum Error {
         /// Upper end given.
         upper: f64,
     },
+    /// A prismatic module's range reaching beyond
+    /// [`modik_geometry::MAX_TRANSLATION_M`].
+    #[error(
+        "{at}: range {dof} is [{lower}, {upper}] m, beyond the ±1e6 m accepted (is the file in the wrong unit?)"
+    )]
+    RangeTooLarge {
+        /// Where the range is.
+        at: Location,
+        /// 0-based degree of freedom of the module.
+        dof: usize,
+        /// Lower end given, m.
+        lower: f64,
+        /// Upper end given, m.
+        upper: f64,
+    },
+    /// A slot translation, centre of mass or end-effector offset with a
+    /// component beyond [`modik_geometry::MAX_TRANSLATION_M`].
+    #[error(
+        "{at}: {value:?} has a component beyond the ±1e6 m accepted (is the file in the wrong unit?)"
+    )]
+    CoordinateTooLarge {
+        /// Where the vector is.
+        at: Location,
+        /// The vector given, m.
+        value: [f64; 3],
+    },
+    /// A mass beyond [`MAX_MASS_KG`](crate::MAX_MASS_KG).
+    #[error(
+        "{at}: mass {mass_kg:e} kg is beyond the 1e9 kg accepted (is the file in the wrong unit?)"
+    )]
+    MassTooLarge {
+        /// Where the mass is.
+        at: Location,
+        /// The mass given, kg.
+        mass_kg: f64,
+    },
+    /// An inertia tensor entry beyond
+    /// [`MAX_INERTIA_KG_M2`](crate::MAX_INERTIA_KG_M2) in magnitude.
+    #[error(
+        "{at}: inertia entry of magnitude {value_kg_m2:e} kg m² is beyond the 1e21 kg m² accepted (is the file in the wrong unit?)"
+    )]
+    InertiaTooLarge {
+        /// Where the tensor is.
+        at: Location,
+        /// The largest entry's magnitude, kg m².
+        value_kg_m2: f64,
+    },
     /// A negative or non-finite mass.
     #[error("{at}: mass {mass_kg} kg is negative or not finite")]
     InvalidMass {

@@ -16,7 +16,9 @@ mod split;
 pub use catalog::{Catalog, CatalogDescription, SlotDescription};
 pub use configuration::{Configuration, Configurations, LabelStyle, configuration_count};
 pub use error::{Error, Format, Location, Result};
-pub use module::{Module, ModuleDescription, ModuleJoint, ModuleKind};
+pub use module::{
+    MAX_INERTIA_KG_M2, MAX_MASS_KG, Module, ModuleDescription, ModuleJoint, ModuleKind,
+};
 pub use ops::{OpCount, ReferenceOperations, StepOperations};
 pub use placement::{Placed, Placement};
 pub use planar::{follow_planar, planar_applies};

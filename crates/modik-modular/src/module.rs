@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use modik_geometry::{JointKind, JointLimits, unit_axis};
+use modik_geometry::{JointKind, JointLimits, MAX_TRANSLATION_M, unit_axis};
 use nalgebra::{Matrix3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +17,15 @@ const INERTIA_SYMMETRY_RELATIVE_TOL: f64 = 1e-12;
 /// non-negative: the eigen-solver's rounding error for a tensor with a zero
 /// principal moment (a rod or a point mass).
 const INERTIA_PSD_RELATIVE_TOL: f64 = 1e-12;
+
+/// The largest mass a module may have, kg (a million tonnes): beyond it a
+/// file is in the wrong unit, and the costs, which multiply masses by
+/// travels and squared distances summed over a path, would overflow.
+pub const MAX_MASS_KG: f64 = 1e9;
+
+/// The largest inertia tensor entry a module may have, kg m²: the
+/// [`MAX_MASS_KG`] at [`MAX_TRANSLATION_M`] from its axis.
+pub const MAX_INERTIA_KG_M2: f64 = MAX_MASS_KG * MAX_TRANSLATION_M * MAX_TRANSLATION_M;
 
 /// What a module does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -250,6 +259,19 @@ pub(crate) fn check_finite<const N: usize>(
     }
 }
 
+/// [`check_finite`], and no component beyond
+/// [`MAX_TRANSLATION_M`] (a length in metres).
+pub(crate) fn check_length(values: &[f64; 3], at: impl Fn() -> Location) -> Result<()> {
+    check_finite(values, &at)?;
+    if values.iter().any(|v| v.abs() > MAX_TRANSLATION_M) {
+        return Err(Error::CoordinateTooLarge {
+            at: at(),
+            value: *values,
+        });
+    }
+    Ok(())
+}
+
 fn valid_label(label: &str) -> bool {
     !label.is_empty()
         && !label
@@ -318,6 +340,15 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
                         upper,
                     });
                 }
+                if kind == ModuleKind::Prismatic && lower.abs().max(upper.abs()) > MAX_TRANSLATION_M
+                {
+                    return Err(Error::RangeTooLarge {
+                        at: loc.module("ranges"),
+                        dof,
+                        lower,
+                        upper,
+                    });
+                }
                 out.push(Some(JointLimits { lower, upper }));
             }
             out
@@ -329,13 +360,25 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
             mass_kg: d.mass_kg,
         });
     }
+    if d.mass_kg > MAX_MASS_KG {
+        return Err(Error::MassTooLarge {
+            at: loc.module("mass_kg"),
+            mass_kg: d.mass_kg,
+        });
+    }
     for row in &d.inertia_kg_m2 {
         check_finite(row, || loc.module("inertia_kg_m2"))?;
     }
     let inertia = Matrix3::from(d.inertia_kg_m2).transpose();
+    if inertia.amax() > MAX_INERTIA_KG_M2 {
+        return Err(Error::InertiaTooLarge {
+            at: loc.module("inertia_kg_m2"),
+            value_kg_m2: inertia.amax(),
+        });
+    }
     check_inertia(&inertia, || loc.module("inertia_kg_m2"))?;
-    check_finite(&d.centre_of_mass_m, || loc.module("centre_of_mass_m"))?;
-    check_finite(&d.end_effector_m, || loc.module("end_effector_m"))?;
+    check_length(&d.centre_of_mass_m, || loc.module("centre_of_mass_m"))?;
+    check_length(&d.end_effector_m, || loc.module("end_effector_m"))?;
     let joint_kind = match kind {
         ModuleKind::Prismatic => JointKind::Prismatic,
         ModuleKind::Revolute | ModuleKind::RotaryZx => JointKind::Revolute,

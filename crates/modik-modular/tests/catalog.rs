@@ -300,6 +300,81 @@ fn a_slot_rotation_of_1e200_rad_is_refused_where_it_is_written() {
     assert!(err.to_string().contains("slots[0]"), "{err}");
 }
 
+/// Found by the fuzzer (`search`, docs/fuzzing.md): a slot 3.4e239 m away
+/// loaded, and the ranking's cost was +inf in an `Ok` result.
+#[test]
+fn a_slot_beyond_a_million_metres_is_refused_where_it_is_written() {
+    let err = toml_error(&format!(
+        "{ONE_MODULE}[[slots]]\ntranslation_m = [-2.875, -3.3923045523830294e239, -14.375]\n"
+    ));
+    match &err {
+        Error::CoordinateTooLarge { at, value } => {
+            assert_eq!(
+                (at.table, at.index, at.field, at.line),
+                ("slots", 0, "translation_m", Some(11))
+            );
+            assert_eq!(value[1], -3.3923045523830294e239);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(err.to_string().contains("1e6 m"), "{err}");
+}
+
+/// The same bound for a module's offsets and a prismatic module's range
+/// (a range is where a search starts its joints).
+#[test]
+fn module_lengths_beyond_a_million_metres_are_refused() {
+    let err = toml_error(&format!("{ONE_MODULE}end_effector_m = [0.0, 0.0, 2e6]\n"));
+    assert!(
+        matches!(&err, Error::CoordinateTooLarge { at, .. } if at.field == "end_effector_m"),
+        "{err:?}"
+    );
+    let err = toml_error(&format!(
+        "{ONE_MODULE}centre_of_mass_m = [1e300, 0.0, 0.0]\n"
+    ));
+    assert!(
+        matches!(&err, Error::CoordinateTooLarge { at, .. } if at.field == "centre_of_mass_m"),
+        "{err:?}"
+    );
+    let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[0.0, 1e300]]"));
+    match &err {
+        Error::RangeTooLarge { at, dof, upper, .. } => {
+            assert_eq!((at.field, *dof, *upper), ("ranges", 0, 1e300));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    // A revolute range is in rad: only its width is bounded.
+    let revolute = ONE_MODULE
+        .replace("prismatic", "revolute")
+        .replace("[[0.0, 1.0]]", "[[-1e7, 1e7]]");
+    assert!(Catalog::from_toml_str(&revolute).is_ok());
+}
+
+/// Found by the fuzzer (`search`, docs/fuzzing.md): a module of 1.4e306 kg
+/// loaded, and the ranking's inertia cost was +inf in an `Ok` result.
+#[test]
+fn masses_and_inertias_beyond_their_bounds_are_refused() {
+    let err = toml_error(&ONE_MODULE.replace("mass_kg = 2.0", "mass_kg = 1.382417209310497e306"));
+    match &err {
+        Error::MassTooLarge { at, mass_kg } => {
+            assert_eq!(
+                (at.field, at.line, *mass_kg),
+                ("mass_kg", Some(9), 1.382417209310497e306)
+            );
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(err.to_string().contains("1e9 kg"), "{err}");
+    assert!(Catalog::from_toml_str(&ONE_MODULE.replace("mass_kg = 2.0", "mass_kg = 1e9")).is_ok());
+    let err = toml_error(&format!(
+        "{ONE_MODULE}inertia_kg_m2 = [[1e22, 0.0, 0.0], [0.0, 1e22, 0.0], [0.0, 0.0, 1e22]]\n"
+    ));
+    assert!(
+        matches!(&err, Error::InertiaTooLarge { at, value_kg_m2 } if at.field == "inertia_kg_m2" && *value_kg_m2 == 1e22),
+        "{err:?}"
+    );
+}
+
 /// Issue 12: an axis `[1e200, 0, 0]` normalised to a zero axis (its norm
 /// overflowed); it is the x axis.
 #[test]

@@ -102,8 +102,12 @@ fn centres_of_mass_ride_on_their_modules() {
     assert!((centres[2] - expected).norm() <= tol::COMPOSE);
 }
 
+/// Offsets whose sum overflowed (1e308 + 1e308) used to load and fail when
+/// the robot was built, as a geometry error naming a chain element; they
+/// are now refused at load, where they are written (beyond ±1e6 m no sum
+/// of a configuration's offsets can overflow).
 #[test]
-fn an_overflowing_offset_is_a_geometry_error() {
+fn an_overflowing_offset_is_refused_where_it_is_written() {
     let text = r#"
 [[slots]]
 [[slots]]
@@ -120,17 +124,18 @@ label = "2"
 kind = "prismatic"
 axes = [[0.0, 1.0, 0.0]]
 "#;
-    let catalog = Catalog::from_toml_str(text).unwrap();
-    let configuration = Configuration::parse(&catalog, "12").unwrap();
-    let err = ModularRobot::new(&catalog, &configuration).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            Error::Geometry(modik_geometry::Error::NonFinite { index: 1, .. })
-        ),
-        "{err:?}"
-    );
-    assert!(err.to_string().contains("element 1"), "{err}");
+    let err = Catalog::from_toml_str(text).unwrap_err();
+    match &err {
+        Error::CoordinateTooLarge { at, value } => {
+            assert_eq!(
+                (at.table, at.index, at.field, at.line),
+                ("slots", 1, "translation_m", Some(4))
+            );
+            assert_eq!(value[0], 1e308);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(err.to_string().contains("slots[1]"), "{err}");
 }
 
 #[test]

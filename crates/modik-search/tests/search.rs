@@ -13,7 +13,8 @@ use modik_modular::{
 use modik_path::nalgebra::Point3;
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, PlanarSinusoid, Sampling, map_path};
 use modik_search::{
-    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, SortKey, evaluate, search,
+    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, SortKey, Verify,
+    evaluate, search,
 };
 use modik_testkit::tol;
 
@@ -448,4 +449,67 @@ fn start_values_that_do_not_fit_name_the_configuration() {
         message.contains("(1)") && message.contains("5 start joint values"),
         "{message}"
     );
+}
+
+/// Found by the fuzzer (`search`, docs/fuzzing.md): a module whose end
+/// effector sits 1.5e-154 m off its rotary joint's axis gives that joint a
+/// tiny column, the exact tracker's undamped step turned it by 5.7e153 rad
+/// (accepted: any turn is some pose), and the inertia cost overflowed to
+/// +inf in an `Ok` ranking. A step now turns a revolute joint by at most
+/// half a turn, so the joint motion and every cost stay finite.
+#[test]
+fn a_joint_with_a_tiny_lever_arm_is_not_spun_by_the_tracker() {
+    let text = r#"
+[[modules]]
+label = "1"
+kind = "rotary_zx"
+mass_kg = 10.125
+centre_of_mass_m = [0.0, 4.375, 0.0]
+end_effector_m = [0.0, 0.0, 11.125]
+
+[[modules]]
+label = "2"
+kind = "revolute"
+axes = [[10.625, 0.0, -12.0]]
+ranges = [[-1.5873685817951664e-151, 0.0]]
+mass_kg = 8.0
+centre_of_mass_m = [5.625, 5.5, 13.875]
+end_effector_m = [0.0, 0.0, 15.875]
+
+[[modules]]
+label = "4"
+kind = "rotary_zx"
+mass_kg = 2.625
+centre_of_mass_m = [15.75, 0.0, 0.0]
+end_effector_m = [0.125, 0.0, 1.5037021275584047e-154]
+"#;
+    let catalog = Catalog::from_toml_str(text).unwrap();
+    let path = Path::new(vec![
+        Point3::new(-1.5873685817951664e-151, 0.0, 8.0),
+        Point3::new(10.625, 15.25, 9.5),
+        Point3::new(-13.375, 0.0, 0.0),
+        Point3::new(0.0, 0.0, 0.0),
+    ])
+    .unwrap();
+    let mut settings = SearchSettings::for_catalog(&catalog);
+    settings.evaluation.start = JointStart::Middle;
+    settings.verify = Verify::All;
+    let ranking = search(&catalog, &path, &settings).unwrap();
+    assert_eq!(ranking.results.len(), 15);
+    for ranked in &ranking.results {
+        let e = &ranked.evaluation;
+        for metrics in [Some(&e.screen), e.verified.as_ref()].into_iter().flatten() {
+            assert!(
+                metrics.cost.is_finite() && metrics.cost_terms.inertia.is_finite(),
+                "{}: {metrics:?}",
+                e.label
+            );
+            // At most 50 steps per sample, each of at most π rad.
+            assert!(
+                metrics.max_joint_jump <= 50.0 * PI,
+                "{}: {metrics:?}",
+                e.label
+            );
+        }
+    }
 }
