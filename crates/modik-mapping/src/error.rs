@@ -72,6 +72,18 @@ pub enum Error {
         /// The coordinate given, m.
         value: f64,
     },
+    /// A linear step would move a joint to a non-finite value: a singular
+    /// value counted in the rank (it is not small relative to the largest)
+    /// but so small that its inverse overflows.
+    #[error(
+        "the step moves joint {joint} to {value}: the Jacobian is singular to within overflow (a lever arm of almost 0 m?)"
+    )]
+    NonFiniteStep {
+        /// Index of the joint.
+        joint: usize,
+        /// The value the step gives it.
+        value: f64,
+    },
     /// A matrix or vector handed to the linearised step holds a NaN or an
     /// infinity.
     #[error("{what} entry {index} is not finite ({value})")]

@@ -276,9 +276,7 @@ impl<'a> Engine<'a> {
         if let CheckedSolver::NormalEquations { lambda_m } = self.solver
             && normal_equations_step(&self.jacobian6, &position_rhs, lambda_m, &mut self.delta)
         {
-            for (v, d) in q.iter_mut().zip(&self.delta) {
-                *v += d;
-            }
+            add_step(q, &self.delta)?;
             return Ok(StepReport {
                 rows: 3,
                 rank: None,
@@ -303,9 +301,7 @@ impl<'a> Engine<'a> {
                 &mut self.delta,
             )
         {
-            for (v, d) in q.iter_mut().zip(&self.delta) {
-                *v += d;
-            }
+            add_step(q, &self.delta)?;
             self.last_gram = Some(step.gram);
             return Ok(StepReport {
                 rows: 3,
@@ -338,9 +334,7 @@ impl<'a> Engine<'a> {
             None
         };
         let step = solve_linearised(&jacobian, &rhs, secondary.as_ref(), &self.settings.step)?;
-        for (v, d) in q.iter_mut().zip(step.delta.iter()) {
-            *v += d;
-        }
+        add_step(q, step.delta.as_slice())?;
         Ok(StepReport {
             rows,
             rank: Some(step.rank),
@@ -350,6 +344,25 @@ impl<'a> Engine<'a> {
             linear_residual: Some(step.constraint_residual),
         })
     }
+}
+
+/// `q ← q + δ`, unless a joint would leave the finite numbers (a singular
+/// value counted in the rank but so small that its inverse overflows, e.g.
+/// a lever arm of 1e-304 m): [`Error::NonFiniteStep`], `q` left as it was.
+fn add_step(q: &mut [f64], delta: &[f64]) -> Result<()> {
+    let bad = q
+        .iter()
+        .zip(delta)
+        .map(|(v, d)| v + d)
+        .enumerate()
+        .find(|(_, v)| !v.is_finite());
+    if let Some((joint, value)) = bad {
+        return Err(Error::NonFiniteStep { joint, value });
+    }
+    for (v, d) in q.iter_mut().zip(delta) {
+        *v += d;
+    }
+    Ok(())
 }
 
 /// Largest `|value − Σ q_i|` over the target's angle sums, rad.

@@ -191,6 +191,42 @@ fn targets_beyond_a_million_metres_are_errors_naming_the_sample() {
     );
 }
 
+/// Found by the fuzzer (`track`, docs/fuzzing.md): a hinge about x whose
+/// tool is 7.3e-304 m off its axis has one singular value, tiny but the
+/// largest (so in the rank); its step overflowed and `track` returned `Ok`
+/// with a joint at ±inf or NaN. The step is now an error naming the joint.
+#[test]
+fn a_step_that_overflows_is_an_error_naming_the_joint() {
+    let chain = chain_from_toml(
+        r#"
+        [[elements]]
+        type = "revolute"
+        name = "q1"
+        axis = [1.0, 0.0, 0.0]
+
+        [[elements]]
+        type = "fixed"
+        translation_m = [0.125, 7.291122019556398e-304, 0.0]
+        "#,
+    )
+    .unwrap();
+    let task = arm_task(&[Point3::new(0.0, 0.125, 0.0), Point3::origin()]);
+    for mode in [
+        TrackingMode::OpenLoop,
+        TrackingMode::ClosedLoop,
+        TrackingMode::Newton,
+    ] {
+        let settings = MappingSettings::reference().with_mode(mode);
+        let e = track(&chain, &task, &[0.0], &settings).unwrap_err();
+        let (sample, cause, _) = sample_failure(e);
+        assert!(
+            matches!(cause, Error::NonFiniteStep { joint: 0, .. }),
+            "{mode:?}: sample {sample}: {cause:?}"
+        );
+        assert!(cause.to_string().contains("joint 0"), "{cause}");
+    }
+}
+
 #[test]
 fn non_finite_matrix_entry_is_an_error_naming_the_entry() {
     let mut a = DMatrix::from_element(3, 6, 0.5);
