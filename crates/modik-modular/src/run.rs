@@ -1,6 +1,7 @@
 //! What running a configuration along a path produces: joint trajectories,
 //! per-step errors and the generated path.
 
+use modik_geometry::{JointKind, MAX_ROTATION_ANGLE_RAD, MAX_TRANSLATION_M};
 use modik_path::ErrorStats;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -25,8 +26,8 @@ impl JointStart {
     ///
     /// # Errors
     /// [`Error::StartLength`] for explicit values of the wrong length and
-    /// [`Error::StartOutOfRange`] for a value outside its joint's range or
-    /// not finite.
+    /// [`Error::StartOutOfRange`] for a value outside its joint's range
+    /// (for a joint without one: beyond ±1e6 m or ±1e3 rad) or not finite.
     pub fn resolve(&self, robot: &ModularRobot) -> Result<Vec<f64>> {
         let joints = robot.chain().joints();
         let limits = |i: usize| joints[i].limits;
@@ -45,9 +46,13 @@ impl JointStart {
                     });
                 }
                 for (joint, (&value, j)) in values.iter().zip(joints).enumerate() {
-                    let (lower, upper) = j
-                        .limits
-                        .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+                    // A joint without a range still has the magnitudes any
+                    // input may have: ±1e6 m, ±1e3 rad.
+                    let bound = match j.kind {
+                        JointKind::Prismatic => MAX_TRANSLATION_M,
+                        JointKind::Revolute => MAX_ROTATION_ANGLE_RAD,
+                    };
+                    let (lower, upper) = j.limits.map_or((-bound, bound), |l| (l.lower, l.upper));
                     if !(value.is_finite() && (lower..=upper).contains(&value)) {
                         return Err(Error::StartOutOfRange {
                             joint,

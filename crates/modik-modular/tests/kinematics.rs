@@ -169,6 +169,41 @@ fn a_start_value_outside_its_range_is_rejected() {
     assert!(err.to_string().contains("0.2"), "{err}");
 }
 
+/// The fuzzers' finding for tracking start values (docs/fuzzing.md: a
+/// slide started at 5e258 m overflowed the errors) holds for the followers'
+/// explicit starts too: a joint without a range accepts ±1e6 m or ±1e3 rad.
+#[test]
+fn a_start_value_beyond_an_unlimited_joint_s_bound_is_rejected() {
+    let text = r#"
+[[modules]]
+label = "1"
+kind = "prismatic"
+axes = [[1.0, 0.0, 0.0]]
+
+[[modules]]
+label = "2"
+kind = "revolute"
+axes = [[0.0, 0.0, 1.0]]
+"#;
+    let catalog = Catalog::from_toml_str(text).unwrap();
+    let robot = robot(&catalog, "12");
+    assert!(JointStart::Values(vec![-1e6, 1e3]).resolve(&robot).is_ok());
+    let err = JointStart::Values(vec![5e258, 0.0])
+        .resolve(&robot)
+        .unwrap_err();
+    assert!(
+        matches!(err, Error::StartOutOfRange { joint: 0, lower, upper, .. } if (lower, upper) == (-1e6, 1e6)),
+        "{err:?}"
+    );
+    let err = JointStart::Values(vec![0.0, -1e4])
+        .resolve(&robot)
+        .unwrap_err();
+    assert!(
+        matches!(err, Error::StartOutOfRange { joint: 1, upper, .. } if upper == 1e3),
+        "{err:?}"
+    );
+}
+
 #[test]
 fn lower_and_middle_starts_use_the_ranges() {
     let robot = robot(&Catalog::three_stage_robot(), "1-2-3");
