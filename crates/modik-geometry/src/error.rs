@@ -18,6 +18,14 @@ pub enum Error {
         /// Length of the projection.
         projected_norm: f64,
     },
+    /// A subproblem's point has a NaN or infinite coordinate.
+    #[error("subproblem point {what} = {value:?} is not finite")]
+    NonFinitePoint {
+        /// Which point (`"u"`, `"v"`, `"p"` or `"q"`).
+        what: &'static str,
+        /// The point given.
+        value: [f64; 3],
+    },
     /// A subproblem's point has a coordinate beyond
     /// [`MAX_SUBPROBLEM_COORDINATE`](crate::MAX_SUBPROBLEM_COORDINATE).
     #[error(

@@ -19,10 +19,19 @@ const DEGENERACY_RELATIVE_TOL: f64 = 256.0 * f64::EPSILON;
 /// refused ([`Error::PointTooLarge`]) rather than answered with NaN.
 pub const MAX_SUBPROBLEM_COORDINATE: f64 = 1e100;
 
-/// [`Error::PointTooLarge`] when a coordinate of `v` exceeds
-/// [`MAX_SUBPROBLEM_COORDINATE`] in magnitude.
+/// [`Error::NonFinitePoint`] when a coordinate of `v` is not finite,
+/// [`Error::PointTooLarge`] when one exceeds [`MAX_SUBPROBLEM_COORDINATE`]
+/// in magnitude.
 #[inline]
 fn check_point(what: &'static str, v: &Vector3<f64>) -> Result<()> {
+    if v.iter().any(|c| !c.is_finite()) {
+        // Checked apart: a NaN is lost in `amax`, and a coordinate along a
+        // coordinate axis never reaches the projections.
+        return Err(Error::NonFinitePoint {
+            what,
+            value: array(v),
+        });
+    }
     if v.amax() > MAX_SUBPROBLEM_COORDINATE {
         return Err(Error::PointTooLarge {
             what,
@@ -47,8 +56,9 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 ///
 /// # Errors
 /// [`Error::ZeroProjection`] when `u'` or `v'` vanishes (the vector lies on the
-/// axis and any angle serves); [`Error::PointTooLarge`] for a coordinate
-/// beyond [`MAX_SUBPROBLEM_COORDINATE`].
+/// axis and any angle serves); [`Error::NonFinitePoint`] and
+/// [`Error::PointTooLarge`] for a coordinate that is not finite or beyond
+/// [`MAX_SUBPROBLEM_COORDINATE`].
 pub fn subproblem1(axis: &Unit<Vector3<f64>>, u: &Vector3<f64>, v: &Vector3<f64>) -> Result<f64> {
     check_point("u", u)?;
     check_point("v", v)?;
@@ -310,8 +320,8 @@ impl Magnitude {
 /// # Errors
 /// [`Error::ParallelAxes`] when `a₁ ∥ a₂`; [`Error::ZeroProjection`] when `p`
 /// lies on `a₂` or `q` on `a₁` (an angle is then undetermined);
-/// [`Error::PointTooLarge`] for a coordinate beyond
-/// [`MAX_SUBPROBLEM_COORDINATE`].
+/// [`Error::NonFinitePoint`] and [`Error::PointTooLarge`] for a coordinate
+/// that is not finite or beyond [`MAX_SUBPROBLEM_COORDINATE`].
 pub fn subproblem2(
     a1: &Unit<Vector3<f64>>,
     a2: &Unit<Vector3<f64>>,

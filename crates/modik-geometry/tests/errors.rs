@@ -81,6 +81,28 @@ fn subproblem_points_whose_squares_would_overflow_are_refused() {
     }
 }
 
+/// Found by the fuzzer (`subproblems`, docs/fuzzing.md): a NaN along the
+/// rotation axis never reached the projections (`Axis::reject` of a
+/// coordinate axis drops that coordinate) and was lost in `amax`, so the
+/// size check passed and subproblem 1 returned `Ok(NaN)` from products that
+/// overflowed.
+#[test]
+fn a_subproblem_point_with_a_nan_is_refused() {
+    let u = Vector3::new(131072.0, 131072.0, 0.0);
+    let v = Vector3::new(5.486124068793689e303, 1.3715310171984222e303, f64::NAN);
+    let err = subproblem1(&Vector3::z_axis(), &u, &v).unwrap_err();
+    assert!(
+        matches!(err, Error::NonFinitePoint { what: "v", .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("not finite"), "{err}");
+    let err = subproblem2(&Vector3::z_axis(), &Vector3::x_axis(), &v, &u).unwrap_err();
+    assert!(
+        matches!(err, Error::NonFinitePoint { what: "p", .. }),
+        "{err:?}"
+    );
+}
+
 #[test]
 fn invalid_limits_name_the_joint_and_values() {
     let joint = Joint {
