@@ -8,7 +8,7 @@ use crate::arm::{ReachBound, reach_bound_m};
 use crate::error::{Error, Result};
 use crate::settings::{CheckedSolver, LimitPolicy, MappingSettings, TrackingMode};
 use crate::step::{Gram, gram_step, normal_equations_step, solve_linearised};
-use crate::task::{Target, check_joints};
+use crate::task::{Target, check_start};
 
 /// What one linear step reported.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -65,7 +65,7 @@ pub struct Solution {
 ///
 /// # Errors
 /// [`Error::DofMismatch`], [`Error::NonFiniteJoint`],
-/// [`Error::NonFiniteTarget`], [`Error::AngleSumJointOutOfRange`],
+/// [`Error::JointTooLarge`], [`Error::NonFiniteTarget`], [`Error::AngleSumJointOutOfRange`],
 /// [`Error::InvalidSetting`], [`Error::SolverUnsupported`],
 /// [`Error::Unreachable`] (outside the reach sphere of [`reach_bound_m`]),
 /// [`Error::RankDeficient`] (an undamped step at a singularity) and
@@ -136,7 +136,7 @@ impl<'a> Engine<'a> {
                 found: q.len(),
             });
         }
-        check_joints(q)?;
+        check_start(chain, q)?;
         let mut jacobian6 = Matrix6xX::zeros(chain.dof());
         let pose = chain.jacobian_into(q, &mut jacobian6);
         Ok(Self {
@@ -284,7 +284,7 @@ impl<'a> Engine<'a> {
             }
             let report = self.solve_step(target, increment, with_secondary, q)?;
             if !self.hold_pushed_joints(q) {
-                self.apply(q);
+                self.apply(q)?;
                 return Ok(report);
             }
         }
@@ -399,7 +399,21 @@ impl<'a> Engine<'a> {
 impl Engine<'_> {
     /// Adds the step `self.delta` to `q`; under [`LimitPolicy::Enforce`]
     /// each joint is then clamped into its limits and marked as held.
-    fn apply(&mut self, q: &mut [f64]) {
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteStep`] when a joint would leave the finite numbers
+    /// (a singular value counted in the rank but so small that its inverse
+    /// overflows, e.g. a lever arm of 1e-304 m); `q` is left as it was.
+    fn apply(&mut self, q: &mut [f64]) -> Result<()> {
+        let bad = q
+            .iter()
+            .zip(&self.delta)
+            .map(|(v, d)| v + d)
+            .enumerate()
+            .find(|(_, v)| !v.is_finite());
+        if let Some((joint, value)) = bad {
+            return Err(Error::NonFiniteStep { joint, value });
+        }
         let enforce = self.settings.limits == LimitPolicy::Enforce;
         for (j, (v, d)) in q.iter_mut().zip(&self.delta).enumerate() {
             *v += d;
@@ -411,6 +425,7 @@ impl Engine<'_> {
                 }
             }
         }
+        Ok(())
     }
 
     /// Number of joints held at a limit during the current sample.
