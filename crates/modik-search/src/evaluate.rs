@@ -271,6 +271,14 @@ pub struct Followed {
     pub min_sigma: Option<f64>,
 }
 
+/// A configuration compiled, its start values, and the path placed against
+/// it: what evaluating it and bounding it share.
+struct Prepared {
+    robot: ModularRobot,
+    q_start: Vec<f64>,
+    placed: Placed,
+}
+
 /// Evaluates configurations of one pool on one path: what depends only on
 /// the path is computed once in [`Evaluator::new`], then
 /// [`Evaluator::evaluate`] is a pure function of the configuration (safe to
@@ -344,8 +352,41 @@ impl<'a> Evaluator<'a> {
     /// If the configuration was not built for this evaluator's catalog.
     #[track_caller]
     pub fn evaluate(&self, configuration: &Configuration) -> Result<Evaluation> {
+        let prepared = self.prepare(configuration)?;
+        self.evaluate_prepared(configuration, prepared)
+    }
+
+    /// [`Evaluator::evaluate`], unless [`Evaluator::lower_bound`] shows that
+    /// the key `sort_by` of `configuration` exceeds `threshold`: `None`
+    /// then, and nothing is followed. The configuration is compiled and
+    /// placed once for both.
+    ///
+    /// # Errors
+    /// As [`Evaluator::evaluate`].
+    ///
+    /// # Panics
+    /// If the configuration was not built for this evaluator's catalog.
+    #[track_caller]
+    pub fn evaluate_below(
+        &self,
+        configuration: &Configuration,
+        sort_by: SortKey,
+        threshold: f64,
+    ) -> Result<Option<Evaluation>> {
+        let prepared = self.prepare(configuration)?;
+        if self.bound(&prepared.placed, sort_by) > threshold {
+            return Ok(None);
+        }
+        self.evaluate_prepared(configuration, prepared).map(Some)
+    }
+
+    fn evaluate_prepared(
+        &self,
+        configuration: &Configuration,
+        prepared: Prepared,
+    ) -> Result<Evaluation> {
         let label = configuration.label(self.catalog, self.settings.label_style);
-        let followed = self.follow(configuration, None)?;
+        let followed = self.follow_prepared(configuration, prepared, None)?;
         let operations_per_step = (followed.method == Method::SimpleIk).then(|| {
             let kinds = followed.robot.chain().joints().iter().map(|j| j.kind);
             self.operations.step(kinds).total.arithmetic()
@@ -398,9 +439,15 @@ impl<'a> Evaluator<'a> {
         configuration: &Configuration,
         method: Option<Method>,
     ) -> Result<Followed> {
-        let label = || configuration.label(self.catalog, self.settings.label_style);
+        let prepared = self.prepare(configuration)?;
+        self.follow_prepared(configuration, prepared, method)
+    }
+
+    /// `configuration` compiled, its start values and the path placed
+    /// against it.
+    fn prepare(&self, configuration: &Configuration) -> Result<Prepared> {
         let wrap = |error| Error::Configuration {
-            label: label(),
+            label: configuration.label(self.catalog, self.settings.label_style),
             error: Box::new(error),
         };
         let robot = ModularRobot::new(self.catalog, configuration).map_err(wrap)?;
@@ -410,6 +457,29 @@ impl<'a> Evaluator<'a> {
             .placement
             .place(robot.chain(), &self.path, &q_start)
             .map_err(wrap)?;
+        Ok(Prepared {
+            robot,
+            q_start,
+            placed,
+        })
+    }
+
+    fn follow_prepared(
+        &self,
+        configuration: &Configuration,
+        prepared: Prepared,
+        method: Option<Method>,
+    ) -> Result<Followed> {
+        let label = || configuration.label(self.catalog, self.settings.label_style);
+        let wrap = |error| Error::Configuration {
+            label: label(),
+            error: Box::new(error),
+        };
+        let Prepared {
+            robot,
+            q_start,
+            placed,
+        } = prepared;
         let method = method.unwrap_or_else(|| self.choose(&robot, &q_start));
         let (run, min_sigma) = match method {
             Method::SimpleIk => {
@@ -474,6 +544,14 @@ impl<'a> Evaluator<'a> {
     /// unlimited slide (unbounded reach) or that cannot be built, the bound
     /// is `−∞` (none).
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
+        self.prepare(configuration)
+            .map_or(f64::NEG_INFINITY, |prepared| {
+                self.bound(&prepared.placed, sort_by)
+            })
+    }
+
+    /// [`Evaluator::lower_bound`] of a placed configuration.
+    fn bound(&self, placed: &Placed, sort_by: SortKey) -> f64 {
         let none = f64::NEG_INFINITY;
         if !matches!(
             sort_by,
@@ -481,19 +559,6 @@ impl<'a> Evaluator<'a> {
         ) {
             return none;
         }
-        let Ok(robot) = ModularRobot::new(self.catalog, configuration) else {
-            return none;
-        };
-        let Ok(q_start) = self.settings.start.resolve(&robot) else {
-            return none;
-        };
-        let Ok(placed) = self
-            .settings
-            .placement
-            .place(robot.chain(), &self.path, &q_start)
-        else {
-            return none;
-        };
         let Some(reach) = reach_bound_m(&placed.chain) else {
             return none;
         };

@@ -272,17 +272,14 @@ pub fn search_shard(
     evaluate_streamed(
         representatives,
         |(configuration, _)| {
-            if settings.prune {
-                let bound = evaluator.lower_bound(configuration, sort_by);
-                if bound > f64::from_bits(threshold.load(AtomicOrdering::Relaxed)) {
-                    return Ok(None);
-                }
-            }
-            let screened = evaluator.evaluate(configuration)?;
-            if verify_all {
-                evaluator.verify(screened).map(Some)
+            let threshold = if settings.prune {
+                f64::from_bits(threshold.load(AtomicOrdering::Relaxed))
             } else {
-                Ok(Some(screened))
+                f64::INFINITY
+            };
+            match evaluator.evaluate_below(configuration, sort_by, threshold)? {
+                Some(screened) if verify_all => evaluator.verify(screened).map(Some),
+                screened => Ok(screened),
             }
         },
         |(configuration, index), result| {
