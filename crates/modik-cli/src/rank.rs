@@ -6,6 +6,7 @@ use std::path::Path as FsPath;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
+use indicatif::HumanDuration;
 use modik_modular::{
     BranchRule, Catalog, Configurations, JointStart, Placement, configuration_count,
 };
@@ -307,7 +308,7 @@ fn say_before_doing(
     let estimate = Duration::from_secs_f64((count as f64 / per_second).min(1e15));
     let said = format!(
         "{count} configurations at about {per_second:.0} a second on {threads} threads (timed on {timed}): up to {} (identical ones are evaluated once, so it may take less)",
-        human(estimate)
+        HumanDuration(estimate)
     );
     let limit = args.max_configurations.unwrap_or(MAX_CONFIGURATIONS);
     if count > limit {
@@ -324,20 +325,6 @@ fn say_before_doing(
         eprintln!("ranking {said}");
     }
     Ok(())
-}
-
-/// A duration for people: `42 s`, `3.5 min`, `2.1 h`, `4.0 days`.
-fn human(duration: Duration) -> String {
-    let seconds = duration.as_secs_f64();
-    if seconds < 120.0 {
-        format!("{seconds:.0} s")
-    } else if seconds < 7200.0 {
-        format!("{:.1} min", seconds / 60.0)
-    } else if seconds < 172_800.0 {
-        format!("{:.1} h", seconds / 3600.0)
-    } else {
-        format!("{:.1} days", seconds / 86_400.0)
-    }
 }
 
 /// The memory a ranking allows itself for the data it keeps per path point,

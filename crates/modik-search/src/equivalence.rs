@@ -143,40 +143,33 @@ impl Classifier {
         (eligible && (!after_revolute || massless)).then_some(run)
     }
 
-    /// The representative of the class of `modules`: its first member in
-    /// the enumeration (the lexicographically smallest, all members having
-    /// one length). Each identity's appearances take that identity's
-    /// smallest modules in order, then the run is sorted: sorting a
-    /// sequence of pointwise smallest values gives the smallest arrangement.
-    fn canonical(&self, modules: &[usize]) -> Vec<usize> {
-        let mut used = vec![0usize; self.identity.len()];
-        let mut canonical: Vec<usize> = modules
-            .iter()
-            .map(|&m| {
-                let id = self.identity[m];
-                used[id] += 1;
-                self.identical[id][used[id] - 1]
-            })
-            .collect();
-        if let Some(run) = self.run(modules) {
-            canonical[run].sort_unstable();
-        }
-        canonical
-    }
-
-    /// Whether `configuration` is its class's representative
-    /// ([`Classifier::canonical`]), which is also the member that comes
-    /// first in the enumeration.
+    /// Whether `configuration` is its class's representative: its first
+    /// member in the enumeration (the lexicographically smallest, all
+    /// members having one length). That member gives each identity's
+    /// appearances that identity's smallest modules in order, and has its
+    /// run sorted (sorting pointwise smallest values gives the smallest
+    /// arrangement); so a configuration is the representative exactly when
+    /// its run is sorted and the k-th appearance of every identity is that
+    /// identity's k-th smallest module. Checked without allocating: this
+    /// runs for every configuration of the enumeration.
     pub(crate) fn is_representative(&self, configuration: &Configuration) -> bool {
         let modules = configuration.indices();
-        self.canonical(modules) == modules
+        let smallest_in_order = modules.iter().enumerate().all(|(position, &m)| {
+            let id = self.identity[m];
+            let earlier = modules[..position]
+                .iter()
+                .filter(|&&other| self.identity[other] == id)
+                .count();
+            self.identical[id][earlier] == m
+        });
+        smallest_in_order && self.run(modules).is_none_or(|run| modules[run].is_sorted())
     }
 
     /// Every member of the class of `representative`, as module index
     /// sequences, made one at a time: every arrangement of the identities of
     /// its run, and for each, every choice of the identical modules for the
     /// positions of each identity.
-    pub(crate) fn members(&self, representative: &Configuration) -> Members {
+    pub(crate) fn members(&self, representative: &Configuration) -> Members<'_> {
         let modules = representative.indices();
         let run = self.run(modules).unwrap_or(0..0);
         let pattern: Vec<usize> = modules.iter().map(|&m| self.identity[m]).collect();
@@ -185,18 +178,23 @@ impl Classifier {
         let mut ids: Vec<usize> = pattern.clone();
         ids.sort_unstable();
         ids.dedup();
+        // Per identity, the index of its choice (only those present are read).
+        let mut choice_of = vec![0; self.identity.len()];
         let choices = ids
             .into_iter()
-            .map(|id| {
+            .enumerate()
+            .map(|(c, id)| {
+                choice_of[id] = c;
                 let appearances = pattern.iter().filter(|&&p| p == id).count();
-                Choice::new(id, self.identical[id].len(), appearances)
+                Choice::new(self.identical[id].len(), appearances)
             })
             .collect();
         Members {
-            identical: self.identical.clone(),
+            classifier: self,
             pattern,
             run,
             arrangement,
+            choice_of,
             choices,
             started: false,
         }
@@ -234,7 +232,6 @@ impl Classifier {
 /// enumeration of `count` modules.
 #[derive(Debug, Clone)]
 struct Choice {
-    id: usize,
     count: usize,
     appearances: usize,
     current: Configurations,
@@ -242,9 +239,8 @@ struct Choice {
 }
 
 impl Choice {
-    fn new(id: usize, count: usize, appearances: usize) -> Self {
+    fn new(count: usize, appearances: usize) -> Self {
         let mut choice = Self {
-            id,
             count,
             appearances,
             current: Configurations::new(0),
@@ -279,21 +275,22 @@ impl Choice {
 
 /// The members of one class ([`Classifier::members`]).
 #[derive(Debug, Clone)]
-pub(crate) struct Members {
-    /// Per identity, its identical modules.
-    identical: Vec<Vec<usize>>,
+pub(crate) struct Members<'a> {
+    classifier: &'a Classifier,
     /// Per position, the identity there (outside the run; inside it, the
     /// current arrangement decides).
     pattern: Vec<usize>,
     run: std::ops::Range<usize>,
     /// The current arrangement of identities in the run.
     arrangement: Vec<usize>,
+    /// Per identity present, the index of its choice in `choices`.
+    choice_of: Vec<usize>,
     /// Per identity present, the current choice of its modules.
     choices: Vec<Choice>,
     started: bool,
 }
 
-impl Members {
+impl Members<'_> {
     /// Advances the odometer of choices, then the arrangement; false after
     /// the last member.
     fn advance(&mut self) -> bool {
@@ -307,7 +304,7 @@ impl Members {
     }
 }
 
-impl Iterator for Members {
+impl Iterator for Members<'_> {
     type Item = Vec<usize>;
 
     fn next(&mut self) -> Option<Vec<usize>> {
@@ -323,13 +320,9 @@ impl Iterator for Members {
                 } else {
                     self.pattern[position]
                 };
-                let c = self
-                    .choices
-                    .iter()
-                    .position(|c| c.id == id)
-                    .expect("every identity of the pattern has a choice");
+                let c = self.choice_of[id];
                 taken[c] += 1;
-                self.identical[id][self.choices[c].chosen[taken[c] - 1]]
+                self.classifier.identical[id][self.choices[c].chosen[taken[c] - 1]]
             })
             .collect();
         Some(member)
