@@ -71,6 +71,19 @@ pub enum CurveName {
     ArmSinusoid,
 }
 
+impl CurveName {
+    /// The library's curve of this name.
+    pub fn named(self) -> modik_mapping::NamedCurve {
+        use modik_mapping::NamedCurve;
+        match self {
+            CurveName::CurvedSinusoid => NamedCurve::CurvedSinusoid,
+            CurveName::Circle => NamedCurve::Circle,
+            CurveName::PlanarSinusoid => NamedCurve::PlanarSinusoid,
+            CurveName::ArmSinusoid => NamedCurve::ArmSinusoid,
+        }
+    }
+}
+
 /// How configurations are screened.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MethodName {

@@ -4,12 +4,9 @@
 use std::path::Path as FsPath;
 
 use anyhow::{Context as _, Result};
-use modik_mapping::{
-    Chain, FileFormat, chain_from_json, chain_from_toml, paper_arm, paper_arm_task_curve,
-};
+use modik_mapping::{Chain, FileFormat, chain_from_json, chain_from_toml, paper_arm};
 use modik_modular::Catalog;
-use modik_path::nalgebra::Point3;
-use modik_path::{Circle, Curve, CurvedSinusoid, Interval, Path, PlanarSinusoid, Sampling};
+use modik_path::{Path, Sampling};
 
 use crate::cli::{CurveName, PathArgs};
 
@@ -170,60 +167,27 @@ pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit<'_>) -> 
             source: file.display().to_string(),
         });
     }
-    let name = args.curve.unwrap_or(default);
+    let name = args.curve.unwrap_or(default).named();
     let sampling = match (args.dt, args.points) {
         (Some(dt), _) => Sampling::Step { dt },
         (None, Some(n)) => Sampling::Count { n },
-        (None, None) => default_sampling(name),
+        (None, None) => name.default_sampling(),
     };
     let option = match sampling {
         Sampling::Step { .. } => "--dt",
         Sampling::Count { .. } => "--points",
     };
-    let curve = curve(name);
+    let curve = name.curve();
     let count = sampling
         .count(curve.domain())
         .map_err(|error| anyhow::anyhow!("{option}: {error}"))?;
     limit.check(option, count)?;
     let path = Path::from_curve(curve.as_ref(), &sampling)
         .map_err(|error| anyhow::anyhow!("{option}: {error}"))?;
-    let label = match sampling {
-        Sampling::Step { dt } => format!("{} at dt = {dt}", curve_label(name)),
-        Sampling::Count { n } => format!("{} with {n} points", curve_label(name)),
-    };
     Ok(PathInput {
         path,
-        source: label,
+        source: name.describe(&sampling),
     })
-}
-
-fn curve(name: CurveName) -> Box<dyn Curve> {
-    match name {
-        CurveName::CurvedSinusoid => Box::new(CurvedSinusoid::paper()),
-        CurveName::Circle => Box::new(Circle::paper()),
-        CurveName::PlanarSinusoid => Box::new(PlanarSinusoid::paper(
-            Point3::origin(),
-            Interval::new(0.0, 1.0),
-        )),
-        CurveName::ArmSinusoid => Box::new(paper_arm_task_curve()),
-    }
-}
-
-fn default_sampling(name: CurveName) -> Sampling {
-    match name {
-        CurveName::CurvedSinusoid | CurveName::ArmSinusoid => Sampling::Step { dt: 0.001 },
-        CurveName::Circle => Sampling::Step { dt: 0.1 },
-        CurveName::PlanarSinusoid => Sampling::Count { n: 100 },
-    }
-}
-
-fn curve_label(name: CurveName) -> &'static str {
-    match name {
-        CurveName::CurvedSinusoid => "curved-sinusoid",
-        CurveName::Circle => "circle",
-        CurveName::PlanarSinusoid => "planar-sinusoid",
-        CurveName::ArmSinusoid => "arm-sinusoid",
-    }
 }
 
 #[cfg(test)]

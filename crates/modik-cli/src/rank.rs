@@ -10,10 +10,10 @@ use indicatif::HumanDuration;
 use modik_modular::{
     BranchRule, Catalog, Configurations, JointStart, Placement, configuration_count,
 };
-use modik_path::Path;
 use modik_search::{
-    CostWeights, Evaluator, FollowMethod, Metrics, Ranked, Ranking, SearchSettings, Shard,
-    ShardRanking, merge, search_shard,
+    CostWeights, Evaluator, FollowMethod, MAX_CONFIGURATIONS, Metrics, Ranked, Ranking,
+    RankingDocument, RankingInputs, SearchSettings, Shard, ShardRanking, default_top, merge,
+    search_shard,
 };
 use serde::Serialize;
 use unicode_width::UnicodeWidthStr;
@@ -23,35 +23,6 @@ use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 use crate::output::{printable, write_stdout};
 use crate::progress::Progress;
-
-/// The `schema` value of the JSON document (docs/search-json.md).
-pub const JSON_SCHEMA: &str = "modik-rank/2";
-
-/// The JSON document `--json` writes: where the numbers come from, then the
-/// library's [`Ranking`] as it is.
-#[derive(Debug, Serialize)]
-struct Document<'a> {
-    schema: &'static str,
-    catalog: CatalogInfo<'a>,
-    path: PathInfo<'a>,
-    method: &'static str,
-    placement: &'static str,
-    #[serde(flatten)]
-    ranking: &'a Ranking,
-}
-
-#[derive(Debug, Serialize)]
-struct CatalogInfo<'a> {
-    name: &'a str,
-    source: &'a str,
-    modules: usize,
-}
-
-#[derive(Debug, Serialize)]
-struct PathInfo<'a> {
-    source: &'a str,
-    points: usize,
-}
 
 /// One row of `--csv`: the screen's numbers, then the verified ones (empty
 /// cells where not verified). Flat, as CSV needs.
@@ -181,7 +152,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
         Ok(part?)
     })?
     .with_context(context)?;
-    let inputs = Inputs {
+    let inputs = RankingInputs {
         catalog: &catalog,
         catalog_source: &catalog_source,
         path: &path,
@@ -199,20 +170,6 @@ pub fn run(args: &RankArgs) -> Result<()> {
     report(&ranking, &inputs, args.json.as_deref(), args.csv.as_deref())
 }
 
-/// What a ranking was computed from, as its outputs name it.
-pub struct Inputs<'a> {
-    /// The pool.
-    pub catalog: &'a Catalog,
-    /// Where it was read from.
-    pub catalog_source: &'a str,
-    /// The path.
-    pub path: &'a Path,
-    /// Where it was read from.
-    pub path_source: &'a str,
-    /// The search's settings.
-    pub settings: &'a SearchSettings,
-}
-
 /// Prints `ranking` as a table and writes the `--json` and `--csv` files
 /// asked for.
 ///
@@ -220,53 +177,28 @@ pub struct Inputs<'a> {
 /// When an output cannot be written.
 pub fn report(
     ranking: &Ranking,
-    inputs: &Inputs<'_>,
+    inputs: &RankingInputs<'_>,
     json: Option<&FsPath>,
     csv: Option<&FsPath>,
 ) -> Result<()> {
-    let Inputs {
+    let RankingInputs {
         catalog,
-        catalog_source,
         path,
         path_source,
-        settings,
+        ..
     } = inputs;
     write_stdout(table(ranking, catalog.name(), path_source, path.point_count()).as_bytes())?;
     if let Some(file) = json {
-        let method = match settings.evaluation.method {
-            FollowMethod::Auto => "auto",
-            FollowMethod::SimpleIk(_) => "simple-ik",
-            FollowMethod::Planar(_) => "planar",
-            FollowMethod::Track => "track",
-        };
-        let document = Document {
-            schema: JSON_SCHEMA,
-            catalog: CatalogInfo {
-                name: catalog.name(),
-                source: catalog_source,
-                modules: catalog.len(),
-            },
-            path: PathInfo {
-                source: path_source,
-                points: path.point_count(),
-            },
-            method,
-            placement: settings.evaluation.placement.name(),
-            ranking,
-        };
-        let mut text = serde_json::to_string_pretty(&document)
-            .context("cannot serialise the ranking as json")?;
-        text.push('\n');
-        write_atomically(file, text.as_bytes())?;
+        write_atomically(
+            file,
+            RankingDocument::new(inputs, ranking).to_json()?.as_bytes(),
+        )?;
     }
     if let Some(file) = csv {
         write_atomically(file, &csv_bytes(ranking, file)?)?;
     }
     Ok(())
 }
-
-/// Configurations `rank` takes on without `--max-configurations`.
-const MAX_CONFIGURATIONS: u64 = 100_000_000;
 
 /// The longest estimated run `rank` starts without `--max-configurations`.
 const MAX_ESTIMATE: Duration = Duration::from_secs(3600);
@@ -341,13 +273,6 @@ fn bytes_per_point(threads: usize, dof: usize) -> u64 {
     100 + threads as u64 * (150 + 16 * dof as u64)
 }
 
-/// Results kept without `--top` when a pool has more configurations than
-/// [`KEEP_ALL_UP_TO`].
-const DEFAULT_TOP: usize = 100;
-
-/// Pools of up to this many configurations keep every result by default.
-const KEEP_ALL_UP_TO: u64 = 100_000;
-
 fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {
     let mut settings = SearchSettings::for_catalog(catalog);
     let evaluation = &mut settings.evaluation;
@@ -375,26 +300,16 @@ fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {
     settings.sort_by = args.sort_by;
     settings.top = match args.top {
         Some(k) => usize::try_from(k).unwrap_or(usize::MAX),
-        None if total > KEEP_ALL_UP_TO => DEFAULT_TOP,
-        None => usize::MAX,
+        None => default_top(total),
     };
     settings.deduplicate = !args.no_dedup;
     settings
 }
 
-/// Runs `f` on a pool of `threads` threads, or on the global pool.
+/// Runs `f` on a pool of `threads` threads, or on the global pool
+/// ([`modik_search::with_threads`]), with errors naming `--threads`.
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
-    match threads {
-        None => Ok(f()),
-        Some(0) => anyhow::bail!("--threads: must be at least 1"),
-        Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .context("--threads: cannot start the thread pool")?;
-            Ok(pool.install(f))
-        }
-    }
+    modik_search::with_threads(threads, f).context("--threads")
 }
 
 fn csv_bytes(ranking: &Ranking, file: &FsPath) -> Result<Vec<u8>> {

@@ -2,6 +2,7 @@
 
 mod arm;
 mod closest;
+mod curves;
 mod error;
 mod objective;
 mod settings;
@@ -18,6 +19,7 @@ pub use arm::{
     paper_arm_description, paper_arm_task_curve, reach_bound_m,
 };
 pub use closest::{ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest};
+pub use curves::{NamedCurve, UnknownCurve};
 pub use error::{Error, Result};
 pub use objective::SecondaryObjective;
 pub use settings::{LimitPolicy, MappingSettings, NewtonSettings, StepSolver, TrackingMode};

@@ -95,12 +95,82 @@ pub enum Error {
         /// What is wrong, with the shard numbers.
         problem: String,
     },
+    /// A ranking document could not be written as JSON.
+    #[error("cannot write the ranking as json: {problem}")]
+    Document {
+        /// What serde_json said.
+        problem: String,
+    },
+    /// Text that is not a part of a split ranking
+    /// ([`PartDocument`](crate::PartDocument)).
+    #[error("not a part of a split ranking: {problem}")]
+    NotAPart {
+        /// What the JSON reader said.
+        problem: String,
+    },
+    /// A JSON document of another schema than
+    /// [`PART_SCHEMA`](crate::PART_SCHEMA).
+    #[error(
+        "schema '{found}', expected 'modik-rank-part/1' (a part written by `modik rank --shard I/N --json FILE` or `modik.rank(..., shard=(i, n))`)"
+    )]
+    PartSchema {
+        /// The schema the document has.
+        found: String,
+    },
+    /// No parts to merge.
+    #[error("no parts to merge")]
+    NoParts,
+    /// Two parts of different rankings (pool, path or settings differ).
+    #[error(
+        "{first} and {other} are parts of different rankings (catalog, path or settings differ)"
+    )]
+    DifferentRankings {
+        /// The first part's name.
+        first: String,
+        /// The name of a part that differs from it.
+        other: String,
+    },
+    /// A part whose pool or path is invalid (an edited file).
+    #[error("{part}: {problem}")]
+    InvalidPart {
+        /// The part's name.
+        part: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A merge asked for more results than the parts kept.
+    #[error(
+        "top {asked}: the parts keep only their best {kept}, so the best {asked} cannot be known (rank the shards with top {asked})"
+    )]
+    TopAboveParts {
+        /// The number asked for.
+        asked: usize,
+        /// The number each part kept.
+        kept: usize,
+    },
+    /// A thread count of zero.
+    #[error("0 threads: must be at least 1")]
+    NoThreads,
+    /// The thread pool could not be started.
+    #[error("cannot start the thread pool: {problem}")]
+    ThreadPool {
+        /// What rayon said.
+        problem: String,
+    },
     /// The planar method was asked for on a path that is not planar.
     #[error("configuration {label}: the planar method needs a planar path")]
     NotPlanar {
         /// The configuration's label.
         label: String,
     },
+}
+
+impl Error {
+    pub(crate) fn document(error: serde_json::Error) -> Self {
+        Error::Document {
+            problem: error.to_string(),
+        }
+    }
 }
 
 /// Short for `Result<T, modik_search::Error>`.

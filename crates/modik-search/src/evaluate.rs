@@ -34,6 +34,17 @@ pub enum FollowMethod {
 }
 
 impl FollowMethod {
+    /// The name used on the command line, in the Python bindings and in
+    /// JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FollowMethod::Auto => "auto",
+            FollowMethod::SimpleIk(_) => "simple-ik",
+            FollowMethod::Planar(_) => "planar",
+            FollowMethod::Track => "track",
+        }
+    }
+
     /// Map settings for the planar method: the normal fitted to within
     /// 1 nm, d = 1 m. Only the rotation increments of the map are used, and
     /// they do not depend on d (any d > 0 gives the same θ_k, Eq. (8)).

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod cost;
+mod document;
 mod equivalence;
 mod error;
 mod evaluate;
@@ -8,17 +9,24 @@ mod pipeline;
 mod search;
 mod sort;
 mod stream;
+mod threads;
 mod topk;
 
 pub use cost::{CostTerms, CostWeights};
+pub use document::{
+    MergedRanking, PART_SCHEMA, PartDocument, RANKING_SCHEMA, RankingDocument, RankingInputs,
+    merge_parts,
+};
 pub use error::{Error, Result};
 pub use evaluate::{
     Evaluation, EvaluationSettings, Evaluator, FollowMethod, Followed, Method, Metrics, evaluate,
 };
 pub use pipeline::{ArmMapping, ArmRun, arm_task, map_onto_arm};
 pub use search::{
-    Ranked, Ranking, SearchProgress, SearchSettings, Shard, ShardRanking, Verify, merge, search,
-    search_shard, search_with_progress,
+    DEFAULT_TOP, KEEP_ALL_UP_TO, MAX_CONFIGURATIONS, Ranked, Ranking, SearchProgress,
+    SearchSettings, Shard, ShardRanking, Verify, default_top, merge, search, search_shard,
+    search_with_progress,
 };
 pub use sort::{SortKey, UnknownSortKey};
+pub use threads::with_threads;
 pub use topk::{TopK, compare_keys};

@@ -90,6 +90,29 @@ impl SearchSettings {
     }
 }
 
+/// Results a ranking keeps by default when a pool has more configurations
+/// than [`KEEP_ALL_UP_TO`].
+pub const DEFAULT_TOP: usize = 100;
+
+/// Pools of up to this many configurations keep every result by default.
+pub const KEEP_ALL_UP_TO: u64 = 100_000;
+
+/// Configurations a ranking takes on unless its caller raises the limit
+/// (`modik rank --max-configurations`, `modik.rank(max_configurations=…)`):
+/// at the tens of thousands a second a pool screens, 1e8 are hours.
+pub const MAX_CONFIGURATIONS: u64 = 100_000_000;
+
+/// How many results a ranking of a pool of `configurations` keeps by
+/// default: all of a small pool, the best [`DEFAULT_TOP`] of a large one
+/// (so memory does not grow with the pool).
+pub fn default_top(configurations: u64) -> usize {
+    if configurations > KEEP_ALL_UP_TO {
+        DEFAULT_TOP
+    } else {
+        usize::MAX
+    }
+}
+
 /// One entry of a [`Ranking`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Ranked {

@@ -13,8 +13,9 @@ use modik_modular::{
 use modik_path::nalgebra::Point3;
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, PlanarSinusoid, Sampling, map_path};
 use modik_search::{
-    CostWeights, Error, EvaluationSettings, FollowMethod, SearchSettings, Shard, ShardRanking,
-    SortKey, Verify, evaluate, merge, search, search_shard,
+    CostWeights, Error, EvaluationSettings, FollowMethod, PartDocument, Ranking, RankingInputs,
+    SearchSettings, Shard, ShardRanking, SortKey, Verify, evaluate, merge, merge_parts, search,
+    search_shard,
 };
 use modik_testkit::tol;
 
@@ -253,6 +254,92 @@ fn merge_refuses_missing_repeated_or_mixed_shards() {
     assert!(matches!(
         Shard::new(3, 3),
         Err(Error::InvalidShard { index: 3, count: 3 })
+    ));
+}
+
+/// Parts travel as JSON documents (`modik-rank-part/1`): a part read back
+/// is the part written, and merging the documents gives the search; parts
+/// of different rankings, other schemas and a `top` above the parts' are
+/// refused by name.
+#[test]
+fn part_documents_round_trip_and_merge_to_the_search() {
+    let catalog = Catalog::simple_robot();
+    let path = curved(0.1);
+    let settings = SearchSettings {
+        top: 20,
+        ..SearchSettings::simple_robot()
+    };
+    let document = |index, settings: &SearchSettings| {
+        let part = search_shard(
+            &catalog,
+            &path,
+            settings,
+            Shard::new(index, 2).unwrap(),
+            &mut |_| {},
+        )
+        .unwrap();
+        let inputs = RankingInputs {
+            catalog: &catalog,
+            catalog_source: "built-in simple robot",
+            path: &path,
+            path_source: "curved-sinusoid at dt = 0.1",
+            settings,
+        };
+        let written = PartDocument::new(&inputs, part);
+        let read = PartDocument::from_json(&written.to_json().unwrap()).unwrap();
+        assert_eq!(read, written);
+        (format!("part {index}"), read)
+    };
+    let whole = search(&catalog, &path, &settings).unwrap();
+    let merged = merge_parts(vec![document(1, &settings), document(0, &settings)], None).unwrap();
+    assert_eq!(
+        merged.ranking,
+        Ranking {
+            evaluated: merged.ranking.evaluated,
+            pruned: merged.ranking.pruned,
+            ..whole.clone()
+        }
+    );
+    assert_eq!(merged.inputs().path_source, "curved-sinusoid at dt = 0.1");
+    let top5 = merge_parts(
+        vec![document(0, &settings), document(1, &settings)],
+        Some(5),
+    )
+    .unwrap();
+    assert_eq!(top5.ranking.results, whole.results[..5]);
+
+    let other = SearchSettings {
+        sort_by: SortKey::MaxError,
+        ..settings.clone()
+    };
+    let error = merge_parts(vec![document(0, &settings), document(1, &other)], None).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "part 0 and part 1 are parts of different rankings (catalog, path or settings differ)"
+    );
+    let error = merge_parts(
+        vec![document(0, &settings), document(1, &settings)],
+        Some(21),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            error,
+            Error::TopAboveParts {
+                asked: 21,
+                kept: 20
+            }
+        ),
+        "{error}"
+    );
+    assert!(matches!(merge_parts(vec![], None), Err(Error::NoParts)));
+    assert!(matches!(
+        PartDocument::from_json(r#"{"schema": "modik-rank/2"}"#),
+        Err(Error::PartSchema { found }) if found == "modik-rank/2"
+    ));
+    assert!(matches!(
+        PartDocument::from_json("[1, 2"),
+        Err(Error::NotAPart { .. })
     ));
 }
 
