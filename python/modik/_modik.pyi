@@ -1,0 +1,124 @@
+"""Type stubs of the ``modik._modik`` extension (written by hand; the
+docstrings are on the objects themselves)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+SortKey = Literal["cost", "actuation", "inertia", "error", "mean-error", "max-error", "operations"]
+Method = Literal["auto", "simple-ik", "planar", "track"]
+Placement = Literal["absolute", "path-at-tool", "tool-at-path"]
+Start = Literal["lower", "middle"]
+Mode = Literal["newton", "closed-loop", "open-loop"]
+Limits = Literal["enforce", "report", "reject"]
+CurveName = Literal["curved-sinusoid", "circle", "planar-sinusoid", "arm-sinusoid"]
+
+class TrackingError(RuntimeError):
+    sample: int
+    completed: Optional[Track]
+
+class Catalog:
+    @staticmethod
+    def from_toml(text: str, source: str = "toml text") -> Catalog: ...
+    @staticmethod
+    def from_json(text: str, source: str = "json text") -> Catalog: ...
+    @staticmethod
+    def from_file(path: Union[str, PathLike[str]]) -> Catalog: ...
+    @staticmethod
+    def builtin(name: Literal["simple-robot", "three-stage-robot"]) -> Catalog: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def labels(self) -> List[str]: ...
+    def __len__(self) -> int: ...
+    def to_toml(self) -> str: ...
+    def to_json(self) -> str: ...
+    @classmethod
+    def _restore(cls, json: str, source: str) -> Catalog: ...
+
+class Arm:
+    @staticmethod
+    def from_toml(text: str) -> Arm: ...
+    @staticmethod
+    def from_json(text: str) -> Arm: ...
+    @staticmethod
+    def from_file(path: Union[str, PathLike[str]]) -> Arm: ...
+    @staticmethod
+    def builtin(name: Literal["arm"]) -> Arm: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def joint_kinds(self) -> List[Literal["revolute", "prismatic"]]: ...
+    @property
+    def q_start(self) -> List[float]: ...
+    def fk(self, q: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def jacobian(self, q: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def to_json(self) -> str: ...
+
+class Path:
+    def __init__(
+        self, points: ArrayLike, times: Optional[ArrayLike] = None, source: Optional[str] = None
+    ) -> None: ...
+    @staticmethod
+    def curve(name: CurveName, dt: Optional[float] = None, points: Optional[int] = None) -> Path: ...
+    @property
+    def points(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def times(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def source(self) -> str: ...
+    def __len__(self) -> int: ...
+
+class Track:
+    @property
+    def q(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def achieved(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def targets(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def error(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def diagnostics(self) -> Dict[str, npt.NDArray[Any]]: ...
+    def __len__(self) -> int: ...
+
+def rank(
+    catalog: Catalog,
+    path: Union[Path, ArrayLike],
+    *,
+    top: Optional[int] = None,
+    sort_by: SortKey = "cost",
+    weights: Optional[Mapping[str, float]] = None,
+    method: Method = "auto",
+    placement: Placement = "absolute",
+    start: Start = "lower",
+    verify: Union[int, Literal["all", "none"]] = 10,
+    dedup: bool = True,
+    shard: Optional[Tuple[int, int]] = None,
+    threads: Optional[int] = None,
+    max_configurations: Optional[int] = None,
+) -> Any:
+    """A list of result dicts (docs/search-json.md), or with ``shard`` the
+    part as a JSON string."""
+
+def merge(
+    parts: Sequence[str], top: Optional[int] = None, *, threads: Optional[int] = None
+) -> List[Dict[str, Any]]: ...
+def configuration_count(catalog: Catalog) -> int: ...
+def track(
+    arm: Arm,
+    path: Union[Path, ArrayLike],
+    *,
+    mode: Mode = "newton",
+    start: Optional[ArrayLike] = None,
+    limits: Limits = "enforce",
+) -> Track: ...

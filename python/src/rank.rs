@@ -1,0 +1,252 @@
+//! `modik.rank`, `modik.merge`: ranking the configurations of a pool, whole
+//! or split into shards.
+
+use std::collections::HashMap;
+
+use modik_modular::{BranchRule, JointStart, Placement, configuration_count as count};
+use modik_search::{
+    CostWeights, FollowMethod, MAX_CONFIGURATIONS, PartDocument, RankingInputs, SearchSettings,
+    Shard, SortKey, Verify, default_top, merge_parts, search, search_shard, with_threads,
+};
+use pyo3::prelude::*;
+
+use crate::catalog::Catalog;
+use crate::path::PathArg;
+use crate::values::value_error;
+
+/// How many configurations the tracker verifies: a number, `"all"` or
+/// `"none"`.
+#[derive(FromPyObject)]
+pub enum VerifyArg {
+    /// The best K.
+    Best(usize),
+    /// `"all"` or `"none"`.
+    Named(String),
+}
+
+impl VerifyArg {
+    fn verify(&self) -> PyResult<Verify> {
+        match self {
+            VerifyArg::Best(k) => Ok(Verify::Best(*k)),
+            VerifyArg::Named(name) if name == "all" => Ok(Verify::All),
+            VerifyArg::Named(name) if name == "none" => Ok(Verify::None),
+            VerifyArg::Named(name) => Err(value_error(format!(
+                "verify='{name}': expected a number of configurations, 'all' or 'none'"
+            ))),
+        }
+    }
+}
+
+/// The options of a ranking, as `rank`'s keywords give them.
+struct Options<'a> {
+    top: Option<usize>,
+    sort_by: &'a str,
+    weights: Option<HashMap<String, f64>>,
+    method: &'a str,
+    placement: &'a str,
+    start: &'a str,
+    verify: VerifyArg,
+    dedup: bool,
+}
+
+impl Options<'_> {
+    /// The search settings for `catalog`, whose pool has `total`
+    /// configurations; names as on the command line.
+    fn settings(self, catalog: &modik_modular::Catalog, total: u64) -> PyResult<SearchSettings> {
+        let mut settings = SearchSettings::for_catalog(catalog);
+        let evaluation = &mut settings.evaluation;
+        evaluation.method = match self.method {
+            "auto" => FollowMethod::Auto,
+            "simple-ik" => FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
+            "planar" => FollowMethod::Planar(FollowMethod::planar_map()),
+            "track" => FollowMethod::Track,
+            other => return Err(unknown("method", other, "auto, simple-ik, planar or track")),
+        };
+        evaluation.placement = match self.placement {
+            "absolute" => Placement::Absolute,
+            "path-at-tool" => Placement::PathAtTool,
+            "tool-at-path" => Placement::ToolAtPath,
+            other => {
+                return Err(unknown(
+                    "placement",
+                    other,
+                    "absolute, path-at-tool or tool-at-path",
+                ));
+            }
+        };
+        evaluation.start = match self.start {
+            "lower" => JointStart::Lower,
+            "middle" => JointStart::Middle,
+            other => return Err(unknown("start", other, "lower or middle")),
+        };
+        let mut weights = CostWeights::paper();
+        for (name, value) in self.weights.unwrap_or_default() {
+            match name.as_str() {
+                "actuation" => weights.actuation = value,
+                "inertia" => weights.inertia = value,
+                "error" => weights.error = value,
+                other => return Err(unknown("weights", other, "actuation, inertia or error")),
+            }
+        }
+        evaluation.weights = weights;
+        settings.sort_by = self
+            .sort_by
+            .parse::<SortKey>()
+            .map_err(|e| value_error(format!("sort_by: {e}")))?;
+        settings.verify = self.verify.verify()?;
+        settings.top = match self.top {
+            Some(0) => return Err(value_error("top=0: keep at least one configuration")),
+            Some(k) => k,
+            None => default_top(total),
+        };
+        settings.deduplicate = self.dedup;
+        Ok(settings)
+    }
+}
+
+fn unknown(what: &str, value: &str, expected: &str) -> PyErr {
+    value_error(format!("{what}: unknown '{value}' (expected {expected})"))
+}
+
+/// Ranks every configuration of `catalog` on `path` (a `Path` or an
+/// `(n, 3)` array), as `modik rank` does, and returns the results: a list
+/// of dicts with the fields of docs/search-json.md, best first.
+///
+/// With `shard=(i, n)`, ranks only part i of n of the configurations and
+/// returns the part as a JSON string (the `modik-rank-part/1` document
+/// `modik rank --shard i/n --json` writes) for `merge`.
+///
+/// Refuses pools of more than `max_configurations` (default 1e8)
+/// configurations. `threads` caps the worker threads (default: one per
+/// core). The GIL is released while ranking.
+#[pyfunction]
+#[pyo3(signature = (
+    catalog, path, *, top = None, sort_by = "cost", weights = None, method = "auto",
+    placement = "absolute", start = "lower", verify = VerifyArg::Best(10), dedup = true,
+    shard = None, threads = None, max_configurations = None
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn rank(
+    py: Python<'_>,
+    catalog: PyRef<'_, Catalog>,
+    path: PathArg<'_>,
+    top: Option<usize>,
+    sort_by: &str,
+    weights: Option<HashMap<String, f64>>,
+    method: &str,
+    placement: &str,
+    start: &str,
+    verify: VerifyArg,
+    dedup: bool,
+    shard: Option<(u64, u64)>,
+    threads: Option<usize>,
+    max_configurations: Option<u64>,
+) -> PyResult<Py<PyAny>> {
+    let pool = &catalog.pool;
+    let (path, path_source) = path.resolve()?;
+    let total = count(pool.len()).ok_or_else(|| {
+        value_error(format!(
+            "a pool of {} modules has more than 2^64 configurations",
+            pool.len()
+        ))
+    })?;
+    let limit = max_configurations.unwrap_or(MAX_CONFIGURATIONS);
+    if total > limit {
+        return Err(value_error(format!(
+            "{}: {total} configurations, more than the {limit} allowed: raise max_configurations, split the run with shard=(i, n), or use fewer modules",
+            catalog.source
+        )));
+    }
+    let options = Options {
+        top,
+        sort_by,
+        weights,
+        method,
+        placement,
+        start,
+        verify,
+        dedup,
+    };
+    let settings = options.settings(pool, total)?;
+    let inputs = RankingInputs {
+        catalog: pool,
+        catalog_source: &catalog.source,
+        path: &path,
+        path_source: &path_source,
+        settings: &settings,
+    };
+    let context = |error: modik_search::Error| {
+        value_error(format!("{} on {path_source}: {error}", catalog.source))
+    };
+    match shard {
+        Some((index, count)) => {
+            let shard = Shard::new(index, count).map_err(value_error)?;
+            let part = py
+                .detach(|| {
+                    with_threads(threads, || {
+                        search_shard(pool, &path, &settings, shard, &mut |_| {})
+                    })
+                })
+                .map_err(value_error)?
+                .map_err(context)?;
+            let text = PartDocument::new(&inputs, part)
+                .to_json()
+                .map_err(value_error)?;
+            Ok(text.into_pyobject(py)?.into_any().unbind())
+        }
+        None => {
+            let ranking = py
+                .detach(|| with_threads(threads, || search(pool, &path, &settings)))
+                .map_err(value_error)?
+                .map_err(context)?;
+            results(py, &ranking.results)
+        }
+    }
+}
+
+/// Joins the parts of a split ranking (the JSON strings `rank(...,
+/// shard=(i, n))` returns, or the files `modik rank --shard` writes, read as
+/// text) into the results one `rank` gives, keeping the best `top` (default:
+/// the parts' own), and verifies the best by the exact tracker.
+#[pyfunction]
+#[pyo3(signature = (parts, top = None, *, threads = None))]
+pub fn merge(
+    py: Python<'_>,
+    parts: Vec<String>,
+    top: Option<usize>,
+    threads: Option<usize>,
+) -> PyResult<Py<PyAny>> {
+    let documents = parts
+        .iter()
+        .enumerate()
+        .map(|(i, text)| {
+            PartDocument::from_json(text)
+                .map(|part| (format!("part {i}"), part))
+                .map_err(|e| value_error(format!("part {i}: {e}")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let merged = py
+        .detach(|| with_threads(threads, || merge_parts(documents, top)))
+        .map_err(value_error)?
+        .map_err(value_error)?;
+    results(py, &merged.ranking.results)
+}
+
+/// The number of configurations of `catalog`: every ordered selection of
+/// one or more of its modules, Σ_k n!/(n−k)!.
+#[pyfunction]
+pub fn configuration_count(catalog: PyRef<'_, Catalog>) -> PyResult<u64> {
+    let n = catalog.pool.len();
+    count(n).ok_or_else(|| {
+        value_error(format!(
+            "a pool of {n} modules has more than 2^64 configurations"
+        ))
+    })
+}
+
+/// `results` as Python objects: the JSON of the documents, read by Python's
+/// `json` (so the fields and numbers are those of `modik rank --json`).
+fn results(py: Python<'_>, results: &[modik_search::Ranked]) -> PyResult<Py<PyAny>> {
+    let text = serde_json::to_string(results).map_err(value_error)?;
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+}

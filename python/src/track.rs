@@ -1,0 +1,205 @@
+//! `modik.track`: an arm's joint trajectory along a path.
+
+use modik_mapping::{LimitPolicy, MappingSettings, StepDiagnostics, Task, Trajectory};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::TrackingError;
+use crate::arm::Arm;
+use crate::path::PathArg;
+use crate::values::{Vector, value_error};
+
+/// A tracked path: the joint trajectory and its per-sample diagnostics as
+/// numpy arrays, one row per sample.
+#[pyclass(module = "modik._modik", frozen)]
+pub struct Track {
+    /// Joint values, `(n, dof)` (rad or m).
+    #[pyo3(get)]
+    q: Py<PyArray2<f64>>,
+    /// The tool positions reached, `(n, 3)` (m).
+    #[pyo3(get)]
+    achieved: Py<PyArray2<f64>>,
+    /// The targets, `(n, 3)` (m).
+    #[pyo3(get)]
+    targets: Py<PyArray2<f64>>,
+    /// `|p(q_k) − x_k|` per sample, `(n,)` (m).
+    #[pyo3(get)]
+    error: Py<PyArray1<f64>>,
+    /// Every per-sample diagnostic of `modik track`'s CSV as an `(n,)`
+    /// array: counts as int64, flags as bool, numbers as float64 (NaN where
+    /// the CSV has an empty cell: no step taken, or none by SVD).
+    #[pyo3(get)]
+    diagnostics: Py<PyDict>,
+    /// Number of samples.
+    samples: usize,
+    /// Number of joints.
+    dof: usize,
+}
+
+#[pymethods]
+impl Track {
+    fn __len__(&self) -> usize {
+        self.samples
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Track({} samples, {} joints)", self.samples, self.dof)
+    }
+}
+
+fn rows<'py>(py: Python<'py>, flat: Vec<f64>, columns: usize) -> PyResult<Py<PyArray2<f64>>> {
+    let n = flat.len() / columns.max(1);
+    Ok(PyArray1::from_vec(py, flat).reshape([n, columns])?.unbind())
+}
+
+fn column<'py, T: numpy::Element>(
+    py: Python<'py>,
+    steps: &[StepDiagnostics],
+    value: impl Fn(&StepDiagnostics) -> T,
+) -> Bound<'py, PyArray1<T>> {
+    PyArray1::from_vec(py, steps.iter().map(value).collect())
+}
+
+impl Track {
+    /// The Python view of `trajectory`, which tracked `task`.
+    fn new(py: Python<'_>, trajectory: &Trajectory, task: &Task) -> PyResult<Self> {
+        let steps = trajectory.steps();
+        let n = steps.len();
+        let point = |p: &modik_path::nalgebra::Point3<f64>| [p.x, p.y, p.z];
+        let achieved = trajectory.achieved_m().iter().flat_map(point).collect();
+        let targets = task.targets()[..n]
+            .iter()
+            .flat_map(|t| point(&t.position_m))
+            .collect();
+        let joints = trajectory.joint_rows().flatten().copied().collect();
+        let d = PyDict::new(py);
+        let count = |x: usize| i64::try_from(x).unwrap_or(i64::MAX);
+        let optional = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        d.set_item("sample", column(py, steps, |s| count(s.sample)))?;
+        d.set_item("iterations", column(py, steps, |s| count(s.iterations)))?;
+        d.set_item(
+            "position_error_m",
+            column(py, steps, |s| s.position_error_m),
+        )?;
+        d.set_item(
+            "angle_sum_error_rad",
+            column(py, steps, |s| s.angle_sum_error_rad),
+        )?;
+        d.set_item("rows", column(py, steps, |s| count(s.rows)))?;
+        d.set_item(
+            "rank",
+            column(py, steps, |s| optional(s.rank.map(|r| r as f64))),
+        )?;
+        d.set_item("sigma_max", column(py, steps, |s| optional(s.sigma_max)))?;
+        d.set_item("sigma_min", column(py, steps, |s| optional(s.sigma_min)))?;
+        d.set_item(
+            "condition_number",
+            column(py, steps, |s| optional(s.condition_number)),
+        )?;
+        d.set_item("rank_deficient", column(py, steps, |s| s.rank_deficient))?;
+        d.set_item("damping_m", column(py, steps, |s| s.damping_m))?;
+        d.set_item(
+            "linear_residual",
+            column(py, steps, |s| optional(s.linear_residual)),
+        )?;
+        d.set_item("max_joint_jump", column(py, steps, |s| s.max_joint_jump))?;
+        d.set_item(
+            "max_jump_joint",
+            column(py, steps, |s| count(s.max_jump_joint)),
+        )?;
+        d.set_item(
+            "limit_violations",
+            column(py, steps, |s| count(s.limit_violations)),
+        )?;
+        d.set_item(
+            "max_limit_violation",
+            column(py, steps, |s| s.max_limit_violation),
+        )?;
+        d.set_item("joints_held", column(py, steps, |s| count(s.joints_held)))?;
+        d.set_item("flagged", column(py, steps, StepDiagnostics::is_flagged))?;
+        Ok(Self {
+            q: rows(py, joints, trajectory.dof())?,
+            achieved: rows(py, achieved, 3)?,
+            targets: rows(py, targets, 3)?,
+            error: column(py, steps, |s| s.position_error_m).unbind(),
+            diagnostics: d.unbind(),
+            samples: n,
+            dof: trajectory.dof(),
+        })
+    }
+}
+
+/// Tracks `path` (a `Path` or an `(n, 3)` array) with `arm`, as
+/// `modik track` does: `mode` `newton` (to 1e-9 m at every sample, the
+/// reference), `closed-loop` or `open-loop` (one damped step per sample);
+/// from `start` (default: the arm's `q_start`); joint limits `enforce`d,
+/// `report`ed or `reject`ed. The GIL is released while tracking.
+///
+/// Raises `ValueError` for bad input and `TrackingError` (with the samples
+/// before it as `completed`) when a sample fails.
+#[pyfunction]
+#[pyo3(signature = (arm, path, *, mode = "newton", start = None, limits = "enforce"))]
+pub fn track(
+    py: Python<'_>,
+    arm: PyRef<'_, Arm>,
+    path: PathArg<'_>,
+    mode: &str,
+    start: Option<Vector<'_>>,
+    limits: &str,
+) -> PyResult<Track> {
+    let (path, _) = path.resolve()?;
+    let start = match start {
+        Some(q) => arm.joint_values(&q, "start")?,
+        None => arm.q_start.clone(),
+    };
+    let limits = match limits {
+        "enforce" => LimitPolicy::Enforce,
+        "report" => LimitPolicy::Report,
+        "reject" => LimitPolicy::Reject,
+        other => {
+            return Err(value_error(format!(
+                "limits: unknown '{other}' (expected enforce, report or reject)"
+            )));
+        }
+    };
+    let settings = match mode {
+        "newton" => MappingSettings::reference(),
+        "closed-loop" => MappingSettings::reference_closed_loop(),
+        "open-loop" => MappingSettings::reference_open_loop(),
+        other => {
+            return Err(value_error(format!(
+                "mode: unknown '{other}' (expected newton, closed-loop or open-loop)"
+            )));
+        }
+    }
+    .with_limits(limits);
+    let task = Task::from_path(&path);
+    let chain = &arm.chain;
+    let tracked = py.detach(|| modik_mapping::track(chain, &task, &start, &settings));
+    match tracked {
+        Ok(trajectory) => Track::new(py, &trajectory, &task),
+        Err(modik_mapping::Error::SampleFailed {
+            sample,
+            error,
+            completed,
+        }) => {
+            let message = modik_mapping::Error::SampleFailed {
+                sample,
+                error,
+                completed: None,
+            }
+            .to_string();
+            let exception = TrackingError::new_err(message);
+            let value = exception.value(py);
+            value.setattr("sample", sample)?;
+            let completed = match completed {
+                Some(trajectory) => Some(Track::new(py, &trajectory, &task)?),
+                None => None,
+            };
+            value.setattr("completed", completed)?;
+            Err(exception)
+        }
+        Err(error) => Err(value_error(error)),
+    }
+}

@@ -1,0 +1,55 @@
+//! Converting arguments and errors between Python and Rust.
+
+use std::fmt::Display;
+
+use numpy::{AllowTypeChange, PyArrayLike1, PyArrayLike2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+/// A `ValueError` carrying `error`'s message.
+pub fn value_error(error: impl Display) -> PyErr {
+    PyValueError::new_err(error.to_string())
+}
+
+/// A vector argument: a 1-d array or sequence of floats.
+pub type Vector<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
+
+/// A matrix argument: a 2-d array or nested sequence of floats.
+pub type Matrix<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
+
+/// The values of `vector` as a slice (copied only when not contiguous).
+pub fn values(vector: &Vector<'_>, what: &str) -> PyResult<Vec<f64>> {
+    Ok(match vector.as_slice() {
+        Ok(slice) => slice.to_vec(),
+        Err(_) => vector.as_array().to_vec(),
+    })
+    .and_then(|values| finite(values, what))
+}
+
+/// `values`, or a `ValueError` naming the first non-finite one.
+pub fn finite(values: Vec<f64>, what: &str) -> PyResult<Vec<f64>> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(value_error(format!(
+            "{what}[{i}] is {}, not a finite number",
+            values[i]
+        ))),
+        None => Ok(values),
+    }
+}
+
+/// The rows of an `(n, 3)` matrix of points.
+pub fn points(matrix: &Matrix<'_>, what: &str) -> PyResult<Vec<[f64; 3]>> {
+    let array = matrix.as_array();
+    let shape = array.shape();
+    if shape[1] != 3 {
+        return Err(value_error(format!(
+            "{what} has shape ({}, {}); expected (n, 3): one x, y, z row per point, m",
+            shape[0], shape[1]
+        )));
+    }
+    Ok(array
+        .rows()
+        .into_iter()
+        .map(|r| [r[0], r[1], r[2]])
+        .collect())
+}

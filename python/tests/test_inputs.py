@@ -1,0 +1,111 @@
+"""Catalogs, arms and paths from text, files and built-in names; forward
+kinematics and the Jacobian; bad input raises ValueError with the message."""
+
+import pickle
+
+import numpy as np
+import pytest
+
+import modik
+from conftest import REPO
+
+# Central differences of FK with step H have error O(H²·|FK'''|) ≈ 1e-10
+# for the unit-scale arm; 1e-8 leaves room for rounding (ε/H ≈ 2e-11).
+H = 1e-5
+FD_TOL = 1e-8
+
+
+def test_catalogs_from_text_files_and_names():
+    simple = modik.Catalog.builtin("simple-robot")
+    assert simple.labels == ["1", "2", "3", "4"] and len(simple) == 4
+    assert simple.source == "built-in simple robot"
+    again = modik.Catalog.from_toml(simple.to_toml())
+    assert again.to_json() == simple.to_json()
+    assert modik.Catalog.from_json(simple.to_json()).to_json() == simple.to_json()
+    pool = modik.Catalog.from_file(REPO / "catalogs" / "pool-10.toml")
+    assert len(pool) == 10 and pool.source.endswith("pool-10.toml")
+    assert modik.configuration_count(pool) == 9_864_100
+    assert pickle.loads(pickle.dumps(pool)).to_json() == pool.to_json()
+    assert len(modik.Catalog.builtin("three-stage-robot")) == 3
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: modik.Catalog.builtin("robot"), "unknown built-in catalog 'robot'"),
+        (lambda: modik.Catalog.from_toml("modules = 3"), "invalid type"),
+        (lambda: modik.Catalog.from_file("missing.toml"), "cannot read missing.toml"),
+        (lambda: modik.Catalog.from_file(REPO / "README.md"), "unknown catalog format"),
+        (lambda: modik.Arm.builtin("ur5"), "unknown built-in arm 'ur5'"),
+        (lambda: modik.Arm.from_toml("[[elements]]\ntype = 'revolute'\nname = 'a'\naxis = [0, 0, 0]\n"), "zero"),
+        (lambda: modik.Path(np.zeros((4, 2))), "shape (4, 2); expected (n, 3)"),
+        (lambda: modik.Path([[0, 0, 0], [np.nan, 0, 0]]), "point 1 has a non-finite x coordinate"),
+        (lambda: modik.Path([[0, 0, 0], [0, 0, 0]]), "are equal"),
+        (lambda: modik.Path([[0, 0, 0], [1, 0, 0]], times=[1.0, 0.0]), "does not exceed the previous time"),
+        (lambda: modik.Path.curve("helix"), "unknown curve 'helix'"),
+        (lambda: modik.Path.curve("circle", dt=-1.0), "dt"),
+        (lambda: modik.Path.curve("circle", dt=0.1, points=5), "not both"),
+    ],
+)
+def test_bad_input_raises_value_error_with_the_message(make, message):
+    with pytest.raises(ValueError) as raised:
+        make()
+    assert message.lower() in str(raised.value).lower(), str(raised.value)
+
+
+def test_paths_from_arrays_and_curves():
+    points = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.1, 0.0]])
+    path = modik.Path(points, times=[0.0, 0.5, 1.0])
+    assert path.points.shape == (3, 3) and np.array_equal(path.points, points)
+    assert np.array_equal(path.times, [0.0, 0.5, 1.0])
+    assert path.source == "array of 3 points"
+    assert modik.Path(points.tolist()).times is None
+    curved = modik.Path.curve("curved-sinusoid", dt=0.01)
+    assert len(curved) == 105 and curved.source == "curved-sinusoid at dt = 0.01"
+    # The curve itself: (cos t, sin t, sin 15t) at t = π/3 + 0.01 k.
+    t = np.pi / 3 + 0.01 * np.arange(105)
+    expected = np.stack([np.cos(t), np.sin(t), np.sin(15 * t)], axis=1)
+    # sin 15t at 15t ≈ 16–32 rad: the argument's rounding alone is up to
+    # 32 ε ≈ 7e-15, and numpy's sin is not modik's.
+    assert np.abs(curved.points - expected).max() < 1e-14
+    assert len(modik.Path.curve("planar-sinusoid", points=7)) == 7
+    assert len(modik.Path.curve("arm-sinusoid")) == 1048
+
+
+def test_fk_and_jacobian_shapes_and_the_derivative_law():
+    arm = modik.Arm.builtin("arm")
+    assert arm.dof == 6 and arm.joint_names == ["q1", "q2", "q3", "q4", "q5", "q6"]
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        pose = arm.fk(q)
+        assert pose.shape == (4, 4)
+        rotation = pose[:3, :3]
+        assert np.abs(rotation @ rotation.T - np.eye(3)).max() < 1e-14
+        assert np.array_equal(pose[3], [0, 0, 0, 1])
+        jacobian = arm.jacobian(q)
+        assert jacobian.shape == (6, 6)
+        for i in range(6):
+            step = np.zeros(6)
+            step[i] = H
+            plus, minus = arm.fk(q + step), arm.fk(q - step)
+            velocity = (plus[:3, 3] - minus[:3, 3]) / (2 * H)
+            assert np.abs(velocity - jacobian[3:, i]).max() < FD_TOL
+            # ω̂ = Ṙ Rᵀ: the angular column from the rotation's derivative.
+            spin = (plus[:3, :3] - minus[:3, :3]) / (2 * H) @ rotation.T
+            omega = np.array([spin[2, 1], spin[0, 2], spin[1, 0]])
+            assert np.abs(omega - jacobian[:3, i]).max() < FD_TOL
+    assert np.array_equal(arm.fk(list(q)), arm.fk(q))
+
+
+def test_arm_files_and_bad_joint_values():
+    arm = modik.Arm.builtin("arm")
+    again = modik.Arm.from_json(arm.to_json())
+    q = np.array(arm.q_start)
+    assert np.abs(again.fk(q) - arm.fk(q)).max() < 1e-15
+    with pytest.raises(ValueError, match="q has 5 values; the arm has 6 joints"):
+        arm.fk(np.zeros(5))
+    with pytest.raises(ValueError, match=r"q\[2\] is NaN, not a finite number"):
+        arm.jacobian([0, 0, np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match="cannot read"):
+        modik.Arm.from_file("missing.toml")

@@ -1,0 +1,86 @@
+"""`modik.track` against the command line's CSV, shapes, and failures."""
+
+import csv
+
+import numpy as np
+import pytest
+
+import modik
+from conftest import run_cli
+
+SLIDES = """
+[[elements]]
+type = "prismatic"
+name = "x"
+axis = [1.0, 0.0, 0.0]
+limits_m = [0.0, 0.5]
+
+[[elements]]
+type = "prismatic"
+name = "y"
+axis = [0.0, 1.0, 0.0]
+"""
+
+
+@pytest.mark.parametrize("mode", ["newton", "closed-loop", "open-loop"])
+def test_track_equals_the_cli_csv(cli, tmp_path, mode):
+    arm = modik.Arm.builtin("arm")
+    path = modik.Path.curve("arm-sinusoid", dt=0.01)
+    tracked = modik.track(arm, path, mode=mode)
+    n = len(path)
+    assert len(tracked) == n
+    assert tracked.q.shape == (n, 6) and tracked.achieved.shape == (n, 3)
+    assert tracked.targets.shape == (n, 3) and tracked.error.shape == (n,)
+    assert np.array_equal(tracked.targets, path.points)
+    run_cli(cli, "track", "--dt", "0.01", "--mode", mode, "-o", "q.csv", "-q", cwd=tmp_path)
+    with open(tmp_path / "q.csv") as file:
+        rows = list(csv.DictReader(file))
+    assert len(rows) == n
+    q = np.array([[float(row[f"q{i}_rad"]) for i in range(1, 7)] for row in rows])
+    assert np.array_equal(tracked.q, q)
+    for name in ["position_error_m", "iterations", "max_joint_jump", "joints_held"]:
+        column = np.array([float(row[name]) for row in rows])
+        assert np.array_equal(tracked.diagnostics[name], column), name
+    error = np.linalg.norm(tracked.achieved - tracked.targets, axis=1)
+    assert np.abs(error - tracked.error).max() < 1e-15
+    if mode == "newton":
+        assert tracked.error.max() < 1e-9
+
+
+def test_diagnostics_are_one_array_per_field():
+    tracked = modik.track(modik.Arm.builtin("arm"), modik.Path.curve("arm-sinusoid", dt=0.05))
+    n = len(tracked)
+    for name, values in tracked.diagnostics.items():
+        assert values.shape == (n,), name
+    assert tracked.diagnostics["flagged"].dtype == np.bool_
+    assert tracked.diagnostics["iterations"].dtype == np.int64
+    assert np.array_equal(tracked.diagnostics["sample"], np.arange(n))
+
+
+def test_a_failed_sample_raises_with_the_samples_before_it():
+    arm = modik.Arm.from_toml(SLIDES)
+    line = np.array([[0.1 * k, 0.0, 0.0] for k in range(11)])
+    with pytest.raises(modik.TrackingError, match="sample 6: with 'x' held at its limits") as raised:
+        modik.track(arm, line)
+    assert raised.value.sample == 6
+    completed = raised.value.completed
+    assert len(completed) == 6 and completed.q[5, 0] == 0.5
+    reported = modik.track(arm, line, limits="report")
+    # x leaves [0, 0.5] m at samples 6–10, and is flagged there.
+    outside = reported.diagnostics["limit_violations"] > 0
+    assert reported.error.max() < 1e-9
+    assert np.array_equal(np.flatnonzero(outside), np.arange(6, 11))
+    assert reported.diagnostics["flagged"][outside].all()
+
+
+def test_bad_track_input_raises_value_error():
+    arm = modik.Arm.builtin("arm")
+    path = modik.Path.curve("arm-sinusoid", dt=0.05)
+    with pytest.raises(ValueError, match="start has 2 values"):
+        modik.track(arm, path, start=[0.0, 0.0])
+    with pytest.raises(ValueError, match="mode: unknown 'fast'"):
+        modik.track(arm, path, mode="fast")
+    with pytest.raises(ValueError, match="limits: unknown 'soft'"):
+        modik.track(arm, path, limits="soft")
+    with pytest.raises(ValueError, match=r"start\[0\] is inf, not a finite number"):
+        modik.track(arm, path, start=[np.inf, 0, 0, 0, 0, 0])
