@@ -121,4 +121,5 @@ def track(
     mode: Mode = "newton",
     start: Optional[ArrayLike] = None,
     limits: Limits = "enforce",
+    solver: Literal["svd", "normal-equations"] = "svd",
 ) -> Track: ...

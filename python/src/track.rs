@@ -1,6 +1,6 @@
 //! `modik.track`: an arm's joint trajectory along a path.
 
-use modik_mapping::{LimitPolicy, MappingSettings, StepDiagnostics, Task, Trajectory};
+use modik_mapping::{LimitPolicy, MappingSettings, StepDiagnostics, StepSolver, Task, Trajectory};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -134,12 +134,17 @@ impl Track {
 /// `modik track` does: `mode` `newton` (to 1e-9 m at every sample, the
 /// reference), `closed-loop` or `open-loop` (one damped step per sample);
 /// from `start` (default: the arm's `q_start`); joint limits `enforce`d,
-/// `report`ed or `reject`ed. The GIL is released while tracking.
+/// `report`ed or `reject`ed; each step solved by the `svd` (the reference,
+/// with singular values in the diagnostics) or the `normal-equations`
+/// (about ten times faster, the same step; NaN singular values). The GIL is
+/// released while tracking.
 ///
 /// Raises `ValueError` for bad input and `TrackingError` (with the samples
 /// before it as `completed`) when a sample fails.
 #[pyfunction]
-#[pyo3(signature = (arm, path, *, mode = "newton", start = None, limits = "enforce"))]
+#[pyo3(signature = (
+    arm, path, *, mode = "newton", start = None, limits = "enforce", solver = "svd"
+))]
 pub fn track(
     py: Python<'_>,
     arm: PyRef<'_, Arm>,
@@ -147,6 +152,7 @@ pub fn track(
     mode: &str,
     start: Option<Vector<'_>>,
     limits: &str,
+    solver: &str,
 ) -> PyResult<Track> {
     let (path, _) = path.resolve()?;
     let start = match start {
@@ -174,6 +180,15 @@ pub fn track(
         }
     }
     .with_limits(limits);
+    let settings = settings.with_solver(match solver {
+        "svd" => StepSolver::Svd,
+        "normal-equations" => StepSolver::NormalEquations,
+        other => {
+            return Err(value_error(format!(
+                "solver: unknown '{other}' (expected svd or normal-equations)"
+            )));
+        }
+    });
     let task = Task::from_path(&path);
     let chain = &arm.chain;
     let tracked = py.detach(|| modik_mapping::track(chain, &task, &start, &settings));

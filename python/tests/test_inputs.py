@@ -109,3 +109,9 @@ def test_arm_files_and_bad_joint_values():
         arm.jacobian([0, 0, np.nan, 0, 0, 0])
     with pytest.raises(ValueError, match="cannot read"):
         modik.Arm.from_file("missing.toml")
+
+
+def test_the_package_docstring_example_holds():
+    import doctest
+
+    assert doctest.testmod(modik).failed == 0

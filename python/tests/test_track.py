@@ -22,17 +22,19 @@ axis = [0.0, 1.0, 0.0]
 """
 
 
+@pytest.mark.parametrize("solver", ["svd", "normal-equations"])
 @pytest.mark.parametrize("mode", ["newton", "closed-loop", "open-loop"])
-def test_track_equals_the_cli_csv(cli, tmp_path, mode):
+def test_track_equals_the_cli_csv(cli, tmp_path, mode, solver):
     arm = modik.Arm.builtin("arm")
     path = modik.Path.curve("arm-sinusoid", dt=0.01)
-    tracked = modik.track(arm, path, mode=mode)
+    tracked = modik.track(arm, path, mode=mode, solver=solver)
     n = len(path)
     assert len(tracked) == n
     assert tracked.q.shape == (n, 6) and tracked.achieved.shape == (n, 3)
     assert tracked.targets.shape == (n, 3) and tracked.error.shape == (n,)
     assert np.array_equal(tracked.targets, path.points)
-    run_cli(cli, "track", "--dt", "0.01", "--mode", mode, "-o", "q.csv", "-q", cwd=tmp_path)
+    run_cli(cli, "track", "--dt", "0.01", "--mode", mode, "--solver", solver, "-o", "q.csv", "-q",
+            cwd=tmp_path)
     with open(tmp_path / "q.csv") as file:
         rows = list(csv.DictReader(file))
     assert len(rows) == n
@@ -80,6 +82,8 @@ def test_bad_track_input_raises_value_error():
         modik.track(arm, path, start=[0.0, 0.0])
     with pytest.raises(ValueError, match="mode: unknown 'fast'"):
         modik.track(arm, path, mode="fast")
+    with pytest.raises(ValueError, match="solver: unknown 'qr'"):
+        modik.track(arm, path, solver="qr")
     with pytest.raises(ValueError, match="limits: unknown 'soft'"):
         modik.track(arm, path, limits="soft")
     with pytest.raises(ValueError, match=r"start\[0\] is inf, not a finite number"):

@@ -14,6 +14,22 @@ pub enum Task {
     Help,
     /// `reproduce [ID…] [--out DIR] [--quick] [--check | --bless]`.
     Reproduce(ReproduceFlags),
+    /// `bench-peers [--out DIR] [--ray-modules N] [--quick]`.
+    BenchPeers(BenchPeersFlags),
+}
+
+/// Options of the `bench-peers` task.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BenchPeersFlags {
+    /// `--out DIR`; `None` means `target/bench-peers` under the workspace
+    /// root.
+    pub out: Option<PathBuf>,
+    /// `--ray-modules N`: the Ray comparison ranks the first N modules of
+    /// `catalogs/pool-10.toml` (default 8).
+    pub ray_modules: usize,
+    /// `--quick`: one repetition per timing and short criterion runs (a
+    /// smoke run; the numbers are noisier).
+    pub quick: bool,
 }
 
 /// What `reproduce` does with the artifacts it runs.
@@ -48,7 +64,9 @@ pub fn help_text() -> String {
         "usage: cargo xtask <task>\n\ntasks:\n  \
          help       print this list\n  \
          reproduce  regenerate the paper's figures and tables: \
-         reproduce [ID…] [--out DIR] [--quick] [--check | --bless]\n\n",
+         reproduce [ID…] [--out DIR] [--quick] [--check | --bless]\n  \
+         bench-peers  time modik against roboticstoolbox-python and Pinocchio on the SPEC §6 task \
+         (a venv under target/): bench-peers [--out DIR] [--ray-modules N] [--quick]\n\n",
     );
     text.push_str(&format!("reproduce ids: {}\n", ids.join(", ")));
     text.push_str(
@@ -69,7 +87,8 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> anyhow::Result<Task> {
     match task.as_str() {
         "help" | "--help" | "-h" => Ok(Task::Help),
         "reproduce" => parse_reproduce(args),
-        other => bail!("unknown task `{other}`; valid tasks: help, reproduce"),
+        "bench-peers" => parse_bench_peers(args),
+        other => bail!("unknown task `{other}`; valid tasks: help, reproduce, bench-peers"),
     }
 }
 
@@ -123,6 +142,37 @@ fn parse_reproduce(mut args: impl Iterator<Item = String>) -> anyhow::Result<Tas
     Ok(Task::Reproduce(flags))
 }
 
+fn parse_bench_peers(mut args: impl Iterator<Item = String>) -> anyhow::Result<Task> {
+    let mut flags = BenchPeersFlags {
+        out: None,
+        ray_modules: 8,
+        quick: false,
+    };
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--help" | "-h" => return Ok(Task::Help),
+            "--quick" => flags.quick = true,
+            "--out" => {
+                let dir = args.next().context("`--out` needs a folder")?;
+                flags.out = Some(PathBuf::from(dir));
+            }
+            "--ray-modules" => {
+                let n = args.next().context("`--ray-modules` needs a number")?;
+                flags.ray_modules = match n.parse() {
+                    Ok(n @ 1..=10) => n,
+                    _ => bail!("`--ray-modules {n}`: expected 1 to 10 (modules of pool-10)"),
+                };
+            }
+            other => {
+                bail!(
+                    "unknown argument `{other}`; valid flags: --out DIR, --ray-modules N, --quick"
+                )
+            }
+        }
+    }
+    Ok(Task::BenchPeers(flags))
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]
@@ -136,7 +186,7 @@ mod tests {
     fn reproduce(words: &str) -> ReproduceFlags {
         match parse_words(words).unwrap() {
             Task::Reproduce(flags) => flags,
-            Task::Help => panic!("`{words}` parsed as help"),
+            other => panic!("`{words}` parsed as {other:?}"),
         }
     }
 
@@ -197,5 +247,26 @@ mod tests {
         assert!(parse_words("reproduce --out").is_err());
         assert!(parse_words("reproduce --check --bless").is_err());
         assert!(parse_words("reproduce --check --out /tmp/x").is_err());
+    }
+
+    #[test]
+    fn bench_peers_takes_a_folder_a_pool_size_and_quick() {
+        let flags = |words| match parse_words(words).unwrap() {
+            Task::BenchPeers(flags) => flags,
+            other => panic!("`{words}` parsed as {other:?}"),
+        };
+        let plain = flags("bench-peers");
+        assert_eq!(
+            (plain.out, plain.ray_modules, plain.quick),
+            (None, 8, false)
+        );
+        let all = flags("bench-peers --out /tmp/p --ray-modules 10 --quick");
+        assert_eq!(
+            (all.out, all.ray_modules, all.quick),
+            (Some(PathBuf::from("/tmp/p")), 10, true)
+        );
+        assert!(parse_words("bench-peers --ray-modules 11").is_err());
+        assert!(parse_words("bench-peers --fast").is_err());
+        assert!(help_text().contains("bench-peers"));
     }
 }

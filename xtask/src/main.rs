@@ -1,10 +1,12 @@
 //! modik's repository tasks, run as `cargo xtask <task>` (matklad's xtask
 //! convention: the alias lives in `.cargo/config.toml`).
 //!
-//! `cargo xtask` with no arguments lists the tasks. The only task today is
-//! `reproduce`, which regenerates the paper's figures and tables (SPEC §9); see
+//! `cargo xtask` with no arguments lists the tasks: `reproduce`, which
+//! regenerates the paper's figures and tables (SPEC §9), and `bench-peers`,
+//! which times modik against its peers on the SPEC §6 task; see
 //! `xtask/README.md`.
 
+mod bench_peers;
 mod flags;
 mod reproduce;
 
@@ -27,5 +29,6 @@ fn run() -> anyhow::Result<()> {
             Ok(())
         }
         flags::Task::Reproduce(reproduce_flags) => reproduce::run(&reproduce_flags),
+        flags::Task::BenchPeers(bench_flags) => bench_peers::run(&bench_flags),
     }
 }

@@ -256,6 +256,14 @@ pub struct TrackArgs {
     /// What the arm's joint limits do (arms without limits: nothing).
     #[arg(long, value_enum, default_value = "enforce")]
     pub limits: LimitsName,
+    /// How each linear step is solved.
+    #[arg(
+        long,
+        value_enum,
+        default_value = "svd",
+        conflicts_with = "increments_from"
+    )]
+    pub solver: SolverName,
     /// No progress on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -272,6 +280,19 @@ pub enum LimitsName {
     Report,
     /// Stop at the first sample that leaves a limit.
     Reject,
+}
+
+/// Step solvers of `modik track`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SolverName {
+    /// faer's SVD: the reference, with the rank and singular values in the
+    /// diagnostics.
+    Svd,
+    /// The 3×3 normal equations (Cholesky), about ten times faster for
+    /// position-only targets: the same step (a property test checks it),
+    /// falling back to the SVD when ill-conditioned; no singular values in
+    /// the diagnostics of the steps it solves.
+    NormalEquations,
 }
 
 /// Tracking modes.

@@ -6,14 +6,15 @@ use std::ops::ControlFlow;
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
 use modik_mapping::{
-    Chain, LimitPolicy, MappingSettings, PAPER_ARM_Q_START, Task, TrackedSample, track_each,
+    Chain, LimitPolicy, MappingSettings, PAPER_ARM_Q_START, StepSolver, Task, TrackedSample,
+    track_each,
 };
 use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
 use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, map_onto_arm};
 
 use crate::atomic::{check_outputs, present};
-use crate::cli::{CurveName, LimitsName, ModeName, TrackArgs};
+use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
 use crate::input::{
     ArmInput, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
 };
@@ -84,7 +85,11 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                 ModeName::ClosedLoop => MappingSettings::reference_closed_loop(),
                 ModeName::OpenLoop => MappingSettings::reference_open_loop(),
             }
-            .with_limits(limits);
+            .with_limits(limits)
+            .with_solver(match args.solver {
+                SolverName::Svd => StepSolver::Svd,
+                SolverName::NormalEquations => StepSolver::NormalEquations,
+            });
             let task = Task::from_path(&path);
             let mut written = Ok(());
             let tracked = track_each(&chain, &task, &start, &settings, &mut |sample| {

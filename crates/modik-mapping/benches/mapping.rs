@@ -70,35 +70,44 @@ fn steps(c: &mut Criterion) {
 
 fn tracking(c: &mut Criterion) {
     let arm = paper_arm();
-    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 1e-3 }).unwrap();
-    let task = Task::from_path(&path);
-    let mut group = c.benchmark_group("mapping/track");
-    group.throughput(Throughput::Elements(task.len() as u64));
-    let modes = [
-        ("newton", MappingSettings::reference()),
-        ("closed_loop", MappingSettings::reference_closed_loop()),
-        ("open_loop", MappingSettings::reference_open_loop()),
-    ];
-    for (mode, settings) in modes {
-        for (solver_name, solver) in [
-            ("normal_equations", StepSolver::NormalEquations),
-            ("svd", StepSolver::Svd),
-        ] {
-            let settings = settings.clone().with_solver(solver);
-            group.bench_function(format!("{mode}/{solver_name}"), |b| {
-                b.iter(|| black_box(track(&arm, &task, &PAPER_ARM_Q_START, &settings).unwrap()))
+    // SPEC §6's task at dt = 0.001 (1048 samples) and 1e-4 (10,472), the
+    // two step sizes `cargo xtask bench-peers` compares with the peers.
+    for (dt, group_name) in [(1e-3, "mapping/track"), (1e-4, "mapping/track_dt1e-4")] {
+        let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt }).unwrap();
+        let task = Task::from_path(&path);
+        let mut group = c.benchmark_group(group_name);
+        group.throughput(Throughput::Elements(task.len() as u64));
+        let modes = [
+            ("newton", MappingSettings::reference()),
+            ("closed_loop", MappingSettings::reference_closed_loop()),
+            ("open_loop", MappingSettings::reference_open_loop()),
+        ];
+        for (mode, settings) in modes {
+            for (solver_name, solver) in [
+                ("normal_equations", StepSolver::NormalEquations),
+                ("svd", StepSolver::Svd),
+            ] {
+                let settings = settings.clone().with_solver(solver);
+                group.bench_function(format!("{mode}/{solver_name}"), |b| {
+                    b.iter(|| black_box(track(&arm, &task, &PAPER_ARM_Q_START, &settings).unwrap()))
+                });
+            }
+        }
+        if dt == 1e-3 {
+            // The exact tracker (ranges enforced, closest point when out of
+            // reach) on the same task: the search's general evaluator per
+            // sample.
+            let settings = ClosestSettings::reference();
+            group.bench_function("closest/paper_arm", |b| {
+                b.iter(|| {
+                    black_box(
+                        track_closest(&arm, path.points(), &PAPER_ARM_Q_START, &settings).unwrap(),
+                    )
+                })
             });
         }
+        group.finish();
     }
-    // The exact tracker (ranges enforced, closest point when out of reach)
-    // on the same task: the search's general evaluator per sample.
-    let settings = ClosestSettings::reference();
-    group.bench_function("closest/paper_arm", |b| {
-        b.iter(|| {
-            black_box(track_closest(&arm, path.points(), &PAPER_ARM_Q_START, &settings).unwrap())
-        })
-    });
-    group.finish();
 }
 
 criterion_group!(benches, kinematics, steps, tracking);

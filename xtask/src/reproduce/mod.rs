@@ -18,7 +18,7 @@ pub mod artifacts;
 
 mod artifact;
 mod check;
-mod output;
+pub(crate) mod output;
 mod plot;
 mod report;
 mod table;
