@@ -31,6 +31,31 @@ pub enum Command {
     /// Join the parts of a ranking split with `rank --shard I/N` into the
     /// ranking one `rank` gives, and verify its best by the exact tracker.
     Merge(MergeArgs),
+    /// Write a configuration of a catalog as URDF (at q = 0), and optionally
+    /// its joint trajectory along a path, for RViz, Pinocchio,
+    /// roboticstoolbox or MoveIt.
+    Export(ExportArgs),
+}
+
+/// Arguments of `modik export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A module catalog, TOML or JSON (default: the simple robot).
+    #[arg(value_name = "CATALOG")]
+    pub catalog: Option<PathBuf>,
+    /// The configuration, by its modules' labels in order, e.g. `1234` or
+    /// `1-2-3`.
+    #[arg(long, value_name = "LABEL")]
+    pub configuration: String,
+    /// Where to write the URDF.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// Also write the configuration's joint trajectory along the path (the
+    /// exact tracker, ranges enforced) as CSV, one column per URDF joint.
+    #[arg(long, value_name = "FILE")]
+    pub trajectory: Option<PathBuf>,
+    #[command(flatten)]
+    pub path: PathArgs,
 }
 
 /// Where the path comes from.
@@ -222,10 +247,16 @@ pub struct MergeArgs {
 /// Arguments of `modik track`.
 #[derive(Debug, Args)]
 pub struct TrackArgs {
-    /// An arm, TOML or JSON (as `modik catalog arm` prints; default: the
-    /// built-in 6-DOF arm).
+    /// An arm: TOML or JSON (as `modik catalog arm` prints), or a URDF
+    /// robot's serial chain (`.urdf`; default: the built-in 6-DOF arm).
     #[arg(value_name = "ARM")]
     pub arm: Option<PathBuf>,
+    /// The URDF link the chain starts at (default: the root link).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// The URDF link the chain ends at, its tool (default: the only leaf).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
     #[command(flatten)]
     pub path: PathArgs,
     /// How each sample is reached (default: newton).

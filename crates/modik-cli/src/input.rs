@@ -11,10 +11,10 @@ use modik_path::{Path, Sampling};
 use crate::cli::{CurveName, PathArgs};
 
 /// The format of `file` ([`FileFormat::of`]), or an error naming the file.
-fn format_of(file: &FsPath, what: &str) -> Result<FileFormat> {
+fn format_of(file: &FsPath, what: &str, expected: &str) -> Result<FileFormat> {
     FileFormat::of(file).with_context(|| {
         format!(
-            "{}: unknown {what} format (expected a .toml or .json file)",
+            "{}: unknown {what} format (expected {expected})",
             file.display()
         )
     })
@@ -82,7 +82,7 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<CatalogInput> {
             source: "built-in simple robot".to_owned(),
         });
     };
-    let format = format_of(file, "catalog")?;
+    let format = format_of(file, "catalog", "a .toml or .json file")?;
     let text = read_text(file)?;
     let parsed = match format {
         FileFormat::Toml => Catalog::from_toml_str(&text),
@@ -96,25 +96,50 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<CatalogInput> {
     })
 }
 
-/// The arm in `file`, or the built-in 6-DOF arm.
+/// The chain's ends in a URDF file (`--base`, `--tip`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct UrdfEnds<'a> {
+    /// The link the chain starts at (default: the root).
+    pub base: Option<&'a str>,
+    /// The link it ends at (default: the only leaf).
+    pub tip: Option<&'a str>,
+}
+
+/// The arm in `file` (TOML, JSON, or the chain of a `.urdf` robot between
+/// `ends`), or the built-in 6-DOF arm.
 ///
 /// # Errors
-/// A message naming the file, as [`load_catalog`].
-pub fn load_arm(file: Option<&FsPath>) -> Result<ArmInput> {
+/// A message naming the file, as [`load_catalog`]; `--base` or `--tip`
+/// given for an arm that is not URDF.
+pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
+    let is_urdf = file.is_some_and(|f| {
+        f.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    });
+    if !is_urdf && (ends.base.is_some() || ends.tip.is_some()) {
+        anyhow::bail!("--base and --tip choose the chain of a .urdf arm");
+    }
     let Some(file) = file else {
         return Ok(ArmInput {
             chain: paper_arm(),
             built_in: true,
         });
     };
-    let format = format_of(file, "arm")?;
     let text = read_text(file)?;
-    let parsed = match format {
-        FileFormat::Toml => chain_from_toml(&text),
-        FileFormat::Json => chain_from_json(&text),
+    let chain = if is_urdf {
+        modik_urdf::chain_from_urdf(&text, ends.base, ends.tip).map_err(|error| {
+            anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string()))
+        })?
+    } else {
+        let parsed = match format_of(file, "arm", "a .toml, .json or .urdf file")? {
+            FileFormat::Toml => chain_from_toml(&text),
+            FileFormat::Json => chain_from_json(&text),
+        };
+        parsed.map_err(|error| {
+            anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string()))
+        })?
     };
-    let chain = parsed
-        .map_err(|error| anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string())))?;
     Ok(ArmInput {
         chain,
         built_in: false,

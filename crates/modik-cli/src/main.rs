@@ -1,9 +1,11 @@
 //! The `modik` command line: rank a module catalog on a path, track a path
-//! with an arm, print the built-in catalogs. See the crate README.
+//! with an arm, print the built-in catalogs, export a configuration as URDF.
+//! See the crate README.
 
 mod atomic;
 mod catalog;
 mod cli;
+mod export;
 mod input;
 mod merge;
 mod output;
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         Command::Track(args) => track::run(args),
         Command::Catalog(args) => catalog::run(args),
         Command::Merge(args) => merge::run(args),
+        Command::Export(args) => export::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,7 +16,7 @@ use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, ma
 use crate::atomic::{check_outputs, present};
 use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
 use crate::input::{
-    ArmInput, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
+    ArmInput, CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
 };
 use crate::output::Sink;
 use crate::progress::Progress;
@@ -34,7 +34,11 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         ("--catalog", &args.catalog),
     ];
     check_outputs(&present(&inputs), &present(&[("--out", &args.out)]))?;
-    let ArmInput { chain, built_in } = load_arm(args.arm.as_deref())?;
+    let ends = UrdfEnds {
+        base: args.base.as_deref(),
+        tip: args.tip.as_deref(),
+    };
+    let ArmInput { chain, built_in } = load_arm(args.arm.as_deref(), ends)?;
     let arm_source = args
         .arm
         .as_ref()

@@ -951,3 +951,120 @@ fn a_pool_of_12_is_refused_with_its_count_and_estimate() {
         ],
     );
 }
+
+/// Issue 15: `export` writes a configuration as URDF whose joints are named
+/// as modik names them, and `--trajectory` its tracked joint values under
+/// the same names; `track` reads the URDF back and follows the same path.
+#[test]
+fn export_writes_urdf_and_a_trajectory_that_track_reads_back() {
+    let dir = scratch("export");
+    let pool = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../catalogs/pool-10.toml");
+    let pool = pool.to_str().unwrap();
+    let output = modik(
+        &dir,
+        &[
+            "export",
+            pool,
+            "--configuration",
+            "1-2-3-9",
+            "--urdf",
+            "robot.urdf",
+            "--trajectory",
+            "q.csv",
+            "--dt",
+            "0.05",
+        ],
+    );
+    assert_success(&output);
+    let urdf = std::fs::read_to_string(dir.join("robot.urdf")).unwrap();
+    for joint in ["1.d_x", "2.d_y", "3.d_z", "9.theta_y", "tool"] {
+        assert!(
+            urdf.contains(&format!("<joint name=\"{joint}\"")),
+            "{joint}: {urdf}"
+        );
+    }
+    let (header, rows) = track_rows(&dir.join("q.csv"));
+    assert_eq!(
+        header,
+        ["sample", "1.d_x_m", "2.d_y_m", "3.d_z_m", "9.theta_y_rad"]
+    );
+    assert_eq!(rows.len(), 21);
+    // The exported robot, read back, follows the path from the exported
+    // trajectory's first joint values (Newton to 1 nm at every sample).
+    let start: Vec<&str> = rows[0].iter().skip(1).collect();
+    let start = format!("--start={}", start.join(","));
+    let output = modik(
+        &dir,
+        &[
+            "track",
+            "robot.urdf",
+            "--curve",
+            "curved-sinusoid",
+            "--dt",
+            "0.05",
+            &start,
+            "-o",
+            "t.csv",
+            "-q",
+        ],
+    );
+    assert_success(&output);
+    let (header, tracked) = track_rows(&dir.join("t.csv"));
+    assert_eq!(tracked.len(), 21);
+    let error = column(&header, "position_error_m");
+    assert!(
+        tracked
+            .iter()
+            .all(|r| r[error].parse::<f64>().unwrap() < 1e-9)
+    );
+    assert_bad_input(
+        &dir,
+        &["export", pool, "--configuration", "1-Z", "--urdf", "x.urdf"],
+        &["--configuration 1-Z", "Z"],
+    );
+    assert_bad_input(
+        &dir,
+        &["track", "--base", "a"],
+        &["--base and --tip choose the chain of a .urdf arm"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 15: a UR5 written from its DH table (modik-urdf's test fixture)
+/// tracks the arm path; a mimic joint is refused naming it.
+#[test]
+fn a_ur5_urdf_tracks_the_arm_path() {
+    let dir = scratch("ur5");
+    let ur5 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../modik-urdf/tests/ur5.urdf");
+    std::fs::copy(&ur5, dir.join("ur5.urdf")).unwrap();
+    let output = modik(
+        &dir,
+        &[
+            "track",
+            "ur5.urdf",
+            "--start",
+            "3.1416,-2.0,1.6,-1.2,-1.57,0",
+            "-o",
+            "q.csv",
+            "-q",
+        ],
+    );
+    assert_success(&output);
+    let (header, rows) = track_rows(&dir.join("q.csv"));
+    assert_eq!(rows.len(), 1048);
+    let error = column(&header, "position_error_m");
+    assert!(rows.iter().all(|r| r[error].parse::<f64>().unwrap() < 1e-9));
+    assert!(header.contains(&"joint6_rad".to_owned()));
+    let text = std::fs::read_to_string(&ur5).unwrap().replacen(
+        "<axis xyz=\"0 0 1\"/>",
+        "<axis xyz=\"0 0 1\"/><mimic joint=\"joint2\"/>",
+        2,
+    );
+    std::fs::write(dir.join("mimic.urdf"), text).unwrap();
+    assert_bad_input(
+        &dir,
+        &["track", "mimic.urdf"],
+        &["mimic.urdf: joint 'joint1' mimics 'joint2'"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

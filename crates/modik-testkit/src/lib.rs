@@ -94,6 +94,11 @@ pub mod tol {
     /// accumulates that per step, ≈ 1e-13 relative; compare with
     /// `|a − b| ≤ REORDERED · (1 + max(|a|, |b|))`, a wide margin.
     pub const REORDERED: f64 = 1e-10;
+
+    /// A chain written to a file and read back (URDF's decimal text and
+    /// roll–pitch–yaw angles, each a few ulp off) against the original: FK
+    /// of a dozen unit-scale transforms, so a few hundred ulp at most.
+    pub const FK_ROUND_TRIP: f64 = 1e-12;
 }
 
 /// Where an angle is drawn from.

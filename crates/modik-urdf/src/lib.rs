@@ -1,0 +1,10 @@
+#![doc = include_str!("../README.md")]
+
+mod error;
+mod export;
+mod import;
+
+pub use error::{Error, Result};
+pub use export::{PRISMATIC_UNLIMITED_M, export, export_string};
+pub use import::{chain_from_robot, chain_from_urdf};
+pub use urdf_rs;
