@@ -21,7 +21,8 @@ pub struct Arm {
 }
 
 impl Arm {
-    fn new(chain: Chain) -> Self {
+    /// An arm starting at zeros.
+    pub fn new(chain: Chain) -> Self {
         let q_start = vec![0.0; chain.dof()];
         Self { chain, q_start }
     }
@@ -54,11 +55,36 @@ impl Arm {
         Ok(Self::new(chain_from_json(text).map_err(value_error)?))
     }
 
-    /// Reads an arm file, TOML or JSON by its extension.
+    /// Reads the serial chain of a URDF robot from link `base` (default:
+    /// the root) to link `tip` (default: the only leaf).
     #[staticmethod]
-    fn from_file(path: PathBuf) -> PyResult<Self> {
-        let chain =
-            load_chain(&path).map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+    #[pyo3(signature = (text, base = None, tip = None))]
+    fn from_urdf(text: &str, base: Option<&str>, tip: Option<&str>) -> PyResult<Self> {
+        let chain = modik_urdf::chain_from_urdf(text, base, tip).map_err(value_error)?;
+        Ok(Self::new(chain))
+    }
+
+    /// Reads an arm file: TOML or JSON by its extension, or the chain of a
+    /// `.urdf` robot between `base` and `tip`.
+    #[staticmethod]
+    #[pyo3(signature = (path, base = None, tip = None))]
+    fn from_file(path: PathBuf, base: Option<&str>, tip: Option<&str>) -> PyResult<Self> {
+        let shown = path.display().to_string();
+        let is_urdf = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+        if !is_urdf {
+            if base.is_some() || tip.is_some() {
+                return Err(value_error("base and tip choose the chain of a .urdf arm"));
+            }
+            let chain = load_chain(&path).map_err(|e| value_error(format!("{shown}: {e}")))?;
+            return Ok(Self::new(chain));
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| value_error(format!("cannot read {shown}: {e}")))?;
+        let chain = modik_urdf::chain_from_urdf(&text, base, tip)
+            .map_err(|e| value_error(format!("{shown}: {e}")))?;
         Ok(Self::new(chain))
     }
 

@@ -19,6 +19,13 @@ pub struct Catalog {
     pub source: String,
 }
 
+impl Catalog {
+    fn configuration(&self, label: &str) -> PyResult<modik_modular::Configuration> {
+        modik_modular::Configuration::parse(&self.pool, label)
+            .map_err(|e| value_error(format!("configuration {label}: {e}")))
+    }
+}
+
 #[pymethods]
 impl Catalog {
     /// Reads a catalog from TOML text (the format `modik catalog` prints).
@@ -106,6 +113,32 @@ impl Catalog {
 
     fn __len__(&self) -> usize {
         self.pool.len()
+    }
+
+    /// Configuration `label` (its modules' labels in order, e.g. `1234` or
+    /// `1-2-3`) compiled into an arm: its chain's forward kinematics and
+    /// Jacobian are the configuration's (SPEC §3).
+    fn arm(&self, label: &str) -> PyResult<crate::arm::Arm> {
+        let configuration = self.configuration(label)?;
+        let robot =
+            modik_modular::ModularRobot::new(&self.pool, &configuration).map_err(value_error)?;
+        Ok(crate::arm::Arm::new(robot.chain().clone()))
+    }
+
+    /// Configuration `label` as URDF text at q = 0: a link per module with
+    /// its inertial, a joint per degree of freedom named as modik names it
+    /// (`1.d_x`, `4.theta_z`, …), fixed joints for slots and end-effector
+    /// offsets, a `tool` link at the end.
+    fn to_urdf(&self, label: &str) -> PyResult<String> {
+        let configuration = self.configuration(label)?;
+        modik_urdf::export_string(&self.pool, &configuration).map_err(value_error)
+    }
+
+    /// Every configuration's label, in enumeration order (shorter first).
+    fn configurations(&self) -> Vec<String> {
+        modik_modular::Configurations::new(self.pool.len())
+            .map(|c| c.label(&self.pool, modik_modular::LabelStyle::Compact))
+            .collect()
     }
 
     /// The catalog as TOML text.
