@@ -14,7 +14,7 @@ use std::process::Command;
 /// crates' tests use modik-testkit, which depends on no modik crate).
 /// modik-fuzz (the fuzz targets, not published) sits beside the CLI: no
 /// crate depends on it.
-const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 11] = [
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 12] = [
     ("modik-geometry", &[]),
     ("modik-testkit", &[]),
     ("modik-path", &["modik-geometry"]),
@@ -22,6 +22,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 11] = [
     ("modik-mapping", &["modik-geometry", "modik-path"]),
     ("modik-transport", &["modik-geometry"]),
     ("modik-urdf", &["modik-geometry", "modik-modular"]),
+    ("modik-plot", &[]),
     (
         "modik-search",
         &[
@@ -38,6 +39,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 11] = [
             "modik-mapping",
             "modik-modular",
             "modik-path",
+            "modik-plot",
             "modik-search",
             "modik-urdf",
         ],
@@ -59,6 +61,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 11] = [
             "modik-mapping",
             "modik-modular",
             "modik-path",
+            "modik-plot",
             "modik-search",
             "modik-transport",
         ],

@@ -221,6 +221,10 @@ pub struct RankArgs {
     /// time (default: refuse an estimate over an hour).
     #[arg(long, value_name = "N")]
     pub max_configurations: Option<u64>,
+    /// Also draw the ranking as SVG: the best configurations' weighted cost
+    /// terms as bars, and the path with the best three's followed paths.
+    #[arg(long, value_name = "FILE", conflicts_with = "shard")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Arguments of `modik merge`.
@@ -287,6 +291,10 @@ pub struct TrackArgs {
     /// What the arm's joint limits do (arms without limits: nothing).
     #[arg(long, value_enum, default_value = "enforce")]
     pub limits: LimitsName,
+    /// Also draw the run as SVG: path and tracked path in two projections,
+    /// the error per sample, the joint values.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     /// How each linear step is solved.
     #[arg(
         long,

@@ -9,6 +9,7 @@ mod export;
 mod input;
 mod merge;
 mod output;
+mod plots;
 mod progress;
 mod rank;
 mod track;

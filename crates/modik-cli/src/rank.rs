@@ -109,7 +109,11 @@ impl<'a> CsvRow<'a> {
 /// naming the file or option.
 pub fn run(args: &RankArgs) -> Result<()> {
     let inputs = [("catalog", &args.catalog), ("--path", &args.path.path)];
-    let outputs = [("--json", &args.json), ("--csv", &args.csv)];
+    let outputs = [
+        ("--json", &args.json),
+        ("--csv", &args.csv),
+        ("--plot", &args.plot),
+    ];
     check_outputs(&present(&inputs), &present(&outputs))?;
     let CatalogInput {
         catalog,
@@ -167,7 +171,14 @@ pub fn run(args: &RankArgs) -> Result<()> {
         merge(&catalog, &path, &settings, vec![part])
     })?
     .with_context(context)?;
-    report(&ranking, &inputs, args.json.as_deref(), args.csv.as_deref())
+    report(&ranking, &inputs, args.json.as_deref(), args.csv.as_deref())?;
+    if let Some(file) = &args.plot {
+        let svg = with_threads(args.threads, || {
+            crate::plots::ranking_svg(&ranking, &inputs)
+        })??;
+        write_atomically(file, svg.as_bytes())?;
+    }
+    Ok(())
 }
 
 /// Prints `ranking` as a table and writes the `--json` and `--csv` files

@@ -11,9 +11,10 @@ use modik_mapping::{
 };
 use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
+use modik_path::nalgebra::Point3;
 use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, map_onto_arm};
 
-use crate::atomic::{check_outputs, present};
+use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
 use crate::input::{
     ArmInput, CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
@@ -33,7 +34,8 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         ("--path", &args.path.path),
         ("--catalog", &args.catalog),
     ];
-    check_outputs(&present(&inputs), &present(&[("--out", &args.out)]))?;
+    let outputs = [("--out", &args.out), ("--plot", &args.plot)];
+    check_outputs(&present(&inputs), &present(&outputs))?;
     let ends = UrdfEnds {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
@@ -57,7 +59,11 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         LimitsName::Report => LimitPolicy::Report,
         LimitsName::Reject => LimitPolicy::Reject,
     };
-    let mut rows = Rows::new(&chain, Sink::open(args.out.as_deref())?);
+    let mut rows = Rows::new(
+        &chain,
+        Sink::open(args.out.as_deref())?,
+        args.plot.is_some(),
+    );
     let mut progress = Progress::new(path.point_count() as u64, "tracking", args.quiet);
     let (against, outcome) = match &args.increments_from {
         Some(label) => {
@@ -122,12 +128,36 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     progress.finish();
     let summary = rows.summary;
     let samples = summary.samples;
+    let plot = match (&args.plot, rows.collected.take()) {
+        (Some(file), Some(collected)) => Some((file, collected)),
+        _ => None,
+    };
     let written_to = match &args.out {
         Some(file) => file.display().to_string(),
         None => "standard output".to_owned(),
     };
     // The completed samples are kept, also when a later one failed.
     rows.finish()?;
+    if let Some((file, collected)) = plot {
+        let title = format!("{path_source} with {arm_source}");
+        let joints: Vec<(String, Vec<f64>)> = chain
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, joint)| {
+                let values = collected.q.chunks(chain.dof()).map(|q| q[i]).collect();
+                (joint.name.clone(), values)
+            })
+            .collect();
+        let svg = crate::plots::track_svg(
+            &title,
+            &collected.targets,
+            &collected.achieved,
+            &collected.errors,
+            &joints,
+        )?;
+        write_atomically(file, svg.as_bytes())?;
+    }
     if let Err(error) = outcome {
         return Err(error.context(format!(
             "the {samples} samples before it are written to {written_to}"
@@ -170,6 +200,18 @@ struct Rows {
     /// The names after the diagnostics' own, written before the first row.
     header: Option<Vec<String>>,
     summary: Summary,
+    /// The samples kept for `--plot`.
+    collected: Option<Collected>,
+}
+
+/// What `--plot` draws, kept as the rows are written.
+#[derive(Debug, Default)]
+struct Collected {
+    targets: Vec<Point3<f64>>,
+    achieved: Vec<Point3<f64>>,
+    errors: Vec<f64>,
+    /// Joint values, sample-major.
+    q: Vec<f64>,
 }
 
 /// What the closing line reports, accumulated as the rows are written.
@@ -192,7 +234,7 @@ impl Summary {
 }
 
 impl Rows {
-    fn new(chain: &Chain, sink: Sink) -> Self {
+    fn new(chain: &Chain, sink: Sink, collect: bool) -> Self {
         let mut header: Vec<String> = [
             "t",
             "target_x_m",
@@ -217,6 +259,7 @@ impl Rows {
                 .from_writer(sink),
             header: Some(header),
             summary: Summary::default(),
+            collected: collect.then(Collected::default),
         }
     }
 
@@ -247,6 +290,12 @@ impl Rows {
                 sample.q,
             ))
             .map_err(|e| self.error(e))?;
+        if let Some(collected) = &mut self.collected {
+            collected.targets.push(target);
+            collected.achieved.push(achieved);
+            collected.errors.push(step.position_error_m);
+            collected.q.extend_from_slice(sample.q);
+        }
         let summary = &mut self.summary;
         summary.samples += 1;
         summary.error_sum_m += step.position_error_m;

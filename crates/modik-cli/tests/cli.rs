@@ -1068,3 +1068,66 @@ fn a_ur5_urdf_tracks_the_arm_path() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Whether `svg` has a text element (or a line of one) that is exactly
+/// `text`: plotters writes each label on a line of its own.
+fn has_text(svg: &str, text: &str) -> bool {
+    svg.lines().any(|line| line.trim() == text)
+}
+
+/// Issue 15: `rank --plot` and `track --plot` draw SVG with every series
+/// named in its legend, and lines for each.
+#[test]
+fn plots_draw_every_series() {
+    let dir = scratch("plots");
+    assert_success(&modik(
+        &dir,
+        &["rank", "--dt", "0.05", "-q", "--plot", "rank.svg"],
+    ));
+    let svg = std::fs::read_to_string(dir.join("rank.svg")).unwrap();
+    for needle in [
+        "best 20 by weighted cost terms",
+        "actuation",
+        "inertia",
+        "path error",
+        "x–y plane",
+        "x–z plane",
+        "path",
+        "1 (123)",
+        "2 (132)",
+        "3 (213)",
+    ] {
+        assert!(has_text(&svg, needle), "rank.svg lacks {needle}");
+    }
+    assert!(svg.starts_with("<svg") && svg.contains("<rect"));
+    // The path and three followed paths in each of two projections.
+    assert!(svg.matches("<polyline").count() >= 8);
+    assert_success(&modik(
+        &dir,
+        &[
+            "track",
+            "--dt",
+            "0.01",
+            "-q",
+            "-o",
+            "q.csv",
+            "--plot",
+            "track.svg",
+        ],
+    ));
+    let svg = std::fs::read_to_string(dir.join("track.svg")).unwrap();
+    for needle in [
+        "arm-sinusoid at dt = 0.01 with built-in arm",
+        "tracked",
+        "error per sample",
+        "joint values",
+        "q1",
+        "q6",
+        "sample",
+    ] {
+        assert!(has_text(&svg, needle), "track.svg lacks {needle}");
+    }
+    // Path and tracked path twice, the error, six joints.
+    assert!(svg.matches("<polyline").count() >= 11);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,9 +3,9 @@
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use super::plot::Plot;
 use super::table::Table;
 use super::verdict::SummaryRow;
+use modik_plot::Plot;
 
 /// One figure or table of the paper, reproduced by one module in
 /// `artifacts/`.

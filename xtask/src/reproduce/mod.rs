@@ -19,7 +19,6 @@ pub mod artifacts;
 mod artifact;
 mod check;
 pub(crate) mod output;
-mod plot;
 mod report;
 mod table;
 mod verdict;
@@ -101,10 +100,10 @@ mod tests {
 
     use std::collections::HashSet;
 
-    use super::plot::{Axis, Plot, Series, Shape};
     use super::table::{Table, Tolerance};
     use super::verdict::{PaperValue, SummaryRow};
     use super::*;
+    use modik_plot::{Axis, Plot, Series, Shape};
 
     /// A trivial artifact exercising every output kind.
     fn demo_run(context: &Context) -> anyhow::Result<Output> {
@@ -130,7 +129,7 @@ mod tests {
             y: Axis::log("x (m)"),
             series: vec![Series::new("x", Shape::Line(vec![(1.0, 0.1), (2.0, 0.2)]))],
             equal_aspect: false,
-            legend: plot::LegendPosition::UpperLeft,
+            legend: modik_plot::LegendPosition::UpperLeft,
         });
         let paper = PaperValue::printed("0.2", "demo");
         output

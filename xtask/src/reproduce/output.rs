@@ -10,7 +10,6 @@ use anyhow::{Context as _, bail};
 use serde_json::json;
 
 use super::artifact::{Artifact, Output};
-use super::plot;
 use super::table::{Table, Tolerance};
 use super::verdict::SummaryRow;
 
@@ -119,8 +118,10 @@ pub fn write_artifact(
     for figure in &output.plots {
         let name = figure.file_name();
         claim(&mut files, name.clone(), artifact)?;
-        plot::render(figure, &dir.join(&name))
-            .with_context(|| format!("rendering {}/{name}", artifact.id))?;
+        let svg =
+            modik_plot::svg(figure).with_context(|| format!("rendering {}/{name}", artifact.id))?;
+        fs::write(dir.join(&name), svg)
+            .with_context(|| format!("writing {}/{name}", artifact.id))?;
     }
     let meta = json!({
         "artifact": artifact.id,

@@ -13,10 +13,10 @@ use modik_path::{LogLogFit, Path, Sampling};
 #[path = "../../../../crates/modik-mapping/tests/peer/mod.rs"]
 mod peer;
 
-use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
 use crate::reproduce::verdict::SummaryRow;
 use crate::reproduce::{Artifact, Context, Output};
+use modik_plot::{Axis, LegendPosition, Plot, Series, Shape};
 
 /// Registry entry.
 pub const ARTIFACT: Artifact = Artifact {

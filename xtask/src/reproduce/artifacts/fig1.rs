@@ -5,10 +5,10 @@
 use modik_path::nalgebra::{Point3, Vector3};
 use modik_path::{Circle, MapSettings, Path, Sampling, map_path};
 
-use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Cell, Table};
 use crate::reproduce::verdict::SummaryRow;
 use crate::reproduce::{Artifact, Context, Output};
+use modik_plot::{Axis, LegendPosition, Plot, Series, Shape};
 
 /// Registry entry.
 pub const ARTIFACT: Artifact = Artifact {

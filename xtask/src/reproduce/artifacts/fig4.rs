@@ -6,10 +6,10 @@ use modik_path::{
     Circle, LogLogFit, MapSettings, Path, Reconstruction, Replay, Sampling, map_path,
 };
 
-use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
 use crate::reproduce::verdict::{PaperValue, SummaryRow, Trend, Verdict};
 use crate::reproduce::{Artifact, Context, Output};
+use modik_plot::{Axis, LegendPosition, Plot, Series, Shape};
 
 /// Registry entry.
 pub const ARTIFACT: Artifact = Artifact {

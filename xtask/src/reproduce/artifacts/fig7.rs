@@ -5,10 +5,10 @@
 use std::collections::HashMap;
 
 use crate::reproduce::artifacts::table4::{self, Evaluated};
-use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
 use crate::reproduce::verdict::SummaryRow;
 use crate::reproduce::{Artifact, Context, Output};
+use modik_plot::{Axis, LegendPosition, Plot, Series, Shape};
 
 /// Registry entry.
 pub const ARTIFACT: Artifact = Artifact {

@@ -12,10 +12,10 @@ use modik_path::{Path, Sampling};
 use modik_search::{ArmMapping, EvaluationSettings, Evaluator, map_onto_arm};
 use modik_transport::{RobotAlongPath, measured_error, transported_error};
 
-use crate::reproduce::plot::{Axis, LegendPosition, Plot, Series, Shape};
 use crate::reproduce::table::{Table, Tolerance};
 use crate::reproduce::verdict::SummaryRow;
 use crate::reproduce::{Artifact, Context, Output};
+use modik_plot::{Axis, LegendPosition, Plot, Series, Shape};
 
 /// Registry entry.
 pub const ARTIFACT: Artifact = Artifact {

@@ -1,13 +1,24 @@
-//! A small shared plotting helper: line series, markers and arrows on linear
-//! or logarithmic axes, with a legend, written as SVG by plotters' SVG backend
-//! (no system fonts needed).
+#![doc = include_str!("../README.md")]
 //!
 //! Logarithmic axes plot `log10` of the data on a linear axis and label the
 //! ticks `1e<k>`; non-positive values are left out of a log axis.
 
-use std::path::Path;
-
+use plotters::coord::Shift;
 use plotters::prelude::*;
+
+/// A plot that could not be drawn (plotters' message).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw the plot: {0}")]
+pub struct Error(String);
+
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Error {
+    fn from(error: DrawingAreaErrorKind<E>) -> Self {
+        Error(error.to_string())
+    }
+}
+
+/// Short for `Result<T, modik_plot::Error>`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Where the legend sits inside the plotting area.
 pub use plotters::chart::SeriesLabelPosition as LegendPosition;
@@ -59,6 +70,9 @@ pub enum Shape {
     Squares(Vec<(f64, f64)>),
     /// An arrow from the first point of each pair to the second.
     Arrows(Vec<((f64, f64), (f64, f64))>),
+    /// A filled bar per `(x, bottom, top)`, 0.7 x-units wide (stack bars by
+    /// giving a series' bottoms the tops of the one below).
+    Bars(Vec<(f64, f64, f64)>),
 }
 
 /// One legend entry and its geometry.
@@ -80,10 +94,10 @@ impl Series {
     }
 }
 
-/// A figure: written to `<artifact>/<name>.svg`.
+/// A figure (`cargo xtask reproduce` writes it to `<artifact>/<name>.svg`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plot {
-    /// File stem.
+    /// A short name (the file stem of `cargo xtask reproduce`).
     pub name: String,
     /// Caption.
     pub title: String,
@@ -115,22 +129,57 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(120, 60, 160),
 ];
 
-/// Renders `plot` to an SVG file at `path`.
-pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
+/// `plot` as SVG text.
+///
+/// # Errors
+/// When plotters cannot draw it.
+pub fn svg(plot: &Plot) -> Result<String> {
+    let size = if plot.equal_aspect {
+        (760, 800)
+    } else {
+        (900, 600)
+    };
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(plot, &root)?;
+        root.present()?;
+    }
+    Ok(text)
+}
+
+/// `plots` side by side, `columns` to a row, under one `title`, as SVG
+/// text.
+///
+/// # Errors
+/// When plotters cannot draw them.
+pub fn svg_grid(title: &str, plots: &[Plot], columns: usize) -> Result<String> {
+    let columns = columns.clamp(1, plots.len().max(1));
+    let rows = plots.len().div_ceil(columns).max(1);
+    let mut text = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut text, (620 * columns as u32, 480 * rows as u32 + 40))
+                .into_drawing_area();
+        root.fill(&WHITE)?;
+        let body = root.titled(title, ("sans-serif", 24))?;
+        for (plot, area) in plots.iter().zip(body.split_evenly((rows, columns))) {
+            draw(plot, &area)?;
+        }
+        root.present()?;
+    }
+    Ok(text)
+}
+
+fn draw(plot: &Plot, root: &DrawingArea<SVGBackend<'_>, Shift>) -> Result<()> {
     let transformed: Vec<Shape> = plot
         .series
         .iter()
         .map(|series| transform(plot, &series.shape))
         .collect();
     let (x_range, y_range) = ranges(plot, &transformed);
-    let size = if plot.equal_aspect {
-        (760, 800)
-    } else {
-        (900, 600)
-    };
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(&plot.title, ("sans-serif", 22))
         .margin(20)
         .x_label_area_size(50)
@@ -184,6 +233,16 @@ pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
                     });
                 }
             }
+            Shape::Bars(bars) => {
+                let drawn = chart.draw_series(bars.into_iter().map(|(x, bottom, top)| {
+                    Rectangle::new([(x - 0.35, bottom), (x + 0.35, top)], color.filled())
+                }))?;
+                if has_label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        Rectangle::new([(x + 4, y - 5), (x + 16, y + 5)], color.filled())
+                    });
+                }
+            }
             Shape::Arrows(arrows) => {
                 let drawn =
                     chart.draw_series(arrows.into_iter().map(|(from, to)| {
@@ -206,7 +265,6 @@ pub fn render(plot: &Plot, path: &Path) -> anyhow::Result<()> {
             .border_style(BLACK)
             .draw()?;
     }
-    root.present()?;
     Ok(())
 }
 
@@ -283,6 +341,14 @@ fn transform(plot: &Plot, shape: &Shape) -> Shape {
                 .filter_map(|&(from, to)| Some((map(from)?, map(to)?)))
                 .collect(),
         ),
+        Shape::Bars(bars) => Shape::Bars(
+            bars.iter()
+                .filter_map(|&(x, bottom, top)| {
+                    let (x, bottom) = map((x, bottom))?;
+                    Some((x, bottom, map((x, top))?.1))
+                })
+                .collect(),
+        ),
     }
 }
 
@@ -316,6 +382,10 @@ fn ranges(plot: &Plot, shapes: &[Shape]) -> (Range, Range) {
         .flat_map(|shape| match shape {
             Shape::Line(points) | Shape::Circles(points) | Shape::Squares(points) => points.clone(),
             Shape::Arrows(arrows) => arrows.iter().flat_map(|&(from, to)| [from, to]).collect(),
+            Shape::Bars(bars) => bars
+                .iter()
+                .flat_map(|&(x, bottom, top)| [(x - 0.5, bottom), (x + 0.5, top)])
+                .collect(),
         })
         .collect();
     let x = axis_range(points.iter().map(|point| point.0), plot.x.scale);
@@ -393,8 +463,6 @@ mod tests {
 
     #[test]
     fn rendering_writes_an_svg_with_axis_labels_and_legend() {
-        let dir = std::env::temp_dir().join(format!("xtask-plot-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
         let plot = Plot {
             name: "render".to_owned(),
             title: "a test figure".to_owned(),
@@ -409,11 +477,8 @@ mod tests {
             equal_aspect: true,
             legend: LegendPosition::LowerLeft,
         };
-        let path = dir.join(plot.file_name());
-        render(&plot, &path).unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
-        std::fs::remove_dir_all(&dir).unwrap();
-        for text in [
+        let text = svg(&plot).unwrap();
+        for needle in [
             "<svg",
             "a test figure",
             "x (m)",
@@ -422,7 +487,38 @@ mod tests {
             "centres",
             "vectors",
         ] {
-            assert!(svg.contains(text), "svg lacks {text}");
+            assert!(text.contains(needle), "svg lacks {needle}");
+        }
+    }
+
+    #[test]
+    fn a_grid_draws_every_panel_and_stacked_bars() {
+        let panel = |title: &str, shape| Plot {
+            name: String::new(),
+            title: title.to_owned(),
+            x: Axis::linear("rank"),
+            y: Axis::linear("cost"),
+            series: vec![Series::new(&format!("{title} series"), shape)],
+            equal_aspect: false,
+            legend: LegendPosition::UpperLeft,
+        };
+        let text = svg_grid(
+            "two panels",
+            &[
+                panel("bars", Shape::Bars(vec![(1.0, 0.0, 2.0), (2.0, 0.0, 3.0)])),
+                panel("line", Shape::Line(vec![(0.0, 0.0), (1.0, 1.0)])),
+            ],
+            2,
+        )
+        .unwrap();
+        for needle in [
+            "two panels",
+            "bars series",
+            "line series",
+            "<rect",
+            "<polyline",
+        ] {
+            assert!(text.contains(needle), "svg lacks {needle}");
         }
     }
 
