@@ -6,7 +6,7 @@ use modik_path::{Path as Points, Sampling};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
-use crate::values::{Matrix, Vector, finite, points, value_error, values};
+use crate::values::{Matrix, Vector, points, value_error, values};
 
 /// A task path: points in the robot's base frame (m), optionally with
 /// times, from an `(n, 3)` array or a named curve.
@@ -89,10 +89,7 @@ impl Path {
             (Some(_), Some(_)) => {
                 return Err(value_error("give dt or points, not both"));
             }
-            (Some(dt), None) => {
-                finite(vec![dt], "dt")?;
-                Sampling::Step { dt }
-            }
+            (Some(dt), None) => Sampling::Step { dt },
             (None, Some(n)) => Sampling::Count { n },
             (None, None) => named.default_sampling(),
         };

@@ -17,17 +17,18 @@ pub type Vector<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
 /// A matrix argument: a 2-d array or nested sequence of floats.
 pub type Matrix<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
 
-/// The values of `vector` as a slice (copied only when not contiguous).
+/// The values of `vector` (named `what` in errors), each finite.
 pub fn values(vector: &Vector<'_>, what: &str) -> PyResult<Vec<f64>> {
-    Ok(match vector.as_slice() {
+    let values = match vector.as_slice() {
         Ok(slice) => slice.to_vec(),
+        // Not contiguous (a strided view): copied element by element.
         Err(_) => vector.as_array().to_vec(),
-    })
-    .and_then(|values| finite(values, what))
+    };
+    finite(values, what)
 }
 
 /// `values`, or a `ValueError` naming the first non-finite one.
-pub fn finite(values: Vec<f64>, what: &str) -> PyResult<Vec<f64>> {
+fn finite(values: Vec<f64>, what: &str) -> PyResult<Vec<f64>> {
     match values.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(value_error(format!(
             "{what}[{i}] is {}, not a finite number",
