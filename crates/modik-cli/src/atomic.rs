@@ -1,6 +1,11 @@
 //! Atomic file writes: a temporary file in the target's directory, then a
 //! rename, so an interrupted run never leaves a half-written result; and the
 //! check, before any work, that no output is an input or another output.
+//!
+//! A target that exists and is not a regular file (`/dev/null`, a FIFO, a
+//! terminal) is written in place: there is nothing there to replace
+//! atomically, and a rename would put a regular file where the device node
+//! was.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
@@ -46,12 +51,16 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
 /// removed and the target left as it was.
 ///
 /// A symbolic link is written through: the file it points to is replaced and
-/// the link kept. An existing file keeps its permissions.
+/// the link kept. An existing file keeps its permissions. An existing target
+/// that is not a regular file (a device such as `/dev/null`, a FIFO) is
+/// opened and written directly.
 #[derive(Debug)]
 pub struct AtomicFile {
     /// The file to replace (a link's target).
     target: PathBuf,
-    temporary: PathBuf,
+    /// The file the bytes go to before the rename; `None` when the target is
+    /// written in place.
+    temporary: Option<PathBuf>,
     file: Option<io::BufWriter<File>>,
 }
 
@@ -63,6 +72,17 @@ impl AtomicFile {
     /// `path`.
     pub fn create(path: &Path) -> Result<Self> {
         let context = || format!("cannot write {}", path.display());
+        if is_special(path) {
+            let file = OpenOptions::new()
+                .write(true)
+                .open(path)
+                .with_context(context)?;
+            return Ok(Self {
+                target: path.to_owned(),
+                temporary: None,
+                file: Some(io::BufWriter::new(file)),
+            });
+        }
         let target = match fs::symlink_metadata(path) {
             Ok(meta) if meta.file_type().is_symlink() => {
                 fs::canonicalize(path).with_context(context)?
@@ -72,7 +92,7 @@ impl AtomicFile {
         let (temporary, file) = create_temporary(&target).with_context(context)?;
         Ok(Self {
             target,
-            temporary,
+            temporary: Some(temporary),
             file: Some(io::BufWriter::new(file)),
         })
     }
@@ -84,17 +104,20 @@ impl AtomicFile {
     /// When the disk is full or the rename fails; the message names the
     /// target, which is left as it was.
     pub fn commit(mut self) -> Result<()> {
-        let permissions = fs::metadata(&self.target).ok().map(|m| m.permissions());
-        let written = match self.file.take() {
-            Some(buffered) => buffered
-                .into_inner()
-                .map_err(io::IntoInnerError::into_error)
-                .and_then(|file| {
-                    file.sync_all()?;
-                    permissions.map_or(Ok(()), |p| file.set_permissions(p))
-                })
-                .and_then(|()| fs::rename(&self.temporary, &self.target)),
-            None => Ok(()),
+        let written = match (self.file.take(), &self.temporary) {
+            (Some(buffered), Some(temporary)) => {
+                let permissions = fs::metadata(&self.target).ok().map(|m| m.permissions());
+                buffered
+                    .into_inner()
+                    .map_err(io::IntoInnerError::into_error)
+                    .and_then(|file| {
+                        file.sync_all()?;
+                        permissions.map_or(Ok(()), |p| file.set_permissions(p))
+                    })
+                    .and_then(|()| fs::rename(temporary, &self.target))
+            }
+            (Some(mut in_place), None) => in_place.flush(),
+            (None, _) => Ok(()),
         };
         written.with_context(|| format!("cannot write {}", self.target.display()))
     }
@@ -127,9 +150,17 @@ impl Drop for AtomicFile {
         // file is still there (after a rename the removal finds nothing).
         // Best effort: the failure is what gets reported.
         self.file = None;
-        let _ = fs::remove_file(&self.temporary);
-        forget_temporary(&self.temporary);
+        if let Some(temporary) = &self.temporary {
+            let _ = fs::remove_file(temporary);
+            forget_temporary(temporary);
+        }
     }
+}
+
+/// Whether `path` exists (through links) and is not a regular file or a
+/// directory: a device, a FIFO or a socket, written in place.
+fn is_special(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|meta| !meta.is_file() && !meta.is_dir())
 }
 
 /// What identifies a file: its device and inode when it exists (so two
@@ -157,12 +188,16 @@ fn identity(path: &Path) -> Option<Identity> {
 
 /// Refuses, before any work, an output that is one of the inputs or one of
 /// the other outputs (by file identity, not by name). `inputs` and `outputs`
-/// are `(what, path)`, e.g. `("--json", "out.json")`.
+/// are `(what, path)`, e.g. `("--json", "out.json")`. A device or FIFO
+/// output (`--json /dev/null --csv /dev/null`) is not a file to protect.
 ///
 /// # Errors
 /// Naming both uses of the file.
 pub fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
     for (k, (what, output)) in outputs.iter().enumerate() {
+        if is_special(output) {
+            continue;
+        }
         let Some(id) = identity(output) else { continue };
         let clash = inputs
             .iter()
@@ -294,6 +329,40 @@ mod tests {
         let target = dir.join("no/such/dir/out.csv");
         let message = format!("{:#}", write_atomically(&target, b"x").unwrap_err());
         assert!(message.contains("out.csv"), "{message}");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_device_is_written_in_place_and_stays_a_device() {
+        use std::os::unix::fs::FileTypeExt as _;
+        // A rename over /dev/null would leave a regular file there, which
+        // every later program reading "empty" standard input from
+        // /dev/null would see the writes in.
+        let null = Path::new("/dev/null");
+        write_atomically(null, b"discarded").unwrap();
+        let meta = fs::symlink_metadata(null).unwrap();
+        assert!(meta.file_type().is_char_device(), "{meta:?}");
+        assert_eq!(fs::read(null).unwrap(), b"");
+        assert!(check_outputs(&[], &[("--json", null), ("--csv", null)]).is_ok());
+    }
+
+    #[test]
+    fn a_fifo_is_written_in_place() {
+        use std::os::unix::fs::FileTypeExt as _;
+        let dir = scratch("fifo");
+        let fifo = dir.join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read(fifo).unwrap())
+        };
+        write_atomically(&fifo, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
         fs::remove_dir_all(&dir).unwrap();
     }
 
