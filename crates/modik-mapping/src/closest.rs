@@ -2,6 +2,8 @@
 //! joint ranges enforced, the closest reachable point where a target is out
 //! of reach.
 
+use std::ops::ControlFlow;
+
 use modik_geometry::{Chain, JointKind, JointLimits, MAX_TRANSLATION_M};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -218,6 +220,26 @@ pub fn track_closest(
     q_start: &[f64],
     settings: &ClosestSettings,
 ) -> Result<ClosestTrack> {
+    track_closest_while(chain, targets, q_start, settings, &mut |_| {
+        ControlFlow::Continue(())
+    })
+}
+
+/// [`track_closest`], asking `keep_going` after each sample whether to go
+/// on: it sees the track so far, and [`ControlFlow::Break`] ends the run
+/// there (say, when what the samples so far cost already rules the chain
+/// out). The track returned then holds the samples up to that one, fewer
+/// than `targets`; each is what [`track_closest`] gives for it.
+///
+/// # Errors
+/// As [`track_closest`], all of them found before the first sample.
+pub fn track_closest_while(
+    chain: &Chain,
+    targets: &[Point3<f64>],
+    q_start: &[f64],
+    settings: &ClosestSettings,
+    keep_going: &mut dyn FnMut(&ClosestTrack) -> ControlFlow<()>,
+) -> Result<ClosestTrack> {
     settings.validate()?;
     let dof = chain.dof();
     if q_start.len() != dof {
@@ -253,6 +275,9 @@ pub fn track_closest(
         track.joints.extend_from_slice(&solver.q);
         track.achieved_m.push(solver.tool());
         track.samples.push(sample);
+        if keep_going(&track).is_break() {
+            break;
+        }
     }
     Ok(track)
 }

@@ -18,7 +18,9 @@ pub use arm::{
     PAPER_ARM_Z_JOINTS, ReachBound, chain_from_json, chain_from_toml, load_chain, paper_arm,
     paper_arm_description, paper_arm_task_curve, reach_bound_m,
 };
-pub use closest::{ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest};
+pub use closest::{
+    ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest, track_closest_while,
+};
 pub use curves::{NamedCurve, UnknownCurve};
 pub use error::{Error, Result};
 pub use objective::SecondaryObjective;

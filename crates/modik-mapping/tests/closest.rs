@@ -7,7 +7,7 @@ use modik_geometry::{ChainDescription, ChainElement};
 use modik_mapping::nalgebra::{Point3, Vector3};
 use modik_mapping::{
     Chain, ClosestSettings, Error, PAPER_ARM_Q_START, SampleStatus, paper_arm,
-    paper_arm_task_curve, track_closest,
+    paper_arm_task_curve, track_closest, track_closest_while,
 };
 use modik_path::{Path, Sampling};
 use modik_testkit::tol;
@@ -76,6 +76,37 @@ fn the_arm_follows_its_task_path_and_reports_true_numbers() {
             "sample {k}"
         );
     }
+}
+
+#[test]
+fn a_run_stopped_early_is_the_full_run_cut_there() {
+    let arm = paper_arm();
+    let path = Path::from_curve(&paper_arm_task_curve(), &Sampling::Step { dt: 0.01 }).unwrap();
+    let settings = ClosestSettings::reference();
+    let full = track_closest(&arm, path.points(), &PAPER_ARM_Q_START, &settings).unwrap();
+    let mut seen = Vec::new();
+    let cut = track_closest_while(
+        &arm,
+        path.points(),
+        &PAPER_ARM_Q_START,
+        &settings,
+        &mut |t| {
+            seen.push(t.len());
+            if t.len() == 17 {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        },
+    )
+    .unwrap();
+    // Asked after every sample, from the first, until it said stop.
+    assert_eq!(seen, (1..=17).collect::<Vec<_>>());
+    assert_eq!(cut.len(), 17);
+    // The same computation up to the cut: equal bit for bit.
+    assert_eq!(cut.joint_values(), &full.joint_values()[..17 * arm.dof()]);
+    assert_eq!(cut.achieved_m(), &full.achieved_m()[..17]);
+    assert_eq!(cut.samples(), &full.samples()[..17]);
 }
 
 #[test]

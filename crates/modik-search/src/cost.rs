@@ -97,28 +97,11 @@ impl CostTerms {
             robot.dof(),
             "the run's joint count differs from the robot's"
         );
-        let joints = robot.chain().joints();
-        let mass_of_joint = |j: usize| robot.modules()[robot.position_of_joint(j)].mass_kg();
-        let samples = trajectory.sample_count();
-
-        let mut actuation = 0.0;
-        for (j, joint) in joints.iter().enumerate() {
-            let mass = mass_of_joint(j);
-            if joint.kind == JointKind::Prismatic && mass != 0.0 {
-                let travel: f64 = (0..samples)
-                    .map(|k| trajectory.displacement(k, j).powi(2))
-                    .sum();
-                actuation += mass * travel;
-            }
+        let mut sum = CostSum::new(robot);
+        for (k, &error_m) in run.error.per_sample_m.iter().enumerate() {
+            sum.add(trajectory.sample(k), error_m);
         }
-
-        let error: f64 = run.error.per_sample_m.iter().map(|e| e * e).sum();
-
-        Self {
-            actuation: 0.5 * actuation,
-            inertia: 0.5 * inertia_penalty(robot, run),
-            error: 0.5 * error,
-        }
+        sum.terms()
     }
 
     /// `w_a · actuation + w_i · inertia + w_e · error`.
@@ -129,54 +112,116 @@ impl CostTerms {
     }
 }
 
-/// `Σ_t I_p(t)` without the ½ (see [`CostTerms`]).
-fn inertia_penalty(robot: &ModularRobot, run: &ConfigurationRun) -> f64 {
-    let trajectory = &run.trajectory;
-    let joints = robot.chain().joints();
-    let modules = robot.modules();
-    // Revolute joints that can contribute: their module has an inertia
-    // tensor or a module after it has mass (the others add exactly 0, and
-    // skipping them spares a chain walk per sample for massless pools).
-    let revolute: Vec<usize> = (0..joints.len())
-        .filter(|&j| {
-            let position = robot.position_of_joint(j);
-            joints[j].kind == JointKind::Revolute
-                && (modules[position].inertia_kg_m2().amax() != 0.0
-                    || modules[position + 1..].iter().any(|m| m.mass_kg() != 0.0))
-        })
-        .collect();
-    if revolute.is_empty() {
-        return 0.0;
-    }
-    let mut frames = vec![Pose::identity(); robot.dof()];
-    let mut centres = vec![Point3::origin(); modules.len()];
-    let mut total = 0.0;
-    for k in 0..trajectory.sample_count() {
-        let moved = revolute
-            .iter()
-            .any(|&j| trajectory.displacement(k, j) != 0.0);
-        if !moved {
-            continue;
+/// The cost terms of a run summed sample by sample, as the samples come:
+/// [`CostTerms::of_run`] is this sum over every sample.
+///
+/// Every sample adds a non-negative amount to each term, and a rounded sum
+/// never decreases when a non-negative number is added, so the terms after
+/// any sample are at most the run's: a lower bound that lets a run be
+/// stopped once what it has cost so far rules it out.
+#[derive(Debug, Clone)]
+pub struct CostSum<'r> {
+    robot: &'r ModularRobot,
+    /// The first sample's joint values, from which displacements count.
+    start: Option<Vec<f64>>,
+    /// The prismatic joints whose module has mass, with that mass.
+    prismatic: Vec<(usize, f64)>,
+    /// The revolute joints that can contribute: their module has an inertia
+    /// tensor or a module after it has mass (the others add exactly 0, and
+    /// skipping them spares a chain walk per sample for massless pools).
+    revolute: Vec<usize>,
+    frames: Vec<Pose>,
+    centres: Vec<Point3<f64>>,
+    /// Number of samples added.
+    samples: usize,
+    /// The sums without the ½.
+    actuation: f64,
+    inertia: f64,
+    error: f64,
+}
+
+impl<'r> CostSum<'r> {
+    /// An empty sum for runs of `robot`.
+    pub fn new(robot: &'r ModularRobot) -> Self {
+        let joints = robot.chain().joints();
+        let modules = robot.modules();
+        let prismatic = (0..joints.len())
+            .filter(|&j| joints[j].kind == JointKind::Prismatic)
+            .map(|j| (j, modules[robot.position_of_joint(j)].mass_kg()))
+            .filter(|&(_, mass)| mass != 0.0)
+            .collect();
+        let revolute: Vec<usize> = (0..joints.len())
+            .filter(|&j| {
+                let position = robot.position_of_joint(j);
+                joints[j].kind == JointKind::Revolute
+                    && (modules[position].inertia_kg_m2().amax() != 0.0
+                        || modules[position + 1..].iter().any(|m| m.mass_kg() != 0.0))
+            })
+            .collect();
+        let (frames, centres) = if revolute.is_empty() {
+            (Vec::new(), Vec::new())
+        } else {
+            (
+                vec![Pose::identity(); robot.dof()],
+                vec![Point3::origin(); modules.len()],
+            )
+        };
+        Self {
+            robot,
+            start: None,
+            prismatic,
+            revolute,
+            frames,
+            centres,
+            samples: 0,
+            actuation: 0.0,
+            inertia: 0.0,
+            error: 0.0,
         }
-        let q = trajectory.sample(k);
-        robot.centres_of_mass_into(q, &mut frames, &mut centres);
-        for &j in &revolute {
-            let theta = trajectory.displacement(k, j);
+    }
+
+    /// Adds the next sample: its joint values `q` and the tool's error
+    /// `|E|` there, m. The first sample is the start of the displacements.
+    ///
+    /// # Panics
+    /// If `q` does not have one value per joint of the robot.
+    #[track_caller]
+    pub fn add(&mut self, q: &[f64], error_m: f64) {
+        assert_eq!(q.len(), self.robot.dof(), "one value per joint");
+        self.samples += 1;
+        self.error += error_m * error_m;
+        let Some(start) = &self.start else {
+            // Every displacement is zero at the first sample.
+            self.start = Some(q.to_vec());
+            return;
+        };
+        for &(j, mass) in &self.prismatic {
+            self.actuation += mass * (q[j] - start[j]).powi(2);
+        }
+        if !self.revolute.iter().any(|&j| q[j] != start[j]) {
+            return;
+        }
+        let robot = self.robot;
+        let joints = robot.chain().joints();
+        let modules = robot.modules();
+        robot.centres_of_mass_into(q, &mut self.frames, &mut self.centres);
+        for &j in &self.revolute {
+            let theta = q[j] - start[j];
             if theta == 0.0 {
                 continue;
             }
             let position = robot.position_of_joint(j);
-            let frame = &frames[j];
+            let frame = &self.frames[j];
             let axis = frame.rotation * joints[j].axis.into_inner();
             let origin = Point3::from(frame.translation.vector);
             // The module's inertia tensor is given in its frame after its
             // motion, the frame of its last joint.
-            let module_frame = &frames[robot.joints_of(position).end - 1];
+            let module_frame = &self.frames[robot.joints_of(position).end - 1];
             let local_axis = module_frame.rotation.inverse() * axis;
             let own = local_axis.dot(&(modules[position].inertia_kg_m2() * local_axis));
             let carried: f64 = modules
                 .iter()
-                .zip(&centres)
+                .zip(&self.centres)
                 .skip(position + 1)
                 .map(|(module, centre)| {
                     let r = centre - origin;
@@ -184,8 +229,21 @@ fn inertia_penalty(robot: &ModularRobot, run: &ConfigurationRun) -> f64 {
                     module.mass_kg() * off_axis.norm_squared()
                 })
                 .sum();
-            total += (own + carried) * theta * theta;
+            self.inertia += (own + carried) * theta * theta;
         }
     }
-    total
+
+    /// Number of samples added.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// The terms of the samples added so far.
+    pub fn terms(&self) -> CostTerms {
+        CostTerms {
+            actuation: 0.5 * self.actuation,
+            inertia: 0.5 * self.inertia,
+            error: 0.5 * self.error,
+        }
+    }
 }

@@ -1,7 +1,9 @@
 //! Evaluating one configuration on a path: a pure function of (pool,
 //! configuration, path, settings).
 
-use modik_mapping::{ClosestSettings, reach_bound_m, track_closest};
+use std::ops::ControlFlow;
+
+use modik_mapping::{ClosestSettings, ClosestTrack, reach_bound_m, track_closest_while};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
     LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index,
@@ -10,7 +12,7 @@ use modik_modular::{
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
 
-use crate::cost::{CostTerms, CostWeights};
+use crate::cost::{CostSum, CostTerms, CostWeights};
 use crate::error::{Error, Result};
 use crate::sort::SortKey;
 
@@ -364,13 +366,17 @@ impl<'a> Evaluator<'a> {
     #[track_caller]
     pub fn evaluate(&self, configuration: &Configuration) -> Result<Evaluation> {
         let prepared = self.prepare(configuration)?;
-        self.evaluate_prepared(configuration, prepared)
+        let followed = self.follow_prepared(configuration, prepared, None, None)?;
+        self.evaluation_of(configuration, &followed)
     }
 
-    /// [`Evaluator::evaluate`], unless [`Evaluator::lower_bound`] shows that
-    /// the key `sort_by` of `configuration` exceeds `threshold`: `None`
-    /// then, and nothing is followed. The configuration is compiled and
-    /// placed once for both.
+    /// [`Evaluator::evaluate`], unless its key `sort_by` is shown to exceed
+    /// `threshold`: `None` then. Before anything is followed,
+    /// [`Evaluator::lower_bound`] may show it; a configuration the exact
+    /// tracker screens is also stopped after the first sample at which what
+    /// the samples so far cost ([`CostSum`]), with the reach bound of the
+    /// samples still to come, exceeds `threshold` (every term only grows
+    /// from sample to sample).
     ///
     /// # Errors
     /// As [`Evaluator::evaluate`].
@@ -385,19 +391,27 @@ impl<'a> Evaluator<'a> {
         threshold: f64,
     ) -> Result<Option<Evaluation>> {
         let prepared = self.prepare(configuration)?;
-        if self.bound(&prepared.placed, sort_by) > threshold {
+        let bound = KeyBound::new(&prepared.placed, sort_by, self.settings.weights);
+        if bound.rules_out(&CostSum::new(&prepared.robot), 0.0, 0.0, threshold) {
             return Ok(None);
         }
-        self.evaluate_prepared(configuration, prepared).map(Some)
+        let limit = (threshold < f64::INFINITY && bound.grows_with_samples())
+            .then_some((&bound, threshold));
+        let followed = self.follow_prepared(configuration, prepared, None, limit)?;
+        if followed.run.trajectory.sample_count() < followed.placed.targets.len() {
+            // Stopped by the limit.
+            return Ok(None);
+        }
+        self.evaluation_of(configuration, &followed).map(Some)
     }
 
-    fn evaluate_prepared(
+    /// The evaluation of a configuration followed along the whole path.
+    fn evaluation_of(
         &self,
         configuration: &Configuration,
-        prepared: Prepared,
+        followed: &Followed,
     ) -> Result<Evaluation> {
         let label = configuration.label(self.catalog, self.settings.label_style);
-        let followed = self.follow_prepared(configuration, prepared, None)?;
         let operations_per_step = (followed.method == Method::SimpleIk).then(|| {
             let kinds = followed.robot.chain().joints().iter().map(|j| j.kind);
             self.operations.step(kinds).total.arithmetic()
@@ -408,7 +422,7 @@ impl<'a> Evaluator<'a> {
             modules: configuration.len(),
             dof: followed.robot.dof(),
             method: followed.method,
-            screen: self.metrics(&followed, || label.clone())?,
+            screen: self.metrics(followed, || label.clone())?,
             operations_per_step,
             evaluated_as: label.clone(),
             label,
@@ -451,7 +465,7 @@ impl<'a> Evaluator<'a> {
         method: Option<Method>,
     ) -> Result<Followed> {
         let prepared = self.prepare(configuration)?;
-        self.follow_prepared(configuration, prepared, method)
+        self.follow_prepared(configuration, prepared, method, None)
     }
 
     /// `configuration` compiled, its start values and the path placed
@@ -475,11 +489,16 @@ impl<'a> Evaluator<'a> {
         })
     }
 
+    /// Follows a prepared configuration. With a `limit` (a bound of the key
+    /// and the threshold it must not exceed), the tracker stops after the
+    /// sample at which the bound exceeds it, and the run then holds fewer
+    /// samples than the path (the other methods always follow all of it).
     fn follow_prepared(
         &self,
         configuration: &Configuration,
         prepared: Prepared,
         method: Option<Method>,
+        limit: Option<(&KeyBound, f64)>,
     ) -> Result<Followed> {
         let label = || configuration.label(self.catalog, self.settings.label_style);
         let wrap = |error| Error::Configuration {
@@ -513,11 +532,34 @@ impl<'a> Evaluator<'a> {
                 )
             }
             Method::Track => {
-                let track = track_closest(&placed.chain, &placed.targets, &q_start, &self.tracker)
-                    .map_err(|error| Error::Tracker {
-                        label: label(),
-                        error: Box::new(error),
-                    })?;
+                let mut sum = CostSum::new(&robot);
+                let (mut error_sum, mut error_max) = (0.0, 0.0f64);
+                let mut keep_going = |track: &ClosestTrack| {
+                    let Some((bound, threshold)) = limit else {
+                        return ControlFlow::Continue(());
+                    };
+                    let k = track.len() - 1;
+                    let error_m = track.samples()[k].error_m;
+                    sum.add(track.joints(k), error_m);
+                    error_sum += error_m;
+                    error_max = error_max.max(error_m);
+                    if bound.rules_out(&sum, error_sum, error_max, threshold) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                };
+                let track = track_closest_while(
+                    &placed.chain,
+                    &placed.targets,
+                    &q_start,
+                    &self.tracker,
+                    &mut keep_going,
+                )
+                .map_err(|error| Error::Tracker {
+                    label: label(),
+                    error: Box::new(error),
+                })?;
                 let min_sigma = track.samples().iter().map(|s| s.sigma_min).reduce(f64::min);
                 let run = ConfigurationRun::new(
                     placed
@@ -528,7 +570,7 @@ impl<'a> Evaluator<'a> {
                         .collect(),
                     JointTrajectory::from_values(robot.dof(), track.joint_values().to_vec()),
                     track.achieved_m().to_vec(),
-                    &placed.targets,
+                    &placed.targets[..track.len()],
                     track.limited_samples(),
                 );
                 (run, min_sigma)
@@ -553,46 +595,16 @@ impl<'a> Evaluator<'a> {
     /// non-negative), the mean and largest errors at least the mean and
     /// largest `d_k`. For the other keys, and for a configuration with an
     /// unlimited slide (unbounded reach) or that cannot be built, the bound
-    /// is `−∞` (none).
+    /// is `−∞` (none) or 0.
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
         self.prepare(configuration)
             .map_or(f64::NEG_INFINITY, |prepared| {
-                self.bound(&prepared.placed, sort_by)
+                KeyBound::new(&prepared.placed, sort_by, self.settings.weights).value(
+                    &CostSum::new(&prepared.robot),
+                    0.0,
+                    0.0,
+                )
             })
-    }
-
-    /// [`Evaluator::lower_bound`] of a placed configuration.
-    fn bound(&self, placed: &Placed, sort_by: SortKey) -> f64 {
-        let none = f64::NEG_INFINITY;
-        if !matches!(
-            sort_by,
-            SortKey::Cost | SortKey::Error | SortKey::MeanError | SortKey::MaxError
-        ) {
-            return none;
-        }
-        let Some(reach) = reach_bound_m(&placed.chain) else {
-            return none;
-        };
-        let (mut sum, mut sum_sq, mut max) = (0.0, 0.0, 0.0f64);
-        for target in &placed.targets {
-            let distance = reach.distance_m(target);
-            // The round-off of the forward kinematics (a few ulps of the
-            // lengths involved) may put the tool a hair outside the sphere.
-            let slack =
-                64.0 * f64::EPSILON * (reach.centre_m.coords.norm() + reach.radius_m + distance);
-            let beyond = (distance - reach.radius_m - slack).max(0.0);
-            sum += beyond;
-            sum_sq += beyond * beyond;
-            max = max.max(beyond);
-        }
-        let error_term = 0.5 * sum_sq;
-        match sort_by {
-            SortKey::Cost => self.settings.weights.error * error_term,
-            SortKey::Error => error_term,
-            SortKey::MeanError => sum / placed.targets.len() as f64,
-            SortKey::MaxError => max,
-            SortKey::Actuation | SortKey::Inertia | SortKey::Operations => none,
-        }
     }
 
     /// The method the settings choose for `robot` started at `q_start`.
@@ -668,4 +680,109 @@ pub fn evaluate(
     settings: &EvaluationSettings,
 ) -> Result<Evaluation> {
     Evaluator::new(catalog, path, settings)?.evaluate(configuration)
+}
+
+/// Lower bounds of a configuration's key along its run: what the samples
+/// tracked so far cost, plus the least the samples still to come can add
+/// from the reach bound alone (see [`Evaluator::lower_bound`]).
+#[derive(Debug)]
+struct KeyBound {
+    sort_by: SortKey,
+    weights: CostWeights,
+    /// Number of samples of the path.
+    samples: usize,
+    /// `Σ_{s ≥ k} d_s²`, `Σ_{s ≥ k} d_s` and `max_{s ≥ k} d_s` for k = 0..=N,
+    /// `d_s` the distance of target s beyond the reach sphere (0 inside it,
+    /// and everywhere for an unbounded reach).
+    rest_squares: Vec<f64>,
+    rest_sum: Vec<f64>,
+    rest_max: Vec<f64>,
+}
+
+/// Relative slack under which a bound is not trusted to exceed a key: the
+/// bound and the key sum the same non-negative numbers, but the reach terms
+/// of the samples to come are summed in another order, and reassociating a
+/// sum of N non-negative terms moves it by at most about N ε relative.
+fn sum_slack(samples: usize) -> f64 {
+    4.0 * f64::EPSILON * (samples as f64 + 1.0)
+}
+
+impl KeyBound {
+    fn new(placed: &Placed, sort_by: SortKey, weights: CostWeights) -> Self {
+        let reach = reach_bound_m(&placed.chain);
+        let beyond: Vec<f64> = placed
+            .targets
+            .iter()
+            .map(|target| {
+                reach.map_or(0.0, |reach| {
+                    let distance = reach.distance_m(target);
+                    // The round-off of the forward kinematics (a few ulps of
+                    // the lengths involved) may put the tool a hair outside
+                    // the sphere.
+                    let slack = 64.0
+                        * f64::EPSILON
+                        * (reach.centre_m.coords.norm() + reach.radius_m + distance);
+                    (distance - reach.radius_m - slack).max(0.0)
+                })
+            })
+            .collect();
+        let samples = beyond.len();
+        let (mut rest_squares, mut rest_sum, mut rest_max) = (
+            vec![0.0; samples + 1],
+            vec![0.0; samples + 1],
+            vec![0.0f64; samples + 1],
+        );
+        for (k, d) in beyond.iter().enumerate().rev() {
+            rest_squares[k] = rest_squares[k + 1] + d * d;
+            rest_sum[k] = rest_sum[k + 1] + d;
+            rest_max[k] = rest_max[k + 1].max(*d);
+        }
+        Self {
+            sort_by,
+            weights,
+            samples,
+            rest_squares,
+            rest_sum,
+            rest_max,
+        }
+    }
+
+    /// Whether tracking more samples can raise the bound: not for the
+    /// operation count, which no run changes.
+    fn grows_with_samples(&self) -> bool {
+        self.sort_by != SortKey::Operations
+    }
+
+    /// The bound once the samples summed in `sum` are tracked, with the sum
+    /// and the largest of their errors, m.
+    fn value(&self, sum: &CostSum<'_>, error_sum_m: f64, error_max_m: f64) -> f64 {
+        let done = sum.samples().min(self.samples);
+        let terms = sum.terms();
+        let error_term = terms.error + 0.5 * self.rest_squares[done];
+        match self.sort_by {
+            SortKey::Cost => CostTerms {
+                error: error_term,
+                ..terms
+            }
+            .weighted(&self.weights),
+            SortKey::Error => error_term,
+            SortKey::Actuation => terms.actuation,
+            SortKey::Inertia => terms.inertia,
+            SortKey::MeanError => (error_sum_m + self.rest_sum[done]) / self.samples as f64,
+            SortKey::MaxError => error_max_m.max(self.rest_max[done]),
+            SortKey::Operations => f64::NEG_INFINITY,
+        }
+    }
+
+    /// Whether the key is certainly above `threshold` (see [`KeyBound::value`]).
+    fn rules_out(
+        &self,
+        sum: &CostSum<'_>,
+        error_sum_m: f64,
+        error_max_m: f64,
+        threshold: f64,
+    ) -> bool {
+        let bound = self.value(sum, error_sum_m, error_max_m);
+        bound * (1.0 - sum_slack(self.samples)) > threshold
+    }
 }

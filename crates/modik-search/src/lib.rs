@@ -12,7 +12,7 @@ mod stream;
 mod threads;
 mod topk;
 
-pub use cost::{CostTerms, CostWeights};
+pub use cost::{CostSum, CostTerms, CostWeights};
 pub use document::{
     MergedRanking, PART_SCHEMA, PartDocument, RANKING_SCHEMA, RankingDocument, RankingInputs,
     merge_parts,

@@ -280,11 +280,11 @@ pub fn search_shard(
     let walked = std::cell::Cell::new(0u64);
     // The failure of the configuration first in the enumeration.
     let mut failure: Option<(u64, Error)> = None;
-    // Longest configurations first: they reach furthest, so their results
-    // fill the selection with small errors early and the lower bounds of
-    // the shorter ones can prune them. The selection does not depend on the
-    // order.
-    let representatives = longest_first(catalog.len(), &range)
+    // A few configurations of every length first, then the rest longest
+    // first: the best of every length fill the selection early (the short
+    // ones move least, the long ones reach furthest), and the bounds of the
+    // rest can then prune them. The selection does not depend on the order.
+    let representatives = screening_order(catalog.len(), &range)
         .inspect(|_| walked.set(walked.get() + 1))
         .filter(|(c, _)| classifier.is_representative(c));
     // The key of the worst kept result once the selection is full (+∞
@@ -369,22 +369,40 @@ pub fn search_shard(
     })
 }
 
+/// Configurations of up to this many modules are all screened first: the
+/// least a configuration can move, and few (820 of a pool of 10).
+const SHORT_PILOT_MODULES: usize = 3;
+
+/// How many configurations of each longer length are screened first.
+const PILOT_PER_LENGTH: u64 = 64;
+
 /// The configurations of `range` of a pool of `n` modules with their
-/// enumeration indices, the longest first (each length in enumeration
-/// order).
-fn longest_first(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Configuration, u64)> {
+/// enumeration indices: first those of up to [`SHORT_PILOT_MODULES`]
+/// modules and the first [`PILOT_PER_LENGTH`] of every longer length,
+/// shortest first, then the others longest first (each length in
+/// enumeration order).
+fn screening_order(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Configuration, u64)> {
     // The index range of each length: P(n, 1), P(n, 2), … configurations.
-    let mut lengths = Vec::with_capacity(n);
+    let mut pilots = Vec::with_capacity(n);
+    let mut rests = Vec::with_capacity(n);
     let (mut start, mut count) = (0u64, 1u64);
     for k in 1..=n {
         count = count.saturating_mul((n - k + 1) as u64);
         let end = start.saturating_add(count);
-        lengths.push(start.max(range.start)..end.min(range.end));
+        let part = start.max(range.start)..end.min(range.end);
+        let pilot = if k <= SHORT_PILOT_MODULES {
+            u64::MAX
+        } else {
+            PILOT_PER_LENGTH
+        };
+        let split = part.start.saturating_add(pilot).min(part.end);
+        pilots.push(part.start..split);
+        rests.push(split..part.end);
         start = end;
     }
-    lengths
+    pilots
         .into_iter()
-        .rev()
+        .chain(rests.into_iter().rev())
         .filter(|part| part.start < part.end)
         .flat_map(move |part| {
             let length = usize::try_from(part.end - part.start).unwrap_or(usize::MAX);

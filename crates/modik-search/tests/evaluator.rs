@@ -350,3 +350,86 @@ fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
     let error = map_onto_arm(&followed, &arm, &mapping).unwrap_err();
     assert!(matches!(error, Error::NoRotaryModule), "{error}");
 }
+
+/// The keys a run can be stopped on (every key but the operation count,
+/// which no run changes).
+fn run_keys() -> impl Iterator<Item = SortKey> {
+    SortKey::ALL
+        .into_iter()
+        .filter(|&key| key != SortKey::Operations)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Issue 13: `evaluate_below` never stops a configuration whose key is
+    /// within the threshold, and gives then exactly what `evaluate` gives;
+    /// below its key it gives that evaluation or nothing. Every
+    /// configuration is screened by the tracker, which is what can stop.
+    #[test]
+    fn a_run_is_stopped_only_when_its_key_exceeds_the_threshold(
+        catalog in catalog(),
+        order in Just(vec![0usize, 1, 2, 3]).prop_shuffle(),
+        len in 1..=4usize,
+        centre in prop::array::uniform3(-0.5..0.5f64),
+        fraction in 0.0..1.0f64,
+    ) {
+        let len = len.min(catalog.len());
+        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
+        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let centre = Vector3::from(centre);
+        let curve = Parametric::new(Interval::new(0.0, 6.0), move |t: f64| {
+            Point3::from(centre + Vector3::new(0.3 * t.cos(), 0.3 * t.sin(), 0.05 * t))
+        });
+        let path = Path::from_curve(&curve, &Sampling::Count { n: 30 }).unwrap();
+        let settings = EvaluationSettings {
+            method: modik_search::FollowMethod::Track,
+            ..EvaluationSettings::for_catalog(&catalog)
+        };
+        let evaluator = Evaluator::new(&catalog, &path, &settings).unwrap();
+        let full = evaluator.evaluate(&configuration).unwrap();
+        for key in run_keys() {
+            let value = key.value(&full);
+            let at = evaluator.evaluate_below(&configuration, key, value).unwrap();
+            prop_assert_eq!(at.as_ref(), Some(&full), "{} at its key {}", key, value);
+            let below = evaluator.evaluate_below(&configuration, key, value * fraction).unwrap();
+            prop_assert!(below.is_none() || below.as_ref() == Some(&full), "{}", key);
+        }
+    }
+}
+
+/// Issue 13: a tracked run is stopped part-way when what its samples cost
+/// so far exceeds the threshold, though nothing rules it out before it is
+/// followed: a plain revolute joint and slides of the benchmark pool
+/// (`catalogs/pool-10.toml`) on the curved sinusoid, by every key, at half
+/// the key.
+#[test]
+fn a_tracked_run_is_stopped_part_way_by_every_key() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../catalogs/pool-10.toml"
+    ))
+    .unwrap();
+    let catalog = Catalog::from_toml_str(&text).unwrap();
+    let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.05 }).unwrap();
+    let settings = EvaluationSettings::for_catalog(&catalog);
+    let evaluator = Evaluator::new(&catalog, &path, &settings).unwrap();
+    // Modules 8 (revolute about z), 1, 2 and 3 (x, y, z slides).
+    let configuration = Configuration::new(&catalog, vec![7, 0, 1, 2]).unwrap();
+    let full = evaluator.evaluate(&configuration).unwrap();
+    assert_eq!(full.method, Method::Track);
+    for key in run_keys() {
+        let value = key.value(&full);
+        let half = 0.5 * value;
+        assert!(value > 0.0, "{key}: {value}");
+        assert!(
+            evaluator.lower_bound(&configuration, key) <= half,
+            "{key}: ruled out before it is followed"
+        );
+        assert_eq!(
+            evaluator.evaluate_below(&configuration, key, half).unwrap(),
+            None,
+            "{key}: {value} > {half}"
+        );
+    }
+}

@@ -316,8 +316,10 @@ proptest! {
 }
 
 /// Issue 13: pruning keeps the exhaustive top K by every sort key, and
-/// prunes: a pool of six slides and a rotary module whose small
-/// configurations cannot reach a path 1 m out.
+/// prunes: a pool of five slides and a revolute joint (so that the tracker
+/// screens the configurations with it, and stops those whose samples so far
+/// cost more than the best ten) on a path 1 m out, which the small
+/// configurations cannot reach.
 #[test]
 fn pruning_keeps_the_top_k_by_every_key() {
     let slide = |axis: [f64; 3], mass_kg: f64| ModuleDescription {
@@ -330,10 +332,11 @@ fn pruning_keeps_the_top_k_by_every_key() {
         centre_of_mass_m: [0.0; 3],
         end_effector_m: [0.05, 0.0, 0.0],
     };
-    let rotary = ModuleDescription {
-        kind: "rotary_zx".to_owned(),
-        axes: None,
+    let revolute = ModuleDescription {
+        kind: "revolute".to_owned(),
+        axes: Some(vec![[0.0, 0.0, 1.0]]),
         ranges: None,
+        inertia_kg_m2: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
         end_effector_m: [0.1, 0.0, 0.0],
         ..slide([1.0, 0.0, 0.0], 2.0)
     };
@@ -342,7 +345,7 @@ fn pruning_keeps_the_top_k_by_every_key() {
             slide([1.0, 0.0, 0.0], 1.0),
             slide([0.0, 1.0, 0.0], 2.0),
             slide([0.0, 0.0, 1.0], 3.0),
-            rotary,
+            revolute,
             slide([1.0, 0.0, 0.0], 4.0),
             slide([0.0, 0.0, 1.0], 0.5),
         ],
@@ -356,8 +359,9 @@ fn pruning_keeps_the_top_k_by_every_key() {
         top: 10,
         ..SearchSettings::for_catalog(&catalog)
     };
-    // The longest configurations come first and reach the path; the
-    // shortest cannot, by more than the best ten miss it.
+    // The pilot (every configuration of up to three modules, the first of
+    // each longer length) fills the selection; of the rest, tracked runs
+    // that cost more than the best ten are stopped.
     let ranking = search(&catalog, &path, &settings).unwrap();
     assert!(ranking.pruned > 0, "{} pruned", ranking.pruned);
 }
