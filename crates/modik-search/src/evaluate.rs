@@ -593,9 +593,10 @@ impl<'a> Evaluator<'a> {
     /// beyond that sphere, `d_k`. Then the error term is at least `½ Σ d_k²`,
     /// the cost at least the weighted error term (the other terms are
     /// non-negative), the mean and largest errors at least the mean and
-    /// largest `d_k`. For the other keys, and for a configuration with an
-    /// unlimited slide (unbounded reach) or that cannot be built, the bound
-    /// is `−∞` (none) or 0.
+    /// largest `d_k`. With an unlimited slide (unbounded reach) every
+    /// `d_k` is 0; the actuation and inertia bounds are 0 (non-negative
+    /// terms); for the operation count, and for a configuration that cannot
+    /// be built, the bound is `−∞` (none).
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
         self.prepare(configuration)
             .map_or(f64::NEG_INFINITY, |prepared| {

@@ -37,8 +37,9 @@ pub struct SearchSettings {
     /// Which configurations the exact tracker verifies after the screen.
     pub verify: Verify,
     /// Skip configurations that a lower bound on their key shows cannot be
-    /// among the results ([`Evaluator::lower_bound`]); the results are the
-    /// same either way (a property test checks it), only fewer are
+    /// among the results, before they are followed or part-way through a
+    /// tracked run ([`Evaluator::evaluate_below`]); the results are the
+    /// same either way (property tests check it), only fewer are
     /// evaluated.
     pub prune: bool,
 }
@@ -133,9 +134,11 @@ pub struct Ranking {
     /// Depends on how a split search was split (each part prunes by its own
     /// best), unlike the results.
     pub evaluated: u64,
-    /// Configurations (representatives of classes) not evaluated because a
-    /// lower bound on their key showed they could not be among the results
-    /// ([`Evaluator::lower_bound`]). Depends on the split, as `evaluated`.
+    /// Configurations (representatives of classes) not evaluated, or whose
+    /// tracked run was stopped part-way, because a lower bound on their key
+    /// showed they could not be among the results
+    /// ([`Evaluator::evaluate_below`]). Depends on the split, as
+    /// `evaluated`.
     pub pruned: u64,
     /// Number of results verified by the exact tracker.
     pub verified: u64,
@@ -207,8 +210,9 @@ pub struct ShardRanking {
     pub covered: u64,
     /// Evaluations run.
     pub evaluated: u64,
-    /// Representatives not evaluated because a lower bound on their key
-    /// ([`Evaluator::lower_bound`]) showed they could not be kept.
+    /// Representatives not evaluated, or stopped part-way, because a lower
+    /// bound on their key ([`Evaluator::evaluate_below`]) showed they could
+    /// not be kept.
     pub pruned: u64,
     /// The best results by the screen, best first: as many as the ranking
     /// keeps and verifies.
