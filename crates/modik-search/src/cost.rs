@@ -73,7 +73,9 @@ impl CostWeights {
 /// Paper: Eqs. (41)–(48), with the parallel-axis reading of Eq. (44) of
 /// SPEC §5 (the paper's Eq. (44) weights each joint's own θ, which is zero for
 /// prismatic joints).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+///
+/// The default is every term 0: the terms of a run without samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct CostTerms {
     /// Mass-weighted squared joint travel, kg m².
     pub actuation: f64,

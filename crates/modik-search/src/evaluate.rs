@@ -391,12 +391,15 @@ impl<'a> Evaluator<'a> {
         threshold: f64,
     ) -> Result<Option<Evaluation>> {
         let prepared = self.prepare(configuration)?;
+        if threshold == f64::INFINITY {
+            let followed = self.follow_prepared(configuration, prepared, None, None)?;
+            return self.evaluation_of(configuration, &followed).map(Some);
+        }
         let bound = KeyBound::new(&prepared.placed, sort_by, self.settings.weights);
-        if bound.rules_out(&CostSum::new(&prepared.robot), 0.0, 0.0, threshold) {
+        if bound.rules_out(&RunSoFar::default(), threshold) {
             return Ok(None);
         }
-        let limit = (threshold < f64::INFINITY && bound.grows_with_samples())
-            .then_some((&bound, threshold));
+        let limit = bound.grows_with_samples().then_some((&bound, threshold));
         let followed = self.follow_prepared(configuration, prepared, None, limit)?;
         if followed.run.trajectory.sample_count() < followed.placed.targets.len() {
             // Stopped by the limit.
@@ -532,18 +535,22 @@ impl<'a> Evaluator<'a> {
                 )
             }
             Method::Track => {
-                let mut sum = CostSum::new(&robot);
-                let (mut error_sum, mut error_max) = (0.0, 0.0f64);
+                let mut sum = limit.map(|_| CostSum::new(&robot));
+                let mut so_far = RunSoFar::default();
                 let mut keep_going = |track: &ClosestTrack| {
-                    let Some((bound, threshold)) = limit else {
+                    let (Some((bound, threshold)), Some(sum)) = (limit, sum.as_mut()) else {
                         return ControlFlow::Continue(());
                     };
                     let k = track.len() - 1;
                     let error_m = track.samples()[k].error_m;
                     sum.add(track.joints(k), error_m);
-                    error_sum += error_m;
-                    error_max = error_max.max(error_m);
-                    if bound.rules_out(&sum, error_sum, error_max, threshold) {
+                    so_far = RunSoFar {
+                        samples: k + 1,
+                        terms: sum.terms(),
+                        error_sum_m: so_far.error_sum_m + error_m,
+                        error_max_m: so_far.error_max_m.max(error_m),
+                    };
+                    if bound.rules_out(&so_far, threshold) {
                         ControlFlow::Break(())
                     } else {
                         ControlFlow::Continue(())
@@ -600,11 +607,8 @@ impl<'a> Evaluator<'a> {
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
         self.prepare(configuration)
             .map_or(f64::NEG_INFINITY, |prepared| {
-                KeyBound::new(&prepared.placed, sort_by, self.settings.weights).value(
-                    &CostSum::new(&prepared.robot),
-                    0.0,
-                    0.0,
-                )
+                KeyBound::new(&prepared.placed, sort_by, self.settings.weights)
+                    .value(&RunSoFar::default())
             })
     }
 
@@ -683,6 +687,18 @@ pub fn evaluate(
     Evaluator::new(catalog, path, settings)?.evaluate(configuration)
 }
 
+/// What the samples of a run tracked so far add up to.
+#[derive(Debug, Clone, Copy, Default)]
+struct RunSoFar {
+    /// Number of samples tracked.
+    samples: usize,
+    /// Their cost terms ([`CostSum`]).
+    terms: CostTerms,
+    /// The sum and the largest of their errors, m.
+    error_sum_m: f64,
+    error_max_m: f64,
+}
+
 /// Lower bounds of a configuration's key along its run: what the samples
 /// tracked so far cost, plus the least the samples still to come can add
 /// from the reach bound alone (see [`Evaluator::lower_bound`]).
@@ -690,14 +706,18 @@ pub fn evaluate(
 struct KeyBound {
     sort_by: SortKey,
     weights: CostWeights,
-    /// Number of samples of the path.
-    samples: usize,
-    /// `Σ_{s ≥ k} d_s²`, `Σ_{s ≥ k} d_s` and `max_{s ≥ k} d_s` for k = 0..=N,
-    /// `d_s` the distance of target s beyond the reach sphere (0 inside it,
-    /// and everywhere for an unbounded reach).
-    rest_squares: Vec<f64>,
-    rest_sum: Vec<f64>,
-    rest_max: Vec<f64>,
+    /// For k = 0..=N, over the samples s ≥ k still to come: `Σ d_s²`,
+    /// `Σ d_s` and `max d_s`, `d_s` the distance of target s beyond the reach
+    /// sphere (0 inside it, and everywhere for an unbounded reach).
+    rest: Vec<Rest>,
+}
+
+/// See [`KeyBound::rest`].
+#[derive(Debug, Clone, Copy, Default)]
+struct Rest {
+    squares: f64,
+    sum: f64,
+    max: f64,
 }
 
 /// Relative slack under which a bound is not trusted to exceed a key: the
@@ -711,41 +731,35 @@ fn sum_slack(samples: usize) -> f64 {
 impl KeyBound {
     fn new(placed: &Placed, sort_by: SortKey, weights: CostWeights) -> Self {
         let reach = reach_bound_m(&placed.chain);
-        let beyond: Vec<f64> = placed
-            .targets
-            .iter()
-            .map(|target| {
-                reach.map_or(0.0, |reach| {
-                    let distance = reach.distance_m(target);
-                    // The round-off of the forward kinematics (a few ulps of
-                    // the lengths involved) may put the tool a hair outside
-                    // the sphere.
-                    let slack = 64.0
-                        * f64::EPSILON
-                        * (reach.centre_m.coords.norm() + reach.radius_m + distance);
-                    (distance - reach.radius_m - slack).max(0.0)
-                })
-            })
-            .collect();
-        let samples = beyond.len();
-        let (mut rest_squares, mut rest_sum, mut rest_max) = (
-            vec![0.0; samples + 1],
-            vec![0.0; samples + 1],
-            vec![0.0f64; samples + 1],
-        );
-        for (k, d) in beyond.iter().enumerate().rev() {
-            rest_squares[k] = rest_squares[k + 1] + d * d;
-            rest_sum[k] = rest_sum[k + 1] + d;
-            rest_max[k] = rest_max[k + 1].max(*d);
+        let mut rest = vec![Rest::default(); placed.targets.len() + 1];
+        for (k, target) in placed.targets.iter().enumerate().rev() {
+            let beyond = reach.map_or(0.0, |reach| {
+                let distance = reach.distance_m(target);
+                // The round-off of the forward kinematics (a few ulps of the
+                // lengths involved) may put the tool a hair outside the
+                // sphere.
+                let slack = 64.0
+                    * f64::EPSILON
+                    * (reach.centre_m.coords.norm() + reach.radius_m + distance);
+                (distance - reach.radius_m - slack).max(0.0)
+            });
+            let after = rest[k + 1];
+            rest[k] = Rest {
+                squares: after.squares + beyond * beyond,
+                sum: after.sum + beyond,
+                max: after.max.max(beyond),
+            };
         }
         Self {
             sort_by,
             weights,
-            samples,
-            rest_squares,
-            rest_sum,
-            rest_max,
+            rest,
         }
+    }
+
+    /// Number of samples of the path.
+    fn samples(&self) -> usize {
+        self.rest.len() - 1
     }
 
     /// Whether tracking more samples can raise the bound: not for the
@@ -754,12 +768,11 @@ impl KeyBound {
         self.sort_by != SortKey::Operations
     }
 
-    /// The bound once the samples summed in `sum` are tracked, with the sum
-    /// and the largest of their errors, m.
-    fn value(&self, sum: &CostSum<'_>, error_sum_m: f64, error_max_m: f64) -> f64 {
-        let done = sum.samples().min(self.samples);
-        let terms = sum.terms();
-        let error_term = terms.error + 0.5 * self.rest_squares[done];
+    /// The bound once the samples of `so_far` are tracked.
+    fn value(&self, so_far: &RunSoFar) -> f64 {
+        let rest = self.rest[so_far.samples.min(self.samples())];
+        let terms = so_far.terms;
+        let error_term = terms.error + 0.5 * rest.squares;
         match self.sort_by {
             SortKey::Cost => CostTerms {
                 error: error_term,
@@ -769,21 +782,14 @@ impl KeyBound {
             SortKey::Error => error_term,
             SortKey::Actuation => terms.actuation,
             SortKey::Inertia => terms.inertia,
-            SortKey::MeanError => (error_sum_m + self.rest_sum[done]) / self.samples as f64,
-            SortKey::MaxError => error_max_m.max(self.rest_max[done]),
+            SortKey::MeanError => (so_far.error_sum_m + rest.sum) / self.samples() as f64,
+            SortKey::MaxError => so_far.error_max_m.max(rest.max),
             SortKey::Operations => f64::NEG_INFINITY,
         }
     }
 
     /// Whether the key is certainly above `threshold` (see [`KeyBound::value`]).
-    fn rules_out(
-        &self,
-        sum: &CostSum<'_>,
-        error_sum_m: f64,
-        error_max_m: f64,
-        threshold: f64,
-    ) -> bool {
-        let bound = self.value(sum, error_sum_m, error_max_m);
-        bound * (1.0 - sum_slack(self.samples)) > threshold
+    fn rules_out(&self, so_far: &RunSoFar, threshold: f64) -> bool {
+        self.value(so_far) * (1.0 - sum_slack(self.samples())) > threshold
     }
 }
