@@ -120,6 +120,16 @@ fn drawn_path(
     Path::from_curve(&curve, &Sampling::Count { n: 40 }).ok()
 }
 
+/// The first `len` modules of `order` that the catalog has, in that order.
+fn drawn_configuration(catalog: &Catalog, order: Vec<usize>, len: usize) -> Configuration {
+    let indices: Vec<usize> = order
+        .into_iter()
+        .filter(|&i| i < catalog.len())
+        .take(len.min(catalog.len()))
+        .collect();
+    Configuration::new(catalog, indices).unwrap()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
@@ -130,9 +140,7 @@ proptest! {
         len in 1..=4usize,
         waves in prop::collection::vec((-1.0..1.0f64, 0.5..3.0f64), 6),
     ) {
-        let len = len.min(catalog.len());
-        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
-        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let configuration = drawn_configuration(&catalog, order, len);
         let path = drawn_path(&catalog, &configuration, &waves);
         prop_assume!(path.is_some());
         let path = path.unwrap();
@@ -164,9 +172,7 @@ proptest! {
         radius in 0.05..0.5f64,
     ) {
         // Any path, reachable or not: a helix about a random centre.
-        let len = len.min(catalog.len());
-        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
-        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let configuration = drawn_configuration(&catalog, order, len);
         let centre = Vector3::from(centre);
         let curve = Parametric::new(Interval::new(0.0, 6.0), move |t: f64| {
             Point3::from(centre + Vector3::new(radius * t.cos(), radius * t.sin(), 0.05 * t))
@@ -374,9 +380,7 @@ proptest! {
         centre in prop::array::uniform3(-0.5..0.5f64),
         fraction in 0.0..1.0f64,
     ) {
-        let len = len.min(catalog.len());
-        let indices: Vec<usize> = order.into_iter().filter(|&i| i < catalog.len()).take(len).collect();
-        let configuration = Configuration::new(&catalog, indices).unwrap();
+        let configuration = drawn_configuration(&catalog, order, len);
         let centre = Vector3::from(centre);
         let curve = Parametric::new(Interval::new(0.0, 6.0), move |t: f64| {
             Point3::from(centre + Vector3::new(0.3 * t.cos(), 0.3 * t.sin(), 0.05 * t))
