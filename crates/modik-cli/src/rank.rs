@@ -348,7 +348,7 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
         )
     } else {
         format!(
-            " ({} evaluated, {} skipped by a bound on their {}, the rest provably identical)",
+            " ({} evaluated, {} ruled out by a bound on their {}, the rest provably identical)",
             ranking.evaluated, ranking.pruned, ranking.sort_by
         )
     };
