@@ -78,7 +78,8 @@ pub struct ClosestSample {
     /// Joints held at an end of their range by the last step.
     pub held_joints: usize,
     /// Smallest singular value of the 3 × n position Jacobian at `q_k`
-    /// (the `min(3, n)`-th; 0 for a chain without joints), m or 1.
+    /// (the `min(3, n)`-th; 0 for a chain without joints), m or 1; NaN
+    /// until the run is complete ([`track_closest_while`]).
     pub sigma_min: f64,
 }
 
@@ -229,7 +230,11 @@ pub fn track_closest(
 /// on: it sees the track so far, and [`ControlFlow::Break`] ends the run
 /// there (say, when what the samples so far cost already rules the chain
 /// out). The track returned then holds the samples up to that one, fewer
-/// than `targets`; each is what [`track_closest`] gives for it.
+/// than `targets` (a stop after the last sample leaves the run complete);
+/// each is what [`track_closest`] gives for it, except that
+/// the singular values are computed once the run is complete: in the
+/// samples `keep_going` sees and in those of a stopped run,
+/// [`ClosestSample::sigma_min`] is NaN.
 ///
 /// # Errors
 /// As [`track_closest`], all of them found before the first sample.
@@ -270,14 +275,20 @@ pub fn track_closest_while(
         samples: Vec::with_capacity(targets.len()),
     };
     for target in targets {
-        let mut sample = solver.solve(target, settings);
-        sample.sigma_min = solver.sigma_min()?;
+        let sample = solver.solve(target, settings);
         track.joints.extend_from_slice(&solver.q);
         track.achieved_m.push(solver.tool());
         track.samples.push(sample);
-        if keep_going(&track).is_break() {
-            break;
+        // A stop after the last sample leaves nothing to stop.
+        if keep_going(&track).is_break() && track.len() < targets.len() {
+            return Ok(track);
         }
+    }
+    // The singular values of a complete run, at each sample's joints (the
+    // Jacobian there is the one the sample ended with, recomputed).
+    for (k, sample) in track.samples.iter_mut().enumerate() {
+        solver.move_to(&track.joints[k * dof..(k + 1) * dof]);
+        sample.sigma_min = solver.sigma_min()?;
     }
     Ok(track)
 }
@@ -324,6 +335,16 @@ impl<'a> Solver<'a> {
             stall_q: q.to_vec(),
             stall_jacobian: Matrix6xX::zeros(dof),
         }
+    }
+
+    /// Moves the solver to the joint values `q`.
+    fn move_to(&mut self, q: &[f64]) {
+        self.q.copy_from_slice(q);
+        self.tool = self
+            .chain
+            .jacobian_into(&self.q, &mut self.jacobian)
+            .translation
+            .vector;
     }
 
     fn tool(&self) -> Point3<f64> {

@@ -6,7 +6,7 @@
 use modik_geometry::{ChainDescription, ChainElement};
 use modik_mapping::nalgebra::{Point3, Vector3};
 use modik_mapping::{
-    Chain, ClosestSettings, Error, PAPER_ARM_Q_START, SampleStatus, paper_arm,
+    Chain, ClosestSample, ClosestSettings, Error, PAPER_ARM_Q_START, SampleStatus, paper_arm,
     paper_arm_task_curve, track_closest, track_closest_while,
 };
 use modik_path::{Path, Sampling};
@@ -103,10 +103,29 @@ fn a_run_stopped_early_is_the_full_run_cut_there() {
     // Asked after every sample, from the first, until it said stop.
     assert_eq!(seen, (1..=17).collect::<Vec<_>>());
     assert_eq!(cut.len(), 17);
-    // The same computation up to the cut: equal bit for bit.
+    // The same computation up to the cut: equal bit for bit, but for the
+    // singular values, which only a complete run computes.
     assert_eq!(cut.joint_values(), &full.joint_values()[..17 * arm.dof()]);
     assert_eq!(cut.achieved_m(), &full.achieved_m()[..17]);
-    assert_eq!(cut.samples(), &full.samples()[..17]);
+    for (stopped, complete) in cut.samples().iter().zip(full.samples()) {
+        assert!(stopped.sigma_min.is_nan());
+        assert!(complete.sigma_min.is_finite());
+        let without_sigma = ClosestSample {
+            sigma_min: complete.sigma_min,
+            ..*stopped
+        };
+        assert_eq!(&without_sigma, complete);
+    }
+    // Run to the end, the same as track_closest, singular values included.
+    let whole = track_closest_while(
+        &arm,
+        path.points(),
+        &PAPER_ARM_Q_START,
+        &settings,
+        &mut |_| std::ops::ControlFlow::Continue(()),
+    )
+    .unwrap();
+    assert_eq!(whole, full);
 }
 
 #[test]
