@@ -116,13 +116,21 @@ fn a_run_stopped_early_is_the_full_run_cut_there() {
         };
         assert_eq!(&without_sigma, complete);
     }
-    // Run to the end, the same as track_closest, singular values included.
+    // Run to the end, the same as track_closest, singular values included;
+    // a stop asked after the last sample stops nothing.
+    let n = path.points().len();
     let whole = track_closest_while(
         &arm,
         path.points(),
         &PAPER_ARM_Q_START,
         &settings,
-        &mut |_| std::ops::ControlFlow::Continue(()),
+        &mut |t| {
+            if t.len() == n {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        },
     )
     .unwrap();
     assert_eq!(whole, full);
