@@ -2,7 +2,7 @@
 
 use std::f64::consts::{FRAC_PI_3, PI};
 
-use modik_geometry::{Chain, ChainDescription, ChainElement, JointKind};
+use modik_geometry::{Chain, ChainDescription, ChainElement, Joint, JointKind, Pose};
 use modik_path::{CurvedSinusoid, Interval};
 use nalgebra::Point3;
 
@@ -151,10 +151,12 @@ pub fn load_chain(path: &std::path::Path) -> Result<Chain> {
     parse(&text)
 }
 
-/// A sphere containing every tool position a chain can reach.
+/// A sphere containing every tool position a chain (or the part of it
+/// after a joint) can reach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReachBound {
-    /// Centre: the origin of the first joint frame (fixed by the base), m.
+    /// Centre: the origin of the part's first joint frame, in the frame the
+    /// part hangs from (the base, or the frame of the joint before it), m.
     pub centre_m: Point3<f64>,
     /// Radius, m.
     pub radius_m: f64,
@@ -174,8 +176,8 @@ impl ReachBound {
     }
 }
 
-/// The reach sphere of a chain, or `None` when a prismatic joint has no
-/// limits (the reach is then unbounded).
+/// The reach sphere of a chain in its base frame, or `None` when a
+/// prismatic joint has no limits (the reach is then unbounded).
 ///
 /// Every tool position lies within `Σ |t_i| + Σ max(|lower_j|, |upper_j|)` of
 /// the first joint's origin: the lengths of the fixed translations after the
@@ -183,14 +185,31 @@ impl ReachBound {
 /// triangle inequality; rotations preserve lengths). The bound is necessary,
 /// not sufficient: a target inside it may still be unreachable.
 pub fn reach_bound_m(chain: &Chain) -> Option<ReachBound> {
-    let joints = chain.joints();
+    reach_of(chain.joints(), chain.last_from_tool())
+}
+
+/// The reach sphere of the part of `chain` after joint `joint`, in that
+/// joint's frame (after its motion), as [`reach_bound_m`] bounds a whole
+/// chain: every tool position, seen from that frame, lies within it, at
+/// every value of the joints after it. `None` when a prismatic joint after
+/// it has no limits.
+///
+/// # Panics
+/// If `joint ≥ chain.dof()`.
+#[track_caller]
+pub fn reach_bound_after_m(chain: &Chain, joint: usize) -> Option<ReachBound> {
+    reach_of(&chain.joints()[joint + 1..], chain.last_from_tool())
+}
+
+/// The reach sphere of the joints `joints` followed by `last_from_tool`.
+fn reach_of(joints: &[Joint], last_from_tool: &Pose) -> Option<ReachBound> {
     let Some(first) = joints.first() else {
         return Some(ReachBound {
-            centre_m: Point3::from(chain.last_from_tool().translation.vector),
+            centre_m: Point3::from(last_from_tool.translation.vector),
             radius_m: 0.0,
         });
     };
-    let mut radius_m = chain.last_from_tool().translation.vector.norm();
+    let mut radius_m = last_from_tool.translation.vector.norm();
     for (i, joint) in joints.iter().enumerate() {
         if i > 0 {
             radius_m += joint.parent_from_joint.translation.vector.norm();

@@ -6,9 +6,9 @@ use modik_geometry::JointKind;
 use modik_mapping::nalgebra::Vector3;
 use modik_mapping::{
     FileFormat, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, chain_from_json, chain_from_toml,
-    load_chain, paper_arm, paper_arm_description, reach_bound_m,
+    load_chain, paper_arm, paper_arm_description, reach_bound_after_m, reach_bound_m,
 };
-use modik_testkit::tol;
+use modik_testkit::{SeededRng, tol};
 
 #[test]
 fn paper_arm_tool_is_at_the_stated_home_position() {
@@ -81,4 +81,48 @@ fn reach_bound_is_the_sum_of_the_link_lengths_and_unbounded_for_free_slides() {
     let bound = reach_bound_m(&limited).unwrap();
     assert_eq!(bound.centre_m.coords, Vector3::new(0.0, 0.0, 2.0));
     assert!((bound.radius_m - 0.6).abs() <= tol::COMPOSE);
+}
+
+/// The reach sphere after a joint holds the tool, seen from that joint's
+/// frame, at every joint value: the paper's arm (revolute joints and fixed
+/// links) and a chain of limited slides between rotations, 200 random joint
+/// vectors within the ranges each.
+#[test]
+fn reach_bound_after_a_joint_holds_the_tool_seen_from_its_frame() {
+    let mixed = chain_from_toml(concat!(
+        "[[elements]]\ntype = \"revolute\"\nname = \"a\"\naxis = [0.0, 0.0, 1.0]\n\n",
+        "[[elements]]\ntype = \"fixed\"\ntranslation_m = [0.3, 0.0, 0.1]\n\n",
+        "[[elements]]\ntype = \"prismatic\"\nname = \"s\"\naxis = [1.0, 0.0, 0.0]\nlimits_m = [-0.5, 0.25]\n\n",
+        "[[elements]]\ntype = \"revolute\"\nname = \"b\"\naxis = [0.0, 1.0, 0.0]\n\n",
+        "[[elements]]\ntype = \"fixed\"\ntranslation_m = [0.0, 0.2, 0.0]\n\n",
+        "[[elements]]\ntype = \"prismatic\"\nname = \"t\"\naxis = [0.0, 0.0, 1.0]\nlimits_m = [0.0, 0.4]\n\n",
+        "[[elements]]\ntype = \"fixed\"\ntranslation_m = [0.05, 0.0, 0.0]\n",
+    ))
+    .unwrap();
+    let mut rng = SeededRng::new(13);
+    for chain in [paper_arm(), mixed] {
+        let dof = chain.dof();
+        let mut frames = vec![modik_geometry::Pose::identity(); dof];
+        for _ in 0..200 {
+            let q: Vec<f64> = chain
+                .joints()
+                .iter()
+                .map(|joint| match joint.limits {
+                    Some(l) => l.lower + 0.5 * (rng.uniform() + 1.0) * (l.upper - l.lower),
+                    None => 4.0 * rng.uniform(),
+                })
+                .collect();
+            let tool = chain.joint_frames_into(&q, &mut frames).translation.vector;
+            for (j, frame) in frames.iter().enumerate() {
+                let bound = reach_bound_after_m(&chain, j).unwrap();
+                let seen = frame.inverse_transform_point(&tool.into());
+                assert!(
+                    bound.distance_m(&seen) <= bound.radius_m + tol::COMPOSE,
+                    "joint {j}: {} > {}",
+                    bound.distance_m(&seen),
+                    bound.radius_m
+                );
+            }
+        }
+    }
 }

@@ -3,7 +3,7 @@
 
 use std::ops::ControlFlow;
 
-use modik_mapping::{ClosestSettings, ClosestTrack, reach_bound_m, track_closest_while};
+use modik_mapping::{ClosestSettings, ClosestTrack, track_closest_while};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
     LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index,
@@ -12,6 +12,7 @@ use modik_modular::{
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
 
+use crate::bound::{KeyBound, RunSoFar};
 use crate::cost::{CostSum, CostTerms, CostWeights};
 use crate::error::{Error, Result};
 use crate::sort::SortKey;
@@ -395,11 +396,16 @@ impl<'a> Evaluator<'a> {
             let followed = self.follow_prepared(configuration, prepared, None, None)?;
             return self.evaluation_of(configuration, &followed).map(Some);
         }
-        let bound = KeyBound::new(&prepared.placed, sort_by, self.settings.weights);
+        let bound = KeyBound::new(
+            &prepared.robot,
+            &prepared.placed,
+            sort_by,
+            self.settings.weights,
+        );
         if bound.rules_out(&RunSoFar::default(), threshold) {
             return Ok(None);
         }
-        let limit = bound.grows_with_samples().then_some((&bound, threshold));
+        let limit = bound.grows_with_samples().then_some((bound, threshold));
         let followed = self.follow_prepared(configuration, prepared, None, limit)?;
         if followed.run.trajectory.sample_count() < followed.placed.targets.len() {
             // Stopped by the limit.
@@ -501,7 +507,7 @@ impl<'a> Evaluator<'a> {
         configuration: &Configuration,
         prepared: Prepared,
         method: Option<Method>,
-        limit: Option<(&KeyBound, f64)>,
+        mut limit: Option<(KeyBound, f64)>,
     ) -> Result<Followed> {
         let label = || configuration.label(self.catalog, self.settings.label_style);
         let wrap = |error| Error::Configuration {
@@ -535,13 +541,17 @@ impl<'a> Evaluator<'a> {
                 )
             }
             Method::Track => {
-                let mut sum = limit.map(|_| CostSum::new(&robot));
+                let mut sum = limit.as_ref().map(|_| CostSum::new(&robot));
                 let mut so_far = RunSoFar::default();
                 let mut keep_going = |track: &ClosestTrack| {
-                    let (Some((bound, threshold)), Some(sum)) = (limit, sum.as_mut()) else {
+                    let (Some((bound, threshold)), Some(sum)) = (limit.as_mut(), sum.as_mut())
+                    else {
                         return ControlFlow::Continue(());
                     };
                     let k = track.len() - 1;
+                    if k == 0 {
+                        bound.start_at(&placed.chain, &placed.targets, track.joints(0));
+                    }
                     let error_m = track.samples()[k].error_m;
                     sum.add(track.joints(k), error_m);
                     so_far = RunSoFar {
@@ -550,7 +560,7 @@ impl<'a> Evaluator<'a> {
                         error_sum_m: so_far.error_sum_m + error_m,
                         error_max_m: so_far.error_max_m.max(error_m),
                     };
-                    if bound.rules_out(&so_far, threshold) {
+                    if bound.rules_out(&so_far, *threshold) {
                         ControlFlow::Break(())
                     } else {
                         ControlFlow::Continue(())
@@ -607,8 +617,13 @@ impl<'a> Evaluator<'a> {
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
         self.prepare(configuration)
             .map_or(f64::NEG_INFINITY, |prepared| {
-                KeyBound::new(&prepared.placed, sort_by, self.settings.weights)
-                    .value(&RunSoFar::default())
+                KeyBound::new(
+                    &prepared.robot,
+                    &prepared.placed,
+                    sort_by,
+                    self.settings.weights,
+                )
+                .value(&RunSoFar::default())
             })
     }
 
@@ -667,8 +682,6 @@ impl<'a> Evaluator<'a> {
     }
 }
 
-/// Operations of the paper's step from the first target to the second, at
-/// the increments the run took there.
 /// Evaluates one configuration of `catalog` on `path`: the pure function of
 /// SPEC §8. To evaluate many, build one [`Evaluator`].
 ///
@@ -685,111 +698,4 @@ pub fn evaluate(
     settings: &EvaluationSettings,
 ) -> Result<Evaluation> {
     Evaluator::new(catalog, path, settings)?.evaluate(configuration)
-}
-
-/// What the samples of a run tracked so far add up to.
-#[derive(Debug, Clone, Copy, Default)]
-struct RunSoFar {
-    /// Number of samples tracked.
-    samples: usize,
-    /// Their cost terms ([`CostSum`]).
-    terms: CostTerms,
-    /// The sum and the largest of their errors, m.
-    error_sum_m: f64,
-    error_max_m: f64,
-}
-
-/// Lower bounds of a configuration's key along its run: what the samples
-/// tracked so far cost, plus the least the samples still to come can add
-/// from the reach bound alone (see [`Evaluator::lower_bound`]).
-#[derive(Debug)]
-struct KeyBound {
-    sort_by: SortKey,
-    weights: CostWeights,
-    /// For k = 0..=N, over the samples s ≥ k still to come: `Σ d_s²`,
-    /// `Σ d_s` and `max d_s`, `d_s` the distance of target s beyond the reach
-    /// sphere (0 inside it, and everywhere for an unbounded reach).
-    rest: Vec<Rest>,
-}
-
-/// See [`KeyBound::rest`].
-#[derive(Debug, Clone, Copy, Default)]
-struct Rest {
-    squares: f64,
-    sum: f64,
-    max: f64,
-}
-
-/// Relative slack under which a bound is not trusted to exceed a key: the
-/// bound and the key sum the same non-negative numbers, but the reach terms
-/// of the samples to come are summed in another order, and reassociating a
-/// sum of N non-negative terms moves it by at most about N ε relative.
-fn sum_slack(samples: usize) -> f64 {
-    4.0 * f64::EPSILON * (samples as f64 + 1.0)
-}
-
-impl KeyBound {
-    fn new(placed: &Placed, sort_by: SortKey, weights: CostWeights) -> Self {
-        let reach = reach_bound_m(&placed.chain);
-        let mut rest = vec![Rest::default(); placed.targets.len() + 1];
-        for (k, target) in placed.targets.iter().enumerate().rev() {
-            let beyond = reach.map_or(0.0, |reach| {
-                let distance = reach.distance_m(target);
-                // The round-off of the forward kinematics (a few ulps of the
-                // lengths involved) may put the tool a hair outside the
-                // sphere.
-                let slack = 64.0
-                    * f64::EPSILON
-                    * (reach.centre_m.coords.norm() + reach.radius_m + distance);
-                (distance - reach.radius_m - slack).max(0.0)
-            });
-            let after = rest[k + 1];
-            rest[k] = Rest {
-                squares: after.squares + beyond * beyond,
-                sum: after.sum + beyond,
-                max: after.max.max(beyond),
-            };
-        }
-        Self {
-            sort_by,
-            weights,
-            rest,
-        }
-    }
-
-    /// Number of samples of the path.
-    fn samples(&self) -> usize {
-        self.rest.len() - 1
-    }
-
-    /// Whether tracking more samples can raise the bound: not for the
-    /// operation count, which no run changes.
-    fn grows_with_samples(&self) -> bool {
-        self.sort_by != SortKey::Operations
-    }
-
-    /// The bound once the samples of `so_far` are tracked.
-    fn value(&self, so_far: &RunSoFar) -> f64 {
-        let rest = self.rest[so_far.samples.min(self.samples())];
-        let terms = so_far.terms;
-        let error_term = terms.error + 0.5 * rest.squares;
-        match self.sort_by {
-            SortKey::Cost => CostTerms {
-                error: error_term,
-                ..terms
-            }
-            .weighted(&self.weights),
-            SortKey::Error => error_term,
-            SortKey::Actuation => terms.actuation,
-            SortKey::Inertia => terms.inertia,
-            SortKey::MeanError => (so_far.error_sum_m + rest.sum) / self.samples() as f64,
-            SortKey::MaxError => so_far.error_max_m.max(rest.max),
-            SortKey::Operations => f64::NEG_INFINITY,
-        }
-    }
-
-    /// Whether the key is certainly above `threshold` (see [`KeyBound::value`]).
-    fn rules_out(&self, so_far: &RunSoFar, threshold: f64) -> bool {
-        self.value(so_far) * (1.0 - sum_slack(self.samples())) > threshold
-    }
 }
