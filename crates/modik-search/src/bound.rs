@@ -5,6 +5,7 @@
 use modik_geometry::{Chain, JointKind, Pose};
 use modik_mapping::{reach_bound_after_m, reach_bound_m};
 use modik_modular::{ModularRobot, Placed};
+use modik_path::Path;
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::cost::{CostTerms, CostWeights};
@@ -66,14 +67,56 @@ fn sum_slack(samples: usize) -> f64 {
 /// that many times over and costs nothing a ranking would notice.
 const MOTION_SLACK: f64 = 1e-9;
 
+/// A ball holding every point of a path, placed with its first point: the
+/// placements only translate the path, so the ball of the placed targets is
+/// this one moved with their first point.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PathBall {
+    /// The centre less the first point, m.
+    centre_from_first_m: Vector3<f64>,
+    /// Radius, m.
+    radius_m: f64,
+}
+
+impl PathBall {
+    /// The ball about the centre of the points' bounding box (the radius
+    /// rounded up by a few ulps).
+    pub(crate) fn of(path: &Path) -> Self {
+        let points = path.points();
+        let first = points.first().map_or(Vector3::zeros(), |p| p.coords);
+        let (low, high) = points.iter().fold((first, first), |(low, high), p| {
+            (low.inf(&p.coords), high.sup(&p.coords))
+        });
+        let centre = (low + high) * 0.5;
+        let radius_m = points
+            .iter()
+            .map(|p| (p.coords - centre).norm())
+            .fold(0.0, f64::max);
+        Self {
+            centre_from_first_m: centre - first,
+            radius_m: radius_m * (1.0 + 16.0 * f64::EPSILON),
+        }
+    }
+}
+
 impl KeyBound {
+    /// The bound of `robot`'s key on its placed path, whose points lie in
+    /// `ball`.
     pub(crate) fn new(
         robot: &ModularRobot,
         placed: &Placed,
+        ball: &PathBall,
         sort_by: SortKey,
         weights: CostWeights,
     ) -> Self {
-        let reach = reach_bound_m(&placed.chain);
+        // Every target is within the reach sphere when the path's ball is:
+        // then no sample's distance beyond it is needed (each is 0).
+        let reach = reach_bound_m(&placed.chain).filter(|reach| {
+            placed.targets.first().is_some_and(|first| {
+                let centre = first.coords + ball.centre_from_first_m;
+                reach.distance_m(&Point3::from(centre)) + ball.radius_m > reach.radius_m
+            })
+        });
         let beyond_m: Vec<f64> = placed
             .targets
             .iter()
@@ -219,6 +262,11 @@ impl MotionCost {
             return None;
         }
         let modules = robot.modules();
+        // The tool seen from each joint's frame; unbounded behind an
+        // unlimited slide.
+        let after: Vec<_> = (0..chain.dof())
+            .map(|j| reach_bound_after_m(chain, j))
+            .collect();
         let mut joints = Vec::with_capacity(chain.dof());
         let mut carried = Vec::with_capacity(modules.len());
         for (j, joint) in chain.joints().iter().enumerate() {
@@ -228,17 +276,15 @@ impl MotionCost {
                 JointKind::Revolute => {
                     // The tool's distance from the axis (through the joint
                     // frame's origin) is at most its distance from that origin.
-                    let largest_lever = reach_bound_after_m(chain, j)
-                        .map_or(f64::INFINITY, |r| r.centre_m.coords.norm() + r.radius_m);
+                    let largest_lever =
+                        after[j].map_or(f64::INFINITY, |r| r.centre_m.coords.norm() + r.radius_m);
                     if largest_lever == 0.0 {
                         continue;
                     }
                     carried.clear();
                     for (i, module) in modules.iter().enumerate().skip(position + 1) {
-                        let last = robot.joints_of(i).end - 1;
-                        // The tool seen from the frame the centre of mass is
-                        // fixed in; unbounded behind an unlimited slide.
-                        if let Some(r) = reach_bound_after_m(chain, last) {
+                        // Seen from the frame the centre of mass is fixed in.
+                        if let Some(r) = after[robot.joints_of(i).end - 1] {
                             let apart = (r.centre_m.coords - module.centre_of_mass_m()).norm();
                             carried.push((apart + r.radius_m, module.mass_kg()));
                         }

@@ -12,7 +12,7 @@ use modik_modular::{
 use modik_path::{MapSettings, Path, PathMap, map_path};
 use serde::{Deserialize, Serialize};
 
-use crate::bound::{KeyBound, RunSoFar};
+use crate::bound::{KeyBound, PathBall, RunSoFar};
 use crate::cost::{CostSum, CostTerms, CostWeights};
 use crate::error::{Error, Result};
 use crate::sort::SortKey;
@@ -308,6 +308,8 @@ pub struct Evaluator<'a> {
     tracker: ClosestSettings,
     /// The reference operation counts, counted once.
     operations: ReferenceOperations,
+    /// A ball holding the path, for the reach bound.
+    ball: PathBall,
 }
 
 impl<'a> Evaluator<'a> {
@@ -340,6 +342,7 @@ impl<'a> Evaluator<'a> {
                 ..ClosestSettings::reference()
             },
             operations: ReferenceOperations::count(),
+            ball: PathBall::of(path),
         })
     }
 
@@ -399,6 +402,7 @@ impl<'a> Evaluator<'a> {
         let bound = KeyBound::new(
             &prepared.robot,
             &prepared.placed,
+            &self.ball,
             sort_by,
             self.settings.weights,
         );
@@ -620,6 +624,7 @@ impl<'a> Evaluator<'a> {
                 KeyBound::new(
                     &prepared.robot,
                     &prepared.placed,
+                    &self.ball,
                     sort_by,
                     self.settings.weights,
                 )
