@@ -278,6 +278,14 @@ pub fn search_shard(
     let style = settings.evaluation.label_style;
     let sort_by = settings.sort_by;
     let verify_all = settings.verify == Verify::All;
+    let screen = |configuration: &Configuration, threshold: f64| match evaluator.evaluate_below(
+        configuration,
+        sort_by,
+        threshold,
+    )? {
+        Some(screened) if verify_all => evaluator.verify(screened).map(Some),
+        screened => Ok(screened),
+    };
     let mut top = TopK::new(kept(settings));
     let (mut evaluated, mut covered, mut pruned) = (0u64, 0u64, 0u64);
     // Read by the progress callback between chunks, written by the sink.
@@ -288,14 +296,33 @@ pub fn search_shard(
     // first: the best of every length fill the selection early (the short
     // ones move least, the long ones reach furthest), and the bounds of the
     // rest can then prune them. The selection does not depend on the order.
-    let representatives = screening_order(catalog.len(), &range)
-        .inspect(|_| walked.set(walked.get() + 1))
-        .filter(|(c, _)| classifier.is_representative(c));
+    let (pilots, rests) = screening_parts(catalog.len(), &range);
+    let representatives = in_order(
+        catalog.len(),
+        pilots.into_iter().chain(rests.into_iter().rev()),
+    )
+    .inspect(|_| walked.set(walked.get() + 1))
+    .filter(|(c, _)| classifier.is_representative(c));
+    // A part of the enumeration prunes from the start by the pilot of the
+    // whole pool ([`pilot_floor`]); the whole enumeration has it in range.
+    // Its runs are not counted: `evaluated` and `pruned` count the part's
+    // own classes.
+    let floor = if settings.prune {
+        pilot_floor(catalog.len(), &range, &classifier, kept(settings), |c| {
+            screen(c, f64::INFINITY)
+                .ok()
+                .flatten()
+                .map(|e| sort_by.value(&e))
+        })
+    } else {
+        f64::INFINITY
+    };
     // The key of the worst kept result once the selection is full (+∞
-    // before): a configuration whose lower bound exceeds it cannot be kept,
-    // and is not evaluated. Written by the sink between chunks, read by the
-    // chunk's evaluations, so what is pruned does not depend on the threads.
-    let threshold = AtomicU64::new(f64::INFINITY.to_bits());
+    // before), or the floor if lower: a configuration whose lower bound
+    // exceeds it cannot be kept, and is not evaluated. Written by the sink
+    // between chunks, read by the chunk's evaluations, so what is pruned
+    // does not depend on the threads.
+    let threshold = AtomicU64::new(floor.to_bits());
     evaluate_streamed(
         representatives,
         |(configuration, _)| {
@@ -304,10 +331,7 @@ pub fn search_shard(
             } else {
                 f64::INFINITY
             };
-            match evaluator.evaluate_below(configuration, sort_by, threshold)? {
-                Some(screened) if verify_all => evaluator.verify(screened).map(Some),
-                screened => Ok(screened),
-            }
+            screen(configuration, threshold)
         },
         |(configuration, index), result| {
             covered += classifier.class_size(&configuration).unwrap_or(u64::MAX);
@@ -345,7 +369,7 @@ pub fn search_shard(
                 });
             }
             if let Some(worst) = top.worst_key() {
-                threshold.store(worst.to_bits(), AtomicOrdering::Relaxed);
+                threshold.store(worst.min(floor).to_bits(), AtomicOrdering::Relaxed);
             }
         },
         &mut |_| {
@@ -380,12 +404,11 @@ const SHORT_PILOT_MODULES: usize = 3;
 /// How many configurations of each longer length are screened first.
 const PILOT_PER_LENGTH: u64 = 64;
 
-/// The configurations of `range` of a pool of `n` modules with their
-/// enumeration indices: first those of up to [`SHORT_PILOT_MODULES`]
-/// modules and the first [`PILOT_PER_LENGTH`] of every longer length,
-/// shortest first, then the others longest first (each length in
-/// enumeration order).
-fn screening_order(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Configuration, u64)> {
+/// The parts of `range` of a pool of `n` modules, each within one length:
+/// the pilot (those of up to [`SHORT_PILOT_MODULES`] modules and the first
+/// [`PILOT_PER_LENGTH`] of every longer length) and the rest, both shortest
+/// first. The search screens the pilot, then the rest longest first.
+fn screening_parts(n: usize, range: &Range<u64>) -> (Vec<Range<u64>>, Vec<Range<u64>>) {
     // The index range of each length: P(n, 1), P(n, 2), … configurations.
     let mut pilots = Vec::with_capacity(n);
     let mut rests = Vec::with_capacity(n);
@@ -399,14 +422,25 @@ fn screening_order(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Config
         } else {
             PILOT_PER_LENGTH
         };
-        let split = part.start.saturating_add(pilot).min(part.end);
+        let split = part
+            .start
+            .saturating_add(pilot)
+            .min(part.end)
+            .max(part.start);
         pilots.push(part.start..split);
         rests.push(split..part.end);
         start = end;
     }
-    pilots
-        .into_iter()
-        .chain(rests.into_iter().rev())
+    (pilots, rests)
+}
+
+/// The configurations of the index ranges `parts` of a pool of `n`
+/// modules, in that order, with their enumeration indices.
+fn in_order(
+    n: usize,
+    parts: impl Iterator<Item = Range<u64>>,
+) -> impl Iterator<Item = (Configuration, u64)> {
+    parts
         .filter(|part| part.start < part.end)
         .flat_map(move |part| {
             let length = usize::try_from(part.end - part.start).unwrap_or(usize::MAX);
@@ -414,6 +448,49 @@ fn screening_order(n: usize, range: &Range<u64>) -> impl Iterator<Item = (Config
                 .take(length)
                 .zip(part)
         })
+}
+
+/// A key no configuration of the merged ranking exceeds, from the pilot of
+/// the whole enumeration ([`screening_parts`]) outside `range`: the
+/// `kept`-th best of their keys (`key` of each representative, counted for
+/// every member of its class), or +∞ when they are fewer. At least `kept`
+/// configurations have a key at most this, so one whose key exceeds it is
+/// not among the `kept` best; a part of a split search prunes by it from
+/// the start, where it would otherwise prune by the best of its own part
+/// alone (a part of only the longest configurations, say). Configurations
+/// whose `key` is `None` (an error, reported by the part that holds them)
+/// are left out.
+fn pilot_floor(
+    n: usize,
+    range: &Range<u64>,
+    classifier: &Classifier,
+    kept: usize,
+    key: impl Fn(&Configuration) -> Option<f64> + Sync,
+) -> f64 {
+    let total = configuration_count(n).unwrap_or(u64::MAX);
+    let (pilots, _) = screening_parts(n, &(0..total));
+    let outside = pilots.into_iter().flat_map(|part| {
+        [
+            part.start..part.end.min(range.start),
+            part.start.max(range.end)..part.end,
+        ]
+    });
+    let representatives: Vec<Configuration> = in_order(n, outside)
+        .map(|(c, _)| c)
+        .filter(|c| classifier.is_representative(c))
+        .collect();
+    let mut keys: Vec<(f64, u64)> = representatives
+        .par_iter()
+        .filter_map(|c| Some((key(c)?, classifier.class_size(c).unwrap_or(1))))
+        .collect();
+    keys.sort_by(|a, b| compare_keys(a.0, b.0));
+    let mut counted = 0u64;
+    keys.iter()
+        .find(|&&(_, members)| {
+            counted = counted.saturating_add(members);
+            counted >= kept as u64
+        })
+        .map_or(f64::INFINITY, |&(key, _)| key)
 }
 
 /// Joins the parts of a split search ([`search_shard`] with the same pool,

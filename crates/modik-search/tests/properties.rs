@@ -9,8 +9,8 @@ use std::collections::HashMap;
 
 use modik_modular::ModularRobot;
 use modik_search::{
-    Evaluation, EvaluationSettings, Evaluator, FollowMethod, SearchSettings, TopK, compare_keys,
-    search,
+    Evaluation, EvaluationSettings, Evaluator, FollowMethod, SearchSettings, Shard, ShardRanking,
+    TopK, compare_keys, merge, search, search_shard,
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
@@ -274,7 +274,9 @@ proptest! {
 }
 
 /// Pruning by lower bounds keeps exactly the top K of the exhaustive search
-/// of `catalog` on `path` by `sort_by`, and evaluates the rest.
+/// of `catalog` on `path` by `sort_by`, and evaluates the rest; so do 3 and
+/// 7 parts merged, each pruning by the pilot of the whole pool from the
+/// start.
 fn check_pruning(catalog: &Catalog, path: &Path, sort_by: modik_search::SortKey, top: usize) {
     let settings = SearchSettings {
         sort_by,
@@ -288,13 +290,36 @@ fn check_pruning(catalog: &Catalog, path: &Path, sort_by: modik_search::SortKey,
         path,
         &SearchSettings {
             prune: false,
-            ..settings
+            ..settings.clone()
         },
     )
     .unwrap();
     assert_eq!(exhaustive.pruned, 0);
     assert_eq!(pruned.results, exhaustive.results, "{sort_by}, top {top}");
     assert_eq!(pruned.evaluated + pruned.pruned, exhaustive.evaluated);
+    for count in [3, 7] {
+        let parts = split(catalog, path, &settings, count);
+        let merged = merge(catalog, path, &settings, parts).unwrap();
+        assert_eq!(
+            merged.results, exhaustive.results,
+            "{sort_by}, top {top}, {count} parts"
+        );
+    }
+}
+
+/// The `count` parts of the search of `catalog` on `path`.
+fn split(
+    catalog: &Catalog,
+    path: &Path,
+    settings: &SearchSettings,
+    count: u64,
+) -> Vec<ShardRanking> {
+    (0..count)
+        .map(|index| {
+            let shard = Shard::new(index, count).unwrap();
+            search_shard(catalog, path, settings, shard, &mut |_| {}).unwrap()
+        })
+        .collect()
 }
 
 proptest! {

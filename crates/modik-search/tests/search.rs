@@ -222,6 +222,35 @@ fn merged_shards_equal_one_search() {
     }
 }
 
+/// Issue 13: a part of a split search prunes by the pilot of the whole pool
+/// from the start: part 700 of 1000 of the benchmark pool
+/// (`catalogs/pool-10.toml`, 9864 configurations of all ten modules) keeps
+/// fewer than its ten best, since the short configurations of the pilot
+/// cost less than any of them (by its own best alone it would keep ten).
+#[test]
+fn a_part_prunes_by_the_pilot_of_the_whole_pool() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../catalogs/pool-10.toml"
+    ))
+    .unwrap();
+    let catalog = Catalog::from_toml_str(&text).unwrap();
+    let settings = SearchSettings {
+        top: 10,
+        verify: Verify::None,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let shard = Shard::new(700, 1000).unwrap();
+    let part = search_shard(&catalog, &curved(0.05), &settings, shard, &mut |_| {}).unwrap();
+    assert_eq!(part.range.end - part.range.start, 9864);
+    assert!(
+        part.evaluated + part.pruned >= 10,
+        "{} classes",
+        part.evaluated + part.pruned
+    );
+    assert!(part.results.len() < 10, "{} kept", part.results.len());
+}
+
 /// Issue 13: merge refuses parts that are not each shard of one split once.
 #[test]
 fn merge_refuses_missing_repeated_or_mixed_shards() {
