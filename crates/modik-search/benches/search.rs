@@ -9,6 +9,10 @@
 //!   verified.
 //! - `search/pool8/curved_dt0.01/two_threads`: a pool of 8 modules (109 600
 //!   configurations) on the curved sinusoid at dt = 0.01.
+//! - `search/pool10_first8/curved_dt0.01/two_threads`: the first 8 modules
+//!   of the benchmark pool `catalogs/pool-10.toml` (109 600 configurations,
+//!   masses 5–9 kg, so that tracked runs are stopped by the cost of moving
+//!   the tool) on the same path, top 10.
 //! - `search/configurations_per_second/pool_N`: throughput against pool size.
 
 #![allow(missing_docs, clippy::unwrap_used)]
@@ -141,6 +145,37 @@ fn pool8(c: &mut Criterion) {
     group.finish();
 }
 
+/// The first `n` modules of `catalogs/pool-10.toml`.
+fn benchmark_pool(n: usize) -> Catalog {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../catalogs/pool-10.toml"
+    ))
+    .unwrap();
+    let mut description = Catalog::from_toml_str(&text).unwrap().description();
+    description.modules.truncate(n);
+    Catalog::from_description(description).unwrap()
+}
+
+fn pool10_first8(c: &mut Criterion) {
+    let catalog = benchmark_pool(8);
+    let path = curved(0.01);
+    let settings = SearchSettings {
+        top: 10,
+        ..SearchSettings::for_catalog(&catalog)
+    };
+    let mut group = c.benchmark_group("search/pool10_first8/curved_dt0.01");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(20));
+    group.throughput(Throughput::Elements(configuration_count(8).unwrap()));
+    group.bench_function("two_threads", |b| {
+        on_threads(2, || {
+            b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+        });
+    });
+    group.finish();
+}
+
 fn throughput(c: &mut Criterion) {
     let path = curved(0.01);
     let mut group = c.benchmark_group("search/configurations_per_second");
@@ -165,5 +200,12 @@ fn throughput(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, simple_robot, three_stage, pool8, throughput);
+criterion_group!(
+    benches,
+    simple_robot,
+    three_stage,
+    pool8,
+    pool10_first8,
+    throughput
+);
 criterion_main!(benches);
