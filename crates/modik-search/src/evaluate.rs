@@ -378,9 +378,13 @@ impl<'a> Evaluator<'a> {
     /// `threshold`: `None` then. Before anything is followed,
     /// [`Evaluator::lower_bound`] may show it; a configuration the exact
     /// tracker screens is also stopped after the first sample at which what
-    /// the samples so far cost ([`CostSum`]), with the reach bound of the
-    /// samples still to come, exceeds `threshold` (every term only grows
-    /// from sample to sample).
+    /// the samples so far cost ([`CostSum`]), with the least the samples
+    /// still to come can add, exceeds `threshold` (every term only grows
+    /// from sample to sample): their reach bound, and for the cost, once
+    /// the first sample is tracked, the least that moving the tool from
+    /// where it was then to each later target costs (or the error of not
+    /// getting there), from the masses, inertias and axes of the
+    /// configuration.
     ///
     /// # Errors
     /// As [`Evaluator::evaluate`].
@@ -609,7 +613,7 @@ impl<'a> Evaluator<'a> {
     /// A lower bound on `sort_by`'s key of every evaluation of
     /// `configuration` (screened or verified, by any method), from its reach
     /// alone, without following the path: the tool stays within the sphere
-    /// of [`reach_bound_m`] (every slide within its range, as every method
+    /// of [`modik_mapping::reach_bound_m`] (every slide within its range, as every method
     /// keeps it), so each sample's error is at least the target's distance
     /// beyond that sphere, `d_k`. Then the error term is at least `½ Σ d_k²`,
     /// the cost at least the weighted error term (the other terms are
