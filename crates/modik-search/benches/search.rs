@@ -126,23 +126,30 @@ fn three_stage(c: &mut Criterion) {
     group.finish();
 }
 
-fn pool8(c: &mut Criterion) {
-    let catalog = pool(8);
+/// `search` of `catalog` on the curved sinusoid at dt = 0.01, top `top`,
+/// on two threads, as the bench `group`/two_threads.
+fn two_threads(c: &mut Criterion, group: &str, catalog: &Catalog, top: usize) {
     let path = curved(0.01);
     let settings = SearchSettings {
-        top: 20,
-        ..SearchSettings::for_catalog(&catalog)
+        top,
+        ..SearchSettings::for_catalog(catalog)
     };
-    let mut group = c.benchmark_group("search/pool8/curved_dt0.01");
+    let mut group = c.benchmark_group(group);
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(20));
-    group.throughput(Throughput::Elements(configuration_count(8).unwrap()));
+    group.throughput(Throughput::Elements(
+        configuration_count(catalog.len()).unwrap(),
+    ));
     group.bench_function("two_threads", |b| {
         on_threads(2, || {
-            b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
+            b.iter(|| black_box(search(catalog, &path, &settings).unwrap()));
         });
     });
     group.finish();
+}
+
+fn pool8(c: &mut Criterion) {
+    two_threads(c, "search/pool8/curved_dt0.01", &pool(8), 20);
 }
 
 /// The first `n` modules of `catalogs/pool-10.toml`.
@@ -158,22 +165,12 @@ fn benchmark_pool(n: usize) -> Catalog {
 }
 
 fn pool10_first8(c: &mut Criterion) {
-    let catalog = benchmark_pool(8);
-    let path = curved(0.01);
-    let settings = SearchSettings {
-        top: 10,
-        ..SearchSettings::for_catalog(&catalog)
-    };
-    let mut group = c.benchmark_group("search/pool10_first8/curved_dt0.01");
-    group.sample_size(10);
-    group.measurement_time(Duration::from_secs(20));
-    group.throughput(Throughput::Elements(configuration_count(8).unwrap()));
-    group.bench_function("two_threads", |b| {
-        on_threads(2, || {
-            b.iter(|| black_box(search(&catalog, &path, &settings).unwrap()));
-        });
-    });
-    group.finish();
+    two_threads(
+        c,
+        "search/pool10_first8/curved_dt0.01",
+        &benchmark_pool(8),
+        10,
+    );
 }
 
 fn throughput(c: &mut Criterion) {

@@ -408,16 +408,14 @@ fn smallest_principal_moment(inertia: &Matrix3<f64>) -> f64 {
 mod tests {
     #![allow(clippy::unwrap_used)]
 
-    use modik_modular::{
-        Catalog, CatalogDescription, Configuration, JointStart, ModuleDescription, Placement,
-        SlotDescription,
-    };
+    use modik_modular::{Catalog, Configuration, JointStart, ModuleDescription, Placement};
     use modik_path::{Interval, Parametric, Path, Sampling};
     use proptest::prelude::*;
 
     use super::*;
     use crate::cost::CostSum;
     use crate::evaluate::{EvaluationSettings, Evaluator, Method};
+    use crate::test_common::random_catalog;
 
     /// A module of any kind about any axis, with a mass, an inertia, a
     /// centre of mass and an end-effector offset drawn apart, limited or
@@ -453,34 +451,7 @@ mod tests {
     }
 
     fn catalog() -> impl Strategy<Value = Catalog> {
-        let slot = (
-            prop::array::uniform3(-0.3..0.3f64),
-            prop::array::uniform3(-0.8..0.8f64),
-        )
-            .prop_map(|(translation_m, rotation_vector_rad)| SlotDescription {
-                translation_m,
-                rotation_vector_rad,
-            });
-        (
-            prop::collection::vec(module(), 1..=5),
-            prop::collection::vec(slot, 5),
-        )
-            .prop_map(|(modules, slots)| {
-                let modules = modules
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, m)| ModuleDescription {
-                        label: (i + 1).to_string(),
-                        ..m
-                    })
-                    .collect();
-                Catalog::from_description(CatalogDescription {
-                    name: "random".to_owned(),
-                    slots,
-                    modules,
-                })
-                .unwrap()
-            })
+        random_catalog(module(), 1..=5)
     }
 
     proptest! {

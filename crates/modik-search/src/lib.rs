@@ -10,6 +10,9 @@ mod pipeline;
 mod search;
 mod sort;
 mod stream;
+#[cfg(test)]
+#[path = "../tests/common/mod.rs"]
+mod test_common;
 mod threads;
 mod topk;
 

@@ -3,9 +3,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-use modik_modular::{
-    Catalog, Configuration, JointStart, ModularRobot, ModuleDescription, SlotDescription,
-};
+use modik_modular::{Catalog, Configuration, JointStart, ModularRobot, ModuleDescription};
 use modik_path::nalgebra::{Point3, Vector3};
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
 use modik_search::{
@@ -15,7 +13,7 @@ use modik_testkit::tol;
 use proptest::prelude::*;
 
 mod common;
-use common::numbered_catalog;
+use common::{pool_10, random_catalog};
 
 /// The tracker's tolerance: a sample is followed when its error is below it.
 const REACH_M: f64 = 1e-9;
@@ -52,19 +50,7 @@ fn module_description() -> impl Strategy<Value = ModuleDescription> {
 
 /// A catalog of 2 to 4 modules with a slot of any pose per position.
 fn catalog() -> impl Strategy<Value = Catalog> {
-    let slot = (
-        prop::array::uniform3(-0.3..0.3f64),
-        prop::array::uniform3(-0.8..0.8f64),
-    )
-        .prop_map(|(translation_m, rotation_vector_rad)| SlotDescription {
-            translation_m,
-            rotation_vector_rad,
-        });
-    (
-        prop::collection::vec(module_description(), 2..=4),
-        prop::collection::vec(slot, 4),
-    )
-        .prop_map(|(modules, slots)| numbered_catalog(modules, slots))
+    random_catalog(module_description(), 2..=4)
 }
 
 /// Smallest singular value of the position Jacobian (the `min(3, n)`-th)
@@ -409,12 +395,7 @@ proptest! {
 /// the key.
 #[test]
 fn a_tracked_run_is_stopped_part_way_by_every_key() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../catalogs/pool-10.toml"
-    ))
-    .unwrap();
-    let catalog = Catalog::from_toml_str(&text).unwrap();
+    let catalog = pool_10();
     let path = Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt: 0.05 }).unwrap();
     let settings = EvaluationSettings::for_catalog(&catalog);
     let evaluator = Evaluator::new(&catalog, &path, &settings).unwrap();

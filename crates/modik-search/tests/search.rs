@@ -19,6 +19,8 @@ use modik_search::{
 };
 use modik_testkit::tol;
 
+mod common;
+
 fn curved(dt: f64) -> Path {
     Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt }).unwrap()
 }
@@ -229,12 +231,7 @@ fn merged_shards_equal_one_search() {
 /// cost less than any of them (by its own best alone it would keep ten).
 #[test]
 fn a_part_prunes_by_the_pilot_of_the_whole_pool() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../catalogs/pool-10.toml"
-    ))
-    .unwrap();
-    let catalog = Catalog::from_toml_str(&text).unwrap();
+    let catalog = common::pool_10();
     let settings = SearchSettings {
         top: 10,
         verify: Verify::None,
