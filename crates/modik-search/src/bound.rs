@@ -38,9 +38,6 @@ pub(crate) struct KeyBound {
     /// For k = 0..=N, over the samples s ≥ k still to come: `Σ d_s²`,
     /// `Σ d_s`, `max d_s`, and the least weighted cost they add.
     rest: Vec<Rest>,
-    /// The cost of moving the tool, for the cost key; `None` for the other
-    /// keys and when some joint moves the tool at no cost.
-    motion: Option<MotionCost>,
 }
 
 /// See [`KeyBound::rest`].
@@ -100,10 +97,9 @@ impl PathBall {
 }
 
 impl KeyBound {
-    /// The bound of `robot`'s key on its placed path, whose points lie in
-    /// `ball`.
+    /// The bound of a configuration's key on its placed path (`placed`),
+    /// whose points lie in `ball`.
     pub(crate) fn new(
-        robot: &ModularRobot,
         placed: &Placed,
         ball: &PathBall,
         sort_by: SortKey,
@@ -143,15 +139,11 @@ impl KeyBound {
                 cost: after.cost + weights.error * 0.5 * beyond * beyond,
             };
         }
-        let motion = (sort_by == SortKey::Cost)
-            .then(|| MotionCost::new(robot, &placed.chain, weights))
-            .flatten();
         Self {
             sort_by,
             weights,
             beyond_m,
             rest,
-            motion,
         }
     }
 
@@ -167,21 +159,23 @@ impl KeyBound {
     }
 
     /// Tightens the cost the samples after the first can add, once the
-    /// first is tracked: the run's joint displacements count from its joint
-    /// values `q_first` (where the tool of `chain` was at `tool_first`), so
-    /// that every later sample costs at least [`MotionCost`]'s bound of
-    /// moving the tool from there to its target (or of the error left), and
-    /// at least its reach bound.
-    pub(crate) fn start_at(&mut self, chain: &Chain, targets: &[Point3<f64>], q_first: &[f64]) {
-        let Some(motion) = &self.motion else {
+    /// first is tracked: the displacements of a run of `robot` on its placed
+    /// path (`placed`) count from the first sample's joint values
+    /// `q_first`, so that every later sample costs at least [`MotionCost`]'s
+    /// bound of moving the tool from where it was then to its target (or of
+    /// the error left), and at least its reach bound.
+    pub(crate) fn start_at(&mut self, robot: &ModularRobot, placed: &Placed, q_first: &[f64]) {
+        if self.sort_by != SortKey::Cost {
             return;
-        };
-        let Some(model) = motion.at(chain, q_first) else {
+        }
+        let Some(model) = MotionCost::new(robot, &placed.chain, self.weights)
+            .and_then(|motion| motion.at(&placed.chain, q_first))
+        else {
             return;
         };
         for k in (1..self.samples()).rev() {
             let reach = self.weights.error * 0.5 * self.beyond_m[k].powi(2);
-            let moved = model.least_cost(&targets[k]);
+            let moved = model.least_cost(&placed.targets[k]);
             self.rest[k].cost = self.rest[k + 1].cost + reach.max(moved);
         }
     }

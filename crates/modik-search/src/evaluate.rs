@@ -403,13 +403,7 @@ impl<'a> Evaluator<'a> {
             let followed = self.follow_prepared(configuration, prepared, None, None)?;
             return self.evaluation_of(configuration, &followed).map(Some);
         }
-        let bound = KeyBound::new(
-            &prepared.robot,
-            &prepared.placed,
-            &self.ball,
-            sort_by,
-            self.settings.weights,
-        );
+        let bound = KeyBound::new(&prepared.placed, &self.ball, sort_by, self.settings.weights);
         if bound.rules_out(&RunSoFar::default(), threshold) {
             return Ok(None);
         }
@@ -558,7 +552,7 @@ impl<'a> Evaluator<'a> {
                     };
                     let k = track.len() - 1;
                     if k == 0 {
-                        bound.start_at(&placed.chain, &placed.targets, track.joints(0));
+                        bound.start_at(&robot, &placed, track.joints(0));
                     }
                     let error_m = track.samples()[k].error_m;
                     sum.add(track.joints(k), error_m);
@@ -625,14 +619,8 @@ impl<'a> Evaluator<'a> {
     pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
         self.prepare(configuration)
             .map_or(f64::NEG_INFINITY, |prepared| {
-                KeyBound::new(
-                    &prepared.robot,
-                    &prepared.placed,
-                    &self.ball,
-                    sort_by,
-                    self.settings.weights,
-                )
-                .value(&RunSoFar::default())
+                KeyBound::new(&prepared.placed, &self.ball, sort_by, self.settings.weights)
+                    .value(&RunSoFar::default())
             })
     }
 
