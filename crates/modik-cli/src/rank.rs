@@ -250,7 +250,7 @@ fn say_before_doing(
     let per_second = timed as f64 / started.elapsed().as_secs_f64().max(1e-9) * threads as f64;
     let estimate = Duration::from_secs_f64((count as f64 / per_second).min(1e15));
     let said = format!(
-        "{count} configurations at about {per_second:.0} a second on {threads} threads (timed on {timed}): up to {} (identical ones are evaluated once, so it may take less)",
+        "{count} configurations at about {per_second:.0} a second on {threads} threads (timed on {timed}): up to {} (identical ones are evaluated once, and bounds skip or stop many, so it may take far less)",
         HumanDuration(estimate)
     );
     let limit = args.max_configurations.unwrap_or(MAX_CONFIGURATIONS);
