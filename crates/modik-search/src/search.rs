@@ -130,9 +130,10 @@ pub struct Ranking {
     /// Number of configurations of the pool, all of which were covered.
     pub configurations: u64,
     /// Number of evaluations actually run (fewer than `configurations` when
-    /// identical configurations were evaluated once, or bounds pruned some).
-    /// Depends on how a split search was split (each part prunes by its own
-    /// best), unlike the results.
+    /// identical configurations were evaluated once, or bounds pruned some),
+    /// not counting the pilot each part of a split search screens to prune
+    /// by. Depends on how a split search was split (each part prunes by its
+    /// own best and that pilot), unlike the results.
     pub evaluated: u64,
     /// Configurations (representatives of classes) not evaluated, or whose
     /// tracked run was stopped part-way, because a lower bound on their key
@@ -208,7 +209,8 @@ pub struct ShardRanking {
     /// Configurations covered: those of the classes whose representative
     /// is in the part (members of a class may lie in other parts).
     pub covered: u64,
-    /// Evaluations run.
+    /// Evaluations of the part's own classes run (the whole pool's pilot
+    /// screened to prune by is not counted).
     pub evaluated: u64,
     /// Representatives not evaluated, or stopped part-way, because a lower
     /// bound on their key ([`Evaluator::evaluate_below`]) showed they could
