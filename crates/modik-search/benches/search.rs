@@ -17,6 +17,9 @@
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -154,12 +157,7 @@ fn pool8(c: &mut Criterion) {
 
 /// The first `n` modules of `catalogs/pool-10.toml`.
 fn benchmark_pool(n: usize) -> Catalog {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../catalogs/pool-10.toml"
-    ))
-    .unwrap();
-    let mut description = Catalog::from_toml_str(&text).unwrap().description();
+    let mut description = common::pool_10().description();
     description.modules.truncate(n);
     Catalog::from_description(description).unwrap()
 }
