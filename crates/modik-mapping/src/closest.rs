@@ -432,8 +432,9 @@ impl<'a> Solver<'a> {
             if iterations == budget {
                 break SampleStatus::IterationLimit;
             }
-            held_joints = self.hold(&error);
-            if self.is_stationary(&error) {
+            let stationary;
+            (held_joints, stationary) = self.hold(&error, error_m);
+            if stationary {
                 break SampleStatus::Closest;
             }
             iterations += 1;
@@ -475,32 +476,34 @@ impl<'a> Solver<'a> {
     }
 
     /// Frees every joint but those at an end of their range that the
-    /// descent direction `g = Jᵀ e` pushes out of it; returns how many are
-    /// held.
-    fn hold(&mut self, error: &Vector3<f64>) -> usize {
+    /// descent direction `g = Jᵀ e` pushes out of it. Returns how many are
+    /// held, and whether the free joints cannot reduce the error (of
+    /// length `error_m`) to first order: the error is orthogonal to their
+    /// columns, `|J_Fᵀ e| ≤ c |J_F| |e|` with `c` = [`STATIONARY_COSINE`]
+    /// (`|J_F|` the Frobenius norm).
+    fn hold(&mut self, error: &Vector3<f64>, error_m: f64) -> (usize, bool) {
+        let (mut held, mut gradient, mut columns) = (0, 0.0, 0.0);
         for j in 0..self.q.len() {
-            let g = self.column(j).dot(error);
-            self.free[j] = match self.limits[j] {
+            let c = self.column(j);
+            let g = c.dot(error);
+            let free = match self.limits[j] {
                 Some(l) => {
                     !((self.q[j] <= l.lower && g < 0.0) || (self.q[j] >= l.upper && g > 0.0))
                 }
                 None => true,
             };
+            self.free[j] = free;
+            if free {
+                gradient += g * g;
+                columns += c.norm_squared();
+            } else {
+                held += 1;
+            }
         }
-        self.free.iter().filter(|&&f| !f).count()
-    }
-
-    /// Whether the free joints cannot reduce the error to first order: the
-    /// error is orthogonal to their columns, `|J_Fᵀ e| ≤ c |J_F| |e|` with
-    /// `c` = [`STATIONARY_COSINE`] (`|J_F|` the Frobenius norm).
-    fn is_stationary(&self, error: &Vector3<f64>) -> bool {
-        let (mut gradient, mut columns) = (0.0, 0.0);
-        for j in (0..self.q.len()).filter(|&j| self.free[j]) {
-            let c = self.column(j);
-            gradient += c.dot(error).powi(2);
-            columns += c.norm_squared();
-        }
-        gradient.sqrt() <= STATIONARY_COSINE * columns.sqrt() * error.norm()
+        (
+            held,
+            gradient.sqrt() <= STATIONARY_COSINE * columns.sqrt() * error_m,
+        )
     }
 
     /// One bounded step from `q` towards removing `error` with relative
