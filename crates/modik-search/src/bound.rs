@@ -323,10 +323,14 @@ impl MotionCost {
         if slack.is_nan() || slack >= 0.5 {
             return None;
         }
-        let factor = compliance.cholesky()?;
+        // C = L Lᵀ, so rᵀ C⁻¹ r = |L⁻¹ r|²: one matrix product per sample.
+        let inverse_factor = compliance
+            .cholesky()?
+            .l()
+            .solve_lower_triangular(&Matrix3::identity())?;
         Some(MotionModel {
             tool_first: tool,
-            factor,
+            inverse_factor,
             keep: 1.0 - slack,
         })
     }
@@ -336,7 +340,8 @@ impl MotionCost {
 /// sample.
 struct MotionModel {
     tool_first: Vector3<f64>,
-    factor: nalgebra::Cholesky<f64, nalgebra::U3>,
+    /// `L⁻¹`, `L` the Cholesky factor of `C`.
+    inverse_factor: Matrix3<f64>,
     keep: f64,
 }
 
@@ -344,9 +349,7 @@ impl MotionModel {
     /// `½ rᵀ C⁻¹ r` for the target `target`, less the rounding margin.
     fn least_cost(&self, target: &Point3<f64>) -> f64 {
         let r = target.coords - self.tool_first;
-        let mut y = r;
-        self.factor.l().solve_lower_triangular_mut(&mut y);
-        0.5 * y.norm_squared() * self.keep
+        0.5 * (self.inverse_factor * r).norm_squared() * self.keep
     }
 }
 
