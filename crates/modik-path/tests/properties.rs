@@ -45,6 +45,22 @@ impl PlanarCurve {
         Point3::from(self.centre + a * b1 + sense * b * b2)
     }
 
+    /// The largest curvature `|a′b″ − b′a″| / (a′² + b′²)^{3/2}` over a grid
+    /// of 10,001 parameters spanning `[0, t_end]` (at most 6e-4 apart), 1/m.
+    fn max_curvature(&self) -> f64 {
+        let (r, h, phi) = (self.radii, self.harmonics, self.phases);
+        (0..=10_000)
+            .map(|i| {
+                let t = self.t_end * f64::from(i) / 10_000.0;
+                let da = -r.0 * t.sin() - 2.0 * h.0 * (2.0 * t + phi.0).sin();
+                let dda = -r.0 * t.cos() - 4.0 * h.0 * (2.0 * t + phi.0).cos();
+                let db = r.1 * t.cos() + 3.0 * h.1 * (3.0 * t + phi.1).cos();
+                let ddb = -r.1 * t.sin() - 9.0 * h.1 * (3.0 * t + phi.1).sin();
+                (da * ddb - db * dda).abs() / (da * da + db * db).powf(1.5)
+            })
+            .fold(0.0, f64::max)
+    }
+
     fn path(&self, sampling: &Sampling) -> Path {
         let curve = Parametric::new(Interval::new(0.0, self.t_end), |t| self.point(t));
         Path::from_curve(&curve, sampling).unwrap()
@@ -117,9 +133,15 @@ proptest! {
         prop_assert!(replay.error.max_m <= tol::REPLAY, "max error {}", replay.error.max_m);
     }
 
+    /// On curves where the largest step is small against the curvature
+    /// (`dt κ ≤ 0.02`, the regime `tol::CONVERGENCE_ORDER` is derived for):
+    /// the harmonics can nearly cancel the ellipse's speed (a near-cusp, κ in
+    /// the thousands), where the first-order error is not yet linear at these
+    /// steps.
     #[test]
     fn first_order_error_shrinks_linearly_with_dt(
-        curve in planar_curve(0.2),
+        curve in planar_curve(0.2)
+            .prop_filter("dt κ ≤ 0.02 at the largest step", |c| 0.004 * c.max_curvature() <= 0.02),
         d in 0.5..2.0f64,
     ) {
         let steps = [0.004, 0.002, 0.001];
