@@ -208,7 +208,9 @@ const NUDGE_GAIN: f64 = 1e-9;
 /// step reduces it any more ([`SampleStatus::Closest`]: the target is out
 /// of reach, and the error is the distance to the closest point reached) or
 /// at the iteration limit. Every reported error is `|x_k − p(q_k)|` of the
-/// reported joint values, and every joint value lies within its range.
+/// reported joint values, every joint value lies within its range, and no
+/// sample ends farther from its target than the point it started from (the
+/// previous sample's, `q_start`'s for the first).
 ///
 /// # Errors
 /// [`Error::InvalidSetting`], [`Error::DofMismatch`],

@@ -11,6 +11,7 @@ use modik_mapping::{
 };
 use modik_path::{Path, Sampling};
 use modik_testkit::tol;
+use proptest::prelude::*;
 
 fn chain(elements: Vec<ChainElement>) -> Chain {
     Chain::try_from(ChainDescription { elements }).unwrap()
@@ -314,4 +315,56 @@ fn a_chain_without_joints_reports_a_zero_sigma_min() {
         assert_eq!(sample.status, SampleStatus::Closest);
     }
     assert!((track.samples()[0].error_m - 0.375).abs() <= tol::REPLAY);
+}
+
+/// A joint of a random chain: a slide limited to ±0.5 m or a hinge limited
+/// to ±2 rad or unlimited, about any axis, after a link of up to 0.5 m.
+fn joint() -> impl Strategy<Value = [ChainElement; 2]> {
+    (
+        0..3u8,
+        modik_testkit::unit_vector(),
+        modik_testkit::vector(0.5),
+    )
+        .prop_map(|(kind, axis, offset)| {
+            let axis = [axis.x, axis.y, axis.z];
+            let element = match kind {
+                0 => slide(axis, Some([-0.5, 0.5])),
+                1 => ChainElement::Revolute {
+                    name: "r".into(),
+                    axis,
+                    limits_rad: Some([-2.0, 2.0]),
+                },
+                _ => hinge(axis),
+            };
+            [link(offset.x, offset.y, offset.z), element]
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// No sample ends farther from its target than the point it started
+    /// from, the previous sample's (`q_start`'s for the first): every
+    /// accepted step brings the tool closer, and a nudge stands only when
+    /// it ends closer. Exact: both sides are the same computed distance.
+    #[test]
+    fn no_sample_ends_farther_from_its_target_than_it_started(
+        joints in prop::collection::vec(joint(), 1..=5),
+        tool in modik_testkit::vector(0.3),
+        targets in prop::collection::vec(modik_testkit::vector(1.5), 12),
+    ) {
+        let mut elements: Vec<ChainElement> = joints.into_iter().flatten().collect();
+        elements.push(link(tool.x, tool.y, tool.z));
+        let chain = chain(elements);
+        let targets: Vec<Point3<f64>> = targets.into_iter().map(Point3::from).collect();
+        let q_start = vec![0.0; chain.dof()];
+        let track = track_closest(&chain, &targets, &q_start, &ClosestSettings::reference()).unwrap();
+        let mut from = Point3::from(chain.forward_kinematics(&q_start).translation.vector);
+        for (k, target) in targets.iter().enumerate() {
+            let started_m = (target - from).norm();
+            let ended_m = track.samples()[k].error_m;
+            prop_assert!(ended_m <= started_m, "sample {}: ended {} m away, started {} m", k, ended_m, started_m);
+            from = track.achieved_m()[k];
+        }
+    }
 }
