@@ -10,10 +10,10 @@ import numpy.typing as npt
 __version__: str
 
 ArrayLike = npt.ArrayLike
-SortKey = Literal["cost", "actuation", "inertia", "error", "mean-error", "max-error", "operations"]
+SortKey = Literal["feasible", "cost", "actuation", "inertia", "error", "mean-error", "max-error", "operations"]
 Method = Literal["auto", "simple-ik", "planar", "track"]
 Placement = Literal["absolute", "path-at-tool", "tool-at-path"]
-Start = Literal["lower", "middle"]
+Start = Literal["free", "lower", "middle"]
 Mode = Literal["newton", "closed-loop", "open-loop"]
 Limits = Literal["enforce", "report", "reject"]
 CurveName = Literal["curved-sinusoid", "circle", "planar-sinusoid", "arm-sinusoid"]
@@ -103,13 +103,14 @@ def rank(
     path: Union[Path, ArrayLike],
     *,
     top: Optional[int] = None,
-    sort_by: SortKey = "cost",
+    sort_by: SortKey = "feasible",
     weights: Optional[Mapping[str, float]] = None,
     method: Method = "auto",
     placement: Placement = "absolute",
-    start: Start = "lower",
-    verify: Union[int, Literal["all", "none"]] = 10,
+    start: Start = "free",
+    verify: Union[int, Literal["all", "none"]] = "all",
     dedup: bool = True,
+    tolerance: float = 1e-6,
     shard: Optional[Tuple[int, int]] = None,
     threads: Optional[int] = None,
     max_configurations: Optional[int] = None,

@@ -47,6 +47,7 @@ struct Options<'a> {
     start: &'a str,
     verify: VerifyArg,
     dedup: bool,
+    tolerance: f64,
 }
 
 impl Options<'_> {
@@ -75,10 +76,12 @@ impl Options<'_> {
             }
         };
         evaluation.start = match self.start {
+            "free" => JointStart::Free,
             "lower" => JointStart::Lower,
             "middle" => JointStart::Middle,
-            other => return Err(unknown("start", other, "lower or middle")),
+            other => return Err(unknown("start", other, "free, lower or middle")),
         };
+        evaluation.reach_tol_m = self.tolerance;
         let mut weights = CostWeights::paper();
         for (name, value) in self.weights.unwrap_or_default() {
             match name.as_str() {
@@ -110,7 +113,10 @@ fn unknown(what: &str, value: &str, expected: &str) -> PyErr {
 
 /// Ranks every configuration of `catalog` on `path` (a `Path` or an
 /// `(n, 3)` array), as `modik rank` does, and returns the results: a list
-/// of dicts with the fields of docs/search-json.md, best first.
+/// of dicts with the fields of docs/search-json.md, best first. The
+/// defaults are the command line's: feasibility first (`sort_by`), a free
+/// start, every configuration verified by the exact tracker, a point
+/// followed within `tolerance` (1e-6 m).
 ///
 /// With `shard=(i, n)`, ranks only part i of n of the configurations and
 /// returns the part as a JSON string (the `modik-rank-part/1` document
@@ -121,9 +127,10 @@ fn unknown(what: &str, value: &str, expected: &str) -> PyErr {
 /// core). The GIL is released while ranking.
 #[pyfunction]
 #[pyo3(signature = (
-    catalog, path, *, top = None, sort_by = "cost", weights = None, method = "auto",
-    placement = "absolute", start = "lower", verify = VerifyArg::Best(10), dedup = true,
-    shard = None, threads = None, max_configurations = None
+    catalog, path, *, top = None, sort_by = "feasible", weights = None, method = "auto",
+    placement = "absolute", start = "free", verify = VerifyArg::Named("all".to_owned()),
+    dedup = true, tolerance = modik_search::FOLLOW_TOL_M, shard = None, threads = None,
+    max_configurations = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn rank(
@@ -138,6 +145,7 @@ pub fn rank(
     start: &str,
     verify: VerifyArg,
     dedup: bool,
+    tolerance: f64,
     shard: Option<(u64, u64)>,
     threads: Option<usize>,
     max_configurations: Option<u64>,
@@ -166,6 +174,7 @@ pub fn rank(
         start,
         verify,
         dedup,
+        tolerance,
     };
     let settings = options.settings(pool, total)?;
     let inputs = RankingInputs {

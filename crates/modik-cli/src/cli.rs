@@ -141,6 +141,11 @@ pub enum PlacementName {
 /// Where joints start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum StartName {
+    /// Not pinned: the exact tracker solves the first point from seeds
+    /// over the joint ranges and tracks from up to 6 of the solutions
+    /// (SPEC §6.1); the other methods and the placement start at the
+    /// middle.
+    Free,
     /// The lower end of each range (0 when unlimited).
     Lower,
     /// The middle of each range (0 when unlimited).
@@ -158,9 +163,15 @@ pub struct RankArgs {
     /// Keep the best K configurations, K ≥ 1 (default: all).
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
     pub top: Option<u64>,
-    /// What to rank by, smallest first.
-    #[arg(long, value_name = "KEY", default_value = "cost", value_parser = parse_sort_key)]
+    /// What to rank by, smallest first: `feasible` puts the configurations
+    /// that follow the path first, by cost, then the rest by their largest
+    /// error.
+    #[arg(long, value_name = "KEY", default_value = "feasible", value_parser = parse_sort_key)]
     pub sort_by: SortKey,
+    /// A configuration follows the path when every point is within this
+    /// distance, m.
+    #[arg(long, value_name = "M", default_value_t = modik_search::FOLLOW_TOL_M, allow_negative_numbers = true)]
+    pub tolerance: f64,
     /// Also write the ranking as JSON (schema: docs/search-json.md).
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
@@ -170,15 +181,17 @@ pub struct RankArgs {
     /// How configurations are screened.
     #[arg(long, value_enum, default_value = "auto")]
     pub method: MethodName,
-    /// How many of the best screened configurations the exact tracker
-    /// verifies: a number, `all` or `none`.
-    #[arg(long, value_name = "K", default_value = "10", value_parser = parse_verify)]
+    /// Which configurations the exact tracker verifies: `all` (the
+    /// ranking is then by the tracker's numbers), or only the best K by the
+    /// screen, or `none` (faster; a configuration whose screen misses the
+    /// path may then be ranked below where it belongs).
+    #[arg(long, value_name = "K", default_value = "all", value_parser = parse_verify)]
     pub verify: Verify,
     /// Where the path lies and which point of the robot follows it.
     #[arg(long, value_enum, default_value = "absolute")]
     pub placement: PlacementName,
     /// Where joints start.
-    #[arg(long, value_enum, default_value = "lower")]
+    #[arg(long, value_enum, default_value = "free")]
     pub start: StartName,
     /// Weight of the actuation term of the cost.
     #[arg(

@@ -12,8 +12,8 @@ use modik_modular::{
 };
 use modik_search::{
     CostWeights, Evaluator, FollowMethod, MAX_CONFIGURATIONS, Metrics, Ranked, Ranking,
-    RankingDocument, RankingInputs, SearchSettings, Shard, ShardRanking, default_top, merge,
-    search_shard,
+    RankingDocument, RankingInputs, SearchSettings, Shard, ShardRanking, SortKey, default_top,
+    merge, search_shard,
 };
 use serde::Serialize;
 use unicode_width::UnicodeWidthStr;
@@ -198,7 +198,17 @@ pub fn report(
         path_source,
         ..
     } = inputs;
-    write_stdout(table(ranking, catalog.name(), path_source, path.point_count()).as_bytes())?;
+    let tolerance_m = inputs.settings.evaluation.reach_tol_m;
+    write_stdout(
+        table(
+            ranking,
+            catalog.name(),
+            path_source,
+            path.point_count(),
+            tolerance_m,
+        )
+        .as_bytes(),
+    )?;
     if let Some(file) = json {
         write_atomically(
             file,
@@ -300,9 +310,11 @@ fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {
     };
     settings.verify = args.verify;
     evaluation.start = match args.start {
+        StartName::Free => JointStart::Free,
         StartName::Lower => JointStart::Lower,
         StartName::Middle => JointStart::Middle,
     };
+    evaluation.reach_tol_m = args.tolerance;
     evaluation.weights = CostWeights {
         actuation: args.weight_actuation,
         inertia: args.weight_inertia,
@@ -336,7 +348,7 @@ fn csv_bytes(ranking: &Ranking, file: &FsPath) -> Result<Vec<u8>> {
 }
 
 /// The ranking as a plain-text table for the terminal.
-fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String {
+fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize, tolerance_m: f64) -> String {
     let (catalog, path) = (printable(catalog), printable(path));
     let mut out = String::new();
     let evaluated = if ranking.evaluated == ranking.configurations {
@@ -355,9 +367,19 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
     // Writing to a String cannot fail.
     let _ = writeln!(
         out,
-        "{catalog}: {} configurations{evaluated} on {path} ({points} points), by {}; {} verified by the tracker",
+        "{catalog}: {} configurations{evaluated} on {path} ({points} points), by {}; {} verified by the tracker; a configuration follows the path when every point is within {tolerance_m:e} m",
         ranking.configurations, ranking.sort_by, ranking.verified
     );
+    let nothing_follows = ranking
+        .results
+        .iter()
+        .all(|r| !r.evaluation.metrics().reachable);
+    if ranking.sort_by == SortKey::Feasible && nothing_follows && !ranking.results.is_empty() {
+        let _ = writeln!(
+            out,
+            "no configuration follows the path within {tolerance_m:e} m; closest first"
+        );
+    }
     let header = [
         "rank",
         "config",
@@ -368,7 +390,7 @@ fn table(ranking: &Ranking, catalog: &str, path: &str, points: usize) -> String 
         "max err m",
         "mean err m",
         "followed",
-        "reach",
+        "follows",
         "limits",
     ];
     let verified = |e: &modik_search::Evaluation, f: fn(&Metrics) -> String| {

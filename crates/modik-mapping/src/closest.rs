@@ -164,6 +164,12 @@ const DAMPING_FACTOR: f64 = 10.0;
 /// tool closer.
 const MAX_DAMPING: f64 = 1e6;
 
+/// Relative damping of the first step when a sample that the step budget
+/// ended is descended again ([`Solver::descend_again`]): steps about a
+/// hundredth of Newton's along directions of singular value below a tenth
+/// of the typical one.
+const RETRY_DAMPING: f64 = 1e-2;
+
 /// Largest cosine between the error and the reachable directions at which a
 /// sample counts as stationary: the distance can then still fall by about
 /// `c² |e|`, ≈ 1e-12 of the error.
@@ -310,6 +316,8 @@ struct Solver<'a> {
     free_list: Vec<usize>,
     /// The revolute joints, nudged off a stall.
     revolute: Vec<usize>,
+    /// Where the current sample started.
+    from_q: Vec<f64>,
     /// The stall's joint values and Jacobian while nudges are tried.
     stall_q: Vec<f64>,
     stall_jacobian: Matrix6xX<f64>,
@@ -334,6 +342,7 @@ impl<'a> Solver<'a> {
             revolute: (0..dof)
                 .filter(|&j| chain.joints()[j].kind == JointKind::Revolute)
                 .collect(),
+            from_q: q.to_vec(),
             stall_q: q.to_vec(),
             stall_jacobian: Matrix6xX::zeros(dof),
         }
@@ -370,7 +379,11 @@ impl<'a> Solver<'a> {
     /// that saddle. (A free joint on such a saddle is not nudged: a
     /// first-order method can stop there too.)
     fn solve(&mut self, target: &Point3<f64>, settings: &ClosestSettings) -> ClosestSample {
-        let mut best = self.descend(target, settings, settings.max_iterations);
+        self.from_q.copy_from_slice(&self.q);
+        let mut best = self.descend(target, settings, settings.max_iterations, 0.0);
+        if best.status == SampleStatus::IterationLimit {
+            best = self.descend_again(target, settings, best);
+        }
         if best.status != SampleStatus::Closest {
             return best;
         }
@@ -397,7 +410,7 @@ impl<'a> Solver<'a> {
                 .jacobian_into(&self.q, &mut self.jacobian)
                 .translation
                 .vector;
-            let outcome = self.descend(target, settings, budget);
+            let outcome = self.descend(target, settings, budget, 0.0);
             iterations += outcome.iterations + 1;
             // The first nudge that leaves the stall stands.
             if outcome.error_m < best.error_m * (1.0 - NUDGE_GAIN) {
@@ -414,17 +427,54 @@ impl<'a> Solver<'a> {
         best
     }
 
+    /// The descent of a sample that the step budget ended, `first`, taken
+    /// again from where the sample started ([`Solver::solve`]'s `from_q`)
+    /// with the damping [`RETRY_DAMPING`] from the first step: near a
+    /// singularity Newton's first steps are long and may carry the joints
+    /// far along a valley that the budget cannot descend, where damped
+    /// steps stay near the start. The closer of the two stands (each ends
+    /// no farther than the start), with the steps of both counted.
+    fn descend_again(
+        &mut self,
+        target: &Point3<f64>,
+        settings: &ClosestSettings,
+        first: ClosestSample,
+    ) -> ClosestSample {
+        self.stall_q.copy_from_slice(&self.q);
+        self.stall_jacobian.copy_from(&self.jacobian);
+        let stall_tool = self.tool;
+        let from = std::mem::take(&mut self.from_q);
+        self.move_to(&from);
+        self.from_q = from;
+        let again = self.descend(target, settings, settings.max_iterations, RETRY_DAMPING);
+        let iterations = first.iterations + again.iterations;
+        if again.error_m < first.error_m {
+            return ClosestSample {
+                iterations,
+                ..again
+            };
+        }
+        self.q.copy_from_slice(&self.stall_q);
+        self.jacobian.copy_from(&self.stall_jacobian);
+        self.tool = stall_tool;
+        ClosestSample {
+            iterations,
+            ..first
+        }
+    }
+
     /// Levenberg–Marquardt from `q` towards `target`, at most `budget`
-    /// linear steps.
+    /// linear steps, the first with relative damping `damping`.
     fn descend(
         &mut self,
         target: &Point3<f64>,
         settings: &ClosestSettings,
         budget: usize,
+        damping: f64,
     ) -> ClosestSample {
         let mut error = target.coords - self.tool;
         let mut error_m = error.norm();
-        let mut damping = 0.0;
+        let mut damping = damping;
         let mut iterations = 0;
         let mut held_joints = 0;
         let status = loop {

@@ -7,6 +7,7 @@ mod error;
 mod objective;
 mod settings;
 mod solve;
+mod start;
 mod step;
 mod svd;
 mod task;
@@ -26,6 +27,7 @@ pub use error::{Error, Result};
 pub use objective::SecondaryObjective;
 pub use settings::{LimitPolicy, MappingSettings, NewtonSettings, StepSolver, TrackingMode};
 pub use solve::{Solution, StepReport, solve};
+pub use start::{SEQUENCE_SEEDS, start_seeds};
 pub use step::{
     Damping, LinearStep, NullSpace, RankCutoff, StepSettings, null_space, solve_linearised,
 };

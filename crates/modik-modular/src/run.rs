@@ -19,6 +19,12 @@ pub enum JointStart {
     Middle,
     /// Explicit values, one per chain joint (m or rad).
     Values(Vec<f64>),
+    /// Not pinned: a follower that can search for its start solves the
+    /// first sample globally from seeds over the joint box (SPEC §6.1; the
+    /// exact tracker does). Everything that needs one start — the
+    /// placement of the path, the other followers — takes the middle of
+    /// every range ([`JointStart::Middle`]), which is also the first seed.
+    Free,
 }
 
 impl JointStart {
@@ -35,7 +41,7 @@ impl JointStart {
             JointStart::Lower => Ok((0..joints.len())
                 .map(|i| limits(i).map_or(0.0, |l| l.lower))
                 .collect()),
-            JointStart::Middle => Ok((0..joints.len())
+            JointStart::Middle | JointStart::Free => Ok((0..joints.len())
                 .map(|i| limits(i).map_or(0.0, |l| l.lower + 0.5 * l.span()))
                 .collect()),
             JointStart::Values(values) => {

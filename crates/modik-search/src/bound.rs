@@ -9,7 +9,7 @@ use modik_path::Path;
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::cost::{CostTerms, CostWeights};
-use crate::sort::SortKey;
+use crate::sort::{Key, SortKey};
 
 /// What the samples of a run tracked so far add up to.
 #[derive(Debug, Clone, Copy, Default)]
@@ -28,10 +28,12 @@ pub(crate) struct RunSoFar {
 /// from the reach bound alone (see `Evaluator::lower_bound`), and for the
 /// cost, once the first sample is tracked, from what moving the tool away
 /// from where it was then costs ([`KeyBound::start_at`]).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct KeyBound {
     sort_by: SortKey,
     weights: CostWeights,
+    /// The largest error of a sample that follows the path, m.
+    tolerance_m: f64,
     /// Per sample, the distance `d_s` of its target beyond the reach sphere
     /// (0 inside it, and everywhere for an unbounded reach), m.
     beyond_m: Vec<f64>,
@@ -98,12 +100,14 @@ impl PathBall {
 
 impl KeyBound {
     /// The bound of a configuration's key on its placed path (`placed`),
-    /// whose points lie in `ball`.
+    /// whose points lie in `ball`, a sample following the path within
+    /// `tolerance_m`.
     pub(crate) fn new(
         placed: &Placed,
         ball: &PathBall,
         sort_by: SortKey,
         weights: CostWeights,
+        tolerance_m: f64,
     ) -> Self {
         // Every target is within the reach sphere when the path's ball is:
         // then no sample's distance beyond it is needed (each is 0).
@@ -142,6 +146,7 @@ impl KeyBound {
         Self {
             sort_by,
             weights,
+            tolerance_m,
             beyond_m,
             rest,
         }
@@ -165,7 +170,7 @@ impl KeyBound {
     /// bound of moving the tool from where it was then to its target (or of
     /// the error left), and at least its reach bound.
     pub(crate) fn start_at(&mut self, robot: &ModularRobot, placed: &Placed, q_first: &[f64]) {
-        if self.sort_by != SortKey::Cost {
+        if !matches!(self.sort_by, SortKey::Cost | SortKey::Feasible) {
             return;
         }
         let Some(model) = MotionCost::new(robot, &placed.chain, self.weights)
@@ -181,23 +186,45 @@ impl KeyBound {
     }
 
     /// The bound once the samples of `so_far` are tracked.
-    pub(crate) fn value(&self, so_far: &RunSoFar) -> f64 {
+    pub(crate) fn value(&self, so_far: &RunSoFar) -> Key {
         let rest = self.rest[so_far.samples.min(self.samples())];
         let terms = so_far.terms;
+        let cost = || terms.weighted(&self.weights) + rest.cost;
         match self.sort_by {
-            SortKey::Cost => terms.weighted(&self.weights) + rest.cost,
-            SortKey::Error => terms.error + 0.5 * rest.squares,
-            SortKey::Actuation => terms.actuation,
-            SortKey::Inertia => terms.inertia,
-            SortKey::MeanError => (so_far.error_sum_m + rest.sum) / self.samples() as f64,
-            SortKey::MaxError => so_far.error_max_m.max(rest.max),
-            SortKey::Operations => f64::NEG_INFINITY,
+            SortKey::Feasible => {
+                // A sample beyond the tolerance, tracked or bound to come,
+                // means the configuration does not follow the path: its
+                // shortfall is then its largest error.
+                let largest = so_far.error_max_m.max(rest.max);
+                Key {
+                    shortfall_m: if largest > self.tolerance_m {
+                        largest
+                    } else {
+                        0.0
+                    },
+                    value: cost(),
+                }
+            }
+            SortKey::Cost => Key::of(cost()),
+            SortKey::Error => Key::of(terms.error + 0.5 * rest.squares),
+            SortKey::Actuation => Key::of(terms.actuation),
+            SortKey::Inertia => Key::of(terms.inertia),
+            SortKey::MeanError => Key::of((so_far.error_sum_m + rest.sum) / self.samples() as f64),
+            SortKey::MaxError => Key::of(so_far.error_max_m.max(rest.max)),
+            SortKey::Operations => Key::of(f64::NEG_INFINITY),
         }
     }
 
-    /// Whether the key is certainly above `threshold` (see [`KeyBound::value`]).
-    pub(crate) fn rules_out(&self, so_far: &RunSoFar, threshold: f64) -> bool {
-        self.value(so_far) * (1.0 - sum_slack(self.samples())) > threshold
+    /// Whether the key is certainly above `threshold` (see
+    /// [`KeyBound::value`]): its shortfall certainly is, or both fall short
+    /// by nothing and its value certainly is.
+    pub(crate) fn rules_out(&self, so_far: &RunSoFar, threshold: Key) -> bool {
+        let bound = self.value(so_far);
+        let keep = 1.0 - sum_slack(self.samples());
+        bound.shortfall_m * keep > threshold.shortfall_m
+            || (bound.shortfall_m == 0.0
+                && threshold.shortfall_m == 0.0
+                && bound.value * keep > threshold.value)
     }
 }
 

@@ -1,5 +1,5 @@
 //! The JSON documents of a ranking (`docs/search-json.md`): a whole ranking
-//! (`modik-rank/2`, what `modik rank --json` writes) and one part of a split
+//! (`modik-rank/3`, what `modik rank --json` writes) and one part of a split
 //! ranking (`modik-rank-part/1`, what `modik rank --shard I/N --json` writes
 //! and the Python bindings' `rank(shard=…)` returns). The command line and
 //! the bindings write and read them through this module, so a part made by
@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::search::{Ranking, SearchSettings, ShardRanking, merge};
 
 /// The `schema` value of a whole ranking.
-pub const RANKING_SCHEMA: &str = "modik-rank/2";
+pub const RANKING_SCHEMA: &str = "modik-rank/3";
 
 /// The `schema` value of a part of a split ranking.
 pub const PART_SCHEMA: &str = "modik-rank-part/1";
@@ -43,6 +43,7 @@ pub struct RankingDocument<'a> {
     path: PathInfo<'a>,
     method: &'static str,
     placement: &'static str,
+    tolerance_m: f64,
     #[serde(flatten)]
     ranking: &'a Ranking,
 }
@@ -77,6 +78,7 @@ impl<'a> RankingDocument<'a> {
             },
             method: evaluation.method.name(),
             placement: evaluation.placement.name(),
+            tolerance_m: evaluation.reach_tol_m,
             ranking,
         }
     }

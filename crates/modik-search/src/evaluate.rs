@@ -3,7 +3,9 @@
 
 use std::ops::ControlFlow;
 
-use modik_mapping::{ClosestSettings, ClosestTrack, track_closest_while};
+use modik_mapping::{
+    ClosestSettings, ClosestTrack, start_seeds, track_closest, track_closest_while,
+};
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
     LabelStyle, ModularRobot, Placed, Placement, ReferenceOperations, enumeration_index,
@@ -15,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::bound::{KeyBound, PathBall, RunSoFar};
 use crate::cost::{CostSum, CostTerms, CostWeights};
 use crate::error::{Error, Result};
-use crate::sort::SortKey;
+use crate::sort::{Key, SortKey};
 
 /// How configurations are screened.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -105,10 +107,16 @@ pub struct EvaluationSettings {
     pub label_style: LabelStyle,
 }
 
-/// Largest path error, m, at which a sample still counts as followed: the
-/// tracker's tolerance, three orders of magnitude above the round-off of a
-/// chain's forward kinematics (≈ 1e-12 m at a few metres).
+/// Largest path error, m, at which a sample of the paper's robots still
+/// counts as followed: the tracker's tolerance, three orders of magnitude
+/// above the round-off of a chain's forward kinematics (≈ 1e-12 m at a few
+/// metres).
 const REACH_TOL_M: f64 = 1e-9;
+
+/// Largest path error, m, at which a sample counts as followed for any
+/// catalog (`modik rank --tolerance`): a micrometre, far below what a
+/// machine's process path asks and far above the tracker's 1 nm.
+pub const FOLLOW_TOL_M: f64 = 1e-6;
 
 impl EvaluationSettings {
     /// The paper's simple robot on the curved sinusoid (Table 4): every
@@ -139,9 +147,10 @@ impl EvaluationSettings {
     }
 
     /// Settings for any catalog: [`FollowMethod::Auto`], the path in the
-    /// base frame ([`Placement::Absolute`]), joints at the lower end of their
-    /// ranges, the unweighted cost, compact labels when every module label
-    /// is one character, dashed otherwise.
+    /// base frame ([`Placement::Absolute`]), a free start
+    /// ([`JointStart::Free`]), the unweighted cost, a sample followed within
+    /// [`FOLLOW_TOL_M`], compact labels when every module label is one
+    /// character, dashed otherwise.
     pub fn for_catalog(catalog: &Catalog) -> Self {
         let compact = catalog
             .modules()
@@ -149,6 +158,8 @@ impl EvaluationSettings {
             .all(|m| m.label().chars().count() == 1);
         Self {
             placement: Placement::Absolute,
+            start: JointStart::Free,
+            reach_tol_m: FOLLOW_TOL_M,
             label_style: if compact {
                 LabelStyle::Compact
             } else {
@@ -337,8 +348,13 @@ impl<'a> Evaluator<'a> {
             path: path.clone(),
             settings: settings.clone(),
             planar,
+            // The tracker converges to its own 1 nm, or to a tighter
+            // tolerance where one is asked for.
             tracker: ClosestSettings {
-                position_tol_m: settings.reach_tol_m.max(f64::MIN_POSITIVE),
+                position_tol_m: settings
+                    .reach_tol_m
+                    .min(ClosestSettings::reference().position_tol_m)
+                    .max(f64::MIN_POSITIVE),
                 ..ClosestSettings::reference()
             },
             operations: ReferenceOperations::count(),
@@ -396,24 +412,86 @@ impl<'a> Evaluator<'a> {
         &self,
         configuration: &Configuration,
         sort_by: SortKey,
-        threshold: f64,
+        threshold: Key,
     ) -> Result<Option<Evaluation>> {
         let prepared = self.prepare(configuration)?;
-        if threshold == f64::INFINITY {
-            let followed = self.follow_prepared(configuration, prepared, None, None)?;
-            return self.evaluation_of(configuration, &followed).map(Some);
-        }
-        let bound = KeyBound::new(&prepared.placed, &self.ball, sort_by, self.settings.weights);
-        if bound.rules_out(&RunSoFar::default(), threshold) {
+        let Some(limit) = self.limit(&prepared, sort_by, threshold) else {
             return Ok(None);
-        }
-        let limit = bound.grows_with_samples().then_some((bound, threshold));
+        };
         let followed = self.follow_prepared(configuration, prepared, None, limit)?;
         if followed.run.trajectory.sample_count() < followed.placed.targets.len() {
             // Stopped by the limit.
             return Ok(None);
         }
         self.evaluation_of(configuration, &followed).map(Some)
+    }
+
+    /// [`Evaluator::evaluate_below`] of the exact tracker's numbers: the
+    /// configuration's evaluation with its numbers verified (the screen's
+    /// own where the tracker screened it), unless the verified key is shown
+    /// to exceed `threshold` (`None` then: before the tracker runs, by the
+    /// reach bound, or part-way through each of its runs).
+    ///
+    /// # Errors
+    /// As [`Evaluator::evaluate`].
+    ///
+    /// # Panics
+    /// If the evaluation was not made by an evaluator of this catalog.
+    #[track_caller]
+    pub fn verify_below(
+        &self,
+        evaluation: Evaluation,
+        sort_by: SortKey,
+        threshold: Key,
+    ) -> Result<Option<Evaluation>> {
+        if evaluation.method == Method::Track {
+            return Ok(Some(Evaluation {
+                verified: Some(evaluation.screen),
+                ..evaluation
+            }));
+        }
+        let prepared = self.prepare(&evaluation.configuration)?;
+        let Some(limit) = self.limit(&prepared, sort_by, threshold) else {
+            return Ok(None);
+        };
+        let followed = self.follow_prepared(
+            &evaluation.configuration,
+            prepared,
+            Some(Method::Track),
+            limit,
+        )?;
+        if followed.run.trajectory.sample_count() < followed.placed.targets.len() {
+            return Ok(None);
+        }
+        Ok(Some(Evaluation {
+            verified: Some(self.metrics(&followed, || evaluation.label.clone())?),
+            ..evaluation
+        }))
+    }
+
+    /// The limit of a run of `prepared` whose key `sort_by` must not exceed
+    /// `threshold`: `None` when its reach bound already rules it out,
+    /// `Some(None)` when nothing can stop it part-way.
+    fn limit(
+        &self,
+        prepared: &Prepared,
+        sort_by: SortKey,
+        threshold: Key,
+    ) -> Option<Option<(KeyBound, Key)>> {
+        if threshold == Key::UNBOUNDED {
+            return Some(None);
+        }
+        let bound = KeyBound::new(
+            &prepared.placed,
+            &self.ball,
+            sort_by,
+            self.settings.weights,
+            self.settings.reach_tol_m,
+        );
+        if bound.rules_out(&RunSoFar::default(), threshold) {
+            return None;
+        }
+        Some(bound.grows_with_samples().then_some((bound, threshold)))
     }
 
     /// The evaluation of a configuration followed along the whole path.
@@ -442,7 +520,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// `evaluation` with its configuration verified by the exact tracker
-    /// (unchanged if the tracker screened it).
+    /// (the screen's own numbers where the tracker screened it).
     ///
     /// # Errors
     /// As [`Evaluator::evaluate`].
@@ -452,7 +530,10 @@ impl<'a> Evaluator<'a> {
     #[track_caller]
     pub fn verify(&self, evaluation: Evaluation) -> Result<Evaluation> {
         if evaluation.method == Method::Track {
-            return Ok(evaluation);
+            return Ok(Evaluation {
+                verified: Some(evaluation.screen),
+                ..evaluation
+            });
         }
         let followed = self.follow(&evaluation.configuration, Some(Method::Track))?;
         Ok(Evaluation {
@@ -509,7 +590,7 @@ impl<'a> Evaluator<'a> {
         configuration: &Configuration,
         prepared: Prepared,
         method: Option<Method>,
-        mut limit: Option<(KeyBound, f64)>,
+        limit: Option<(KeyBound, Key)>,
     ) -> Result<Followed> {
         let label = || configuration.label(self.catalog, self.settings.label_style);
         let wrap = |error| Error::Configuration {
@@ -543,42 +624,7 @@ impl<'a> Evaluator<'a> {
                 )
             }
             Method::Track => {
-                let mut sum = limit.as_ref().map(|_| CostSum::new(&robot));
-                let mut so_far = RunSoFar::default();
-                let mut keep_going = |track: &ClosestTrack| {
-                    let (Some((bound, threshold)), Some(sum)) = (limit.as_mut(), sum.as_mut())
-                    else {
-                        return ControlFlow::Continue(());
-                    };
-                    let k = track.len() - 1;
-                    if k == 0 {
-                        bound.start_at(&robot, &placed, track.joints(0));
-                    }
-                    let error_m = track.samples()[k].error_m;
-                    sum.add(track.joints(k), error_m);
-                    so_far = RunSoFar {
-                        samples: k + 1,
-                        terms: sum.terms(),
-                        error_sum_m: so_far.error_sum_m + error_m,
-                        error_max_m: so_far.error_max_m.max(error_m),
-                    };
-                    if bound.rules_out(&so_far, *threshold) {
-                        ControlFlow::Break(())
-                    } else {
-                        ControlFlow::Continue(())
-                    }
-                };
-                let track = track_closest_while(
-                    &placed.chain,
-                    &placed.targets,
-                    &q_start,
-                    &self.tracker,
-                    &mut keep_going,
-                )
-                .map_err(|error| Error::Tracker {
-                    label: label(),
-                    error: Box::new(error),
-                })?;
+                let track = self.track(configuration, &robot, &placed, &q_start, limit.as_ref())?;
                 let min_sigma = track.samples().iter().map(|s| s.sigma_min).reduce(f64::min);
                 let run = ConfigurationRun::new(
                     placed
@@ -604,6 +650,120 @@ impl<'a> Evaluator<'a> {
         })
     }
 
+    /// The exact tracker's run of `robot` on its placed path. From a pinned
+    /// start, the one run from `q_start`. From a free start
+    /// ([`JointStart::Free`], SPEC §6.1), the run from `q_start` (the
+    /// middle of the ranges) first; while no run follows the path, the
+    /// first sample is solved again from the next seed of
+    /// [`start_seeds`] and, where that gives joint values none of the runs
+    /// so far started from, the path is tracked from them, up to
+    /// [`START_RUNS`] runs. The first run that follows the path stands;
+    /// where none does, the complete run with the smallest largest error
+    /// (then mean error) stands, and where every run was stopped by the
+    /// limit, a stopped one.
+    fn track(
+        &self,
+        configuration: &Configuration,
+        robot: &ModularRobot,
+        placed: &Placed,
+        q_start: &[f64],
+        limit: Option<&(KeyBound, Key)>,
+    ) -> Result<ClosestTrack> {
+        let label = || configuration.label(self.catalog, self.settings.label_style);
+        let wrap = |error| Error::Tracker {
+            label: label(),
+            error: Box::new(error),
+        };
+        let first = self
+            .track_from(robot, placed, q_start, limit)
+            .map_err(wrap)?;
+        if self.settings.start != JointStart::Free || self.follows(&first, placed) {
+            return Ok(first);
+        }
+        let Some(target) = placed.targets.first() else {
+            return Ok(first);
+        };
+        let dimensions = seed_dimensions(robot);
+        let mut started = vec![first.joints(0).to_vec()];
+        let mut best = first;
+        for seed in start_seeds(&placed.chain, &dimensions).into_iter().skip(1) {
+            if started.len() == START_RUNS {
+                break;
+            }
+            let solved =
+                track_closest(&placed.chain, &[*target], &seed, &self.tracker).map_err(wrap)?;
+            let q = solved.joints(0);
+            if started
+                .iter()
+                .any(|other| same_start(&placed.chain, other, q))
+            {
+                continue;
+            }
+            started.push(q.to_vec());
+            let run = self.track_from(robot, placed, q, limit).map_err(wrap)?;
+            if self.follows(&run, placed) {
+                return Ok(run);
+            }
+            if better_run(&run, &best, placed) {
+                best = run;
+            }
+        }
+        Ok(best)
+    }
+
+    /// One tracked run from `q_start`, stopped by `limit` as
+    /// [`Evaluator::evaluate_below`] says.
+    fn track_from(
+        &self,
+        robot: &ModularRobot,
+        placed: &Placed,
+        q_start: &[f64],
+        limit: Option<&(KeyBound, Key)>,
+    ) -> modik_mapping::Result<ClosestTrack> {
+        let mut limit = limit.cloned();
+        let mut sum = limit.as_ref().map(|_| CostSum::new(robot));
+        let mut so_far = RunSoFar::default();
+        let mut keep_going = |track: &ClosestTrack| {
+            let (Some((bound, threshold)), Some(sum)) = (limit.as_mut(), sum.as_mut()) else {
+                return ControlFlow::Continue(());
+            };
+            let k = track.len() - 1;
+            if k == 0 {
+                bound.start_at(robot, placed, track.joints(0));
+            }
+            let error_m = track.samples()[k].error_m;
+            sum.add(track.joints(k), error_m);
+            so_far = RunSoFar {
+                samples: k + 1,
+                terms: sum.terms(),
+                error_sum_m: so_far.error_sum_m + error_m,
+                error_max_m: so_far.error_max_m.max(error_m),
+            };
+            if bound.rules_out(&so_far, *threshold) {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        track_closest_while(
+            &placed.chain,
+            &placed.targets,
+            q_start,
+            &self.tracker,
+            &mut keep_going,
+        )
+    }
+
+    /// Whether a tracked run follows its whole placed path within the
+    /// tolerance.
+    fn follows(&self, track: &ClosestTrack, placed: &Placed) -> bool {
+        track.len() == placed.targets.len()
+            && track
+                .samples()
+                .iter()
+                .all(|s| s.error_m <= self.settings.reach_tol_m)
+    }
+
     /// A lower bound on `sort_by`'s key of every evaluation of
     /// `configuration` (screened or verified, by any method), from its reach
     /// alone, without following the path: the tool stays within the sphere
@@ -616,11 +776,17 @@ impl<'a> Evaluator<'a> {
     /// `d_k` is 0; the actuation and inertia bounds are 0 (non-negative
     /// terms); for the operation count, and for a configuration that cannot
     /// be built, the bound is `−∞` (none).
-    pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> f64 {
+    pub fn lower_bound(&self, configuration: &Configuration, sort_by: SortKey) -> Key {
         self.prepare(configuration)
-            .map_or(f64::NEG_INFINITY, |prepared| {
-                KeyBound::new(&prepared.placed, &self.ball, sort_by, self.settings.weights)
-                    .value(&RunSoFar::default())
+            .map_or(Key::of(f64::NEG_INFINITY), |prepared| {
+                KeyBound::new(
+                    &prepared.placed,
+                    &self.ball,
+                    sort_by,
+                    self.settings.weights,
+                    self.settings.reach_tol_m,
+                )
+                .value(&RunSoFar::default())
             })
     }
 
@@ -695,4 +861,62 @@ pub fn evaluate(
     settings: &EvaluationSettings,
 ) -> Result<Evaluation> {
     Evaluator::new(catalog, path, settings)?.evaluate(configuration)
+}
+
+/// Most runs of the exact tracker from a free start (SPEC §6.1): the run
+/// from the middle of the ranges and those from the first seeds that solve
+/// the first sample at joint values of their own.
+pub const START_RUNS: usize = 6;
+
+/// Largest difference of two start solutions, relative to each joint's
+/// scale (its half-range, 1 m or 1 rad without one), at which they count as
+/// one: the tracker converges a first sample to 1 nm, so solutions of one
+/// branch agree far closer than this.
+const SAME_START: f64 = 1e-6;
+
+/// Whether two start solutions of `chain` count as one ([`SAME_START`]).
+fn same_start(chain: &modik_mapping::Chain, a: &[f64], b: &[f64]) -> bool {
+    chain
+        .joints()
+        .iter()
+        .zip(a.iter().zip(b))
+        .all(|(joint, (x, y))| {
+            let scale = joint
+                .limits
+                .map_or(1.0, |l| (0.5 * l.span()).max(f64::MIN_POSITIVE));
+            (x - y).abs() <= SAME_START * scale
+        })
+}
+
+/// Whether run `a` is better than `b` on the placed path: complete before
+/// stopped, then by the largest error, then by the mean error.
+fn better_run(a: &ClosestTrack, b: &ClosestTrack, placed: &Placed) -> bool {
+    let complete = |t: &ClosestTrack| t.len() == placed.targets.len();
+    let errors = |t: &ClosestTrack| {
+        let max = t.samples().iter().map(|s| s.error_m).fold(0.0, f64::max);
+        let sum: f64 = t.samples().iter().map(|s| s.error_m).sum();
+        (max, sum)
+    };
+    match (complete(a), complete(b)) {
+        (true, false) => true,
+        (false, _) => false,
+        (true, true) => {
+            let ((a_max, a_sum), (b_max, b_sum)) = (errors(a), errors(b));
+            (a_max, a_sum) < (b_max, b_sum)
+        }
+    }
+}
+
+/// The sequence dimension of each of `robot`'s joints for [`start_seeds`]:
+/// two per module of the catalog, by the module's index there and the
+/// joint's place in it, so that configurations that differ by the order of
+/// their modules get the same seeds, permuted (SPEC §8.2).
+fn seed_dimensions(robot: &ModularRobot) -> Vec<usize> {
+    let indices = robot.configuration().indices();
+    (0..robot.dof())
+        .map(|j| {
+            let position = robot.position_of_joint(j);
+            2 * indices[position] + (j - robot.joints_of(position).start)
+        })
+        .collect()
 }

@@ -23,7 +23,8 @@ pub use document::{
 };
 pub use error::{Error, Result};
 pub use evaluate::{
-    Evaluation, EvaluationSettings, Evaluator, FollowMethod, Followed, Method, Metrics, evaluate,
+    Evaluation, EvaluationSettings, Evaluator, FOLLOW_TOL_M, FollowMethod, Followed, Method,
+    Metrics, START_RUNS, evaluate,
 };
 pub use pipeline::{ArmMapping, ArmRun, arm_task, map_onto_arm};
 pub use search::{
@@ -31,6 +32,6 @@ pub use search::{
     SearchSettings, Shard, ShardRanking, Verify, default_top, merge, search, search_shard,
     search_with_progress,
 };
-pub use sort::{SortKey, UnknownSortKey};
+pub use sort::{Key, SortKey, UnknownSortKey, compare_keys};
 pub use threads::with_threads;
-pub use topk::{TopK, compare_keys};
+pub use topk::TopK;

@@ -14,9 +14,9 @@ use crate::cost::CostWeights;
 use crate::equivalence::Classifier;
 use crate::error::{Error, Result};
 use crate::evaluate::{Evaluation, EvaluationSettings, Evaluator};
-use crate::sort::SortKey;
+use crate::sort::{Key, SortKey, compare_keys};
 use crate::stream::evaluate_streamed;
-use crate::topk::{TopK, compare_keys};
+use crate::topk::TopK;
 use rayon::prelude::*;
 
 /// Settings of [`search`].
@@ -73,10 +73,16 @@ impl SearchSettings {
         Self::with_evaluation(EvaluationSettings::three_stage_robot())
     }
 
-    /// Every configuration of `catalog`, by weighted cost, with
-    /// [`EvaluationSettings::for_catalog`].
+    /// Every configuration of `catalog` with
+    /// [`EvaluationSettings::for_catalog`], feasibility first
+    /// ([`SortKey::Feasible`]), every configuration verified by the exact
+    /// tracker ([`Verify::All`]).
     pub fn for_catalog(catalog: &Catalog) -> Self {
-        Self::with_evaluation(EvaluationSettings::for_catalog(catalog))
+        Self {
+            sort_by: SortKey::Feasible,
+            verify: Verify::All,
+            ..Self::with_evaluation(EvaluationSettings::for_catalog(catalog))
+        }
     }
 
     fn with_evaluation(evaluation: EvaluationSettings) -> Self {
@@ -280,12 +286,15 @@ pub fn search_shard(
     let style = settings.evaluation.label_style;
     let sort_by = settings.sort_by;
     let verify_all = settings.verify == Verify::All;
-    let screen = |configuration: &Configuration, threshold: f64| match evaluator.evaluate_below(
+    // Under `Verify::All` every configuration's key is its verified one, so
+    // the threshold bounds the tracker's runs: the screen is pruned only by
+    // the reach bound, which bounds every motion.
+    let screen = |configuration: &Configuration, threshold: Key| match evaluator.evaluate_below(
         configuration,
         sort_by,
         threshold,
     )? {
-        Some(screened) if verify_all => evaluator.verify(screened).map(Some),
+        Some(screened) if verify_all => evaluator.verify_below(screened, sort_by, threshold),
         screened => Ok(screened),
     };
     let mut top = TopK::new(kept(settings));
@@ -311,27 +320,27 @@ pub fn search_shard(
     // own classes.
     let floor = if settings.prune {
         pilot_floor(catalog.len(), &range, &classifier, kept(settings), |c| {
-            screen(c, f64::INFINITY)
+            screen(c, Key::UNBOUNDED)
                 .ok()
                 .flatten()
                 .map(|e| sort_by.value(&e))
         })
     } else {
-        f64::INFINITY
+        Key::UNBOUNDED
     };
     // The key of the worst kept result once the selection is full (+∞
     // before), or the floor if lower: a configuration whose lower bound
     // exceeds it cannot be kept, and is not evaluated. Written by the sink
     // between chunks, read by the chunk's evaluations, so what is pruned
     // does not depend on the threads.
-    let threshold = AtomicU64::new(floor.to_bits());
+    let threshold = SharedKey::new(floor);
     evaluate_streamed(
         representatives,
         |(configuration, _)| {
             let threshold = if settings.prune {
-                f64::from_bits(threshold.load(AtomicOrdering::Relaxed))
+                threshold.load()
             } else {
-                f64::INFINITY
+                Key::UNBOUNDED
             };
             screen(configuration, threshold)
         },
@@ -371,7 +380,7 @@ pub fn search_shard(
                 });
             }
             if let Some(worst) = top.worst_key() {
-                threshold.store(worst.min(floor).to_bits(), AtomicOrdering::Relaxed);
+                threshold.store(std::cmp::min_by(worst, floor, |a, b| compare_keys(*a, *b)));
             }
         },
         &mut |_| {
@@ -467,8 +476,8 @@ fn pilot_floor(
     range: &Range<u64>,
     classifier: &Classifier,
     kept: usize,
-    key: impl Fn(&Configuration) -> Option<f64> + Sync,
-) -> f64 {
+    key: impl Fn(&Configuration) -> Option<Key> + Sync,
+) -> Key {
     let total = configuration_count(n).unwrap_or(u64::MAX);
     let (pilots, _) = screening_parts(n, &(0..total));
     let outside = pilots.into_iter().flat_map(|part| {
@@ -481,7 +490,7 @@ fn pilot_floor(
         .map(|(c, _)| c)
         .filter(|c| classifier.is_representative(c))
         .collect();
-    let mut keys: Vec<(f64, u64)> = representatives
+    let mut keys: Vec<(Key, u64)> = representatives
         .par_iter()
         .filter_map(|c| Some((key(c)?, classifier.class_size(c).unwrap_or(1))))
         .collect();
@@ -492,7 +501,37 @@ fn pilot_floor(
             counted = counted.saturating_add(members);
             counted >= kept as u64
         })
-        .map_or(f64::INFINITY, |&(key, _)| key)
+        .map_or(Key::UNBOUNDED, |&(key, _)| key)
+}
+
+/// A ranking key shared between the sink, which writes it between chunks,
+/// and a chunk's evaluations, which read it.
+struct SharedKey {
+    shortfall_m: AtomicU64,
+    value: AtomicU64,
+}
+
+impl SharedKey {
+    fn new(key: Key) -> Self {
+        Self {
+            shortfall_m: AtomicU64::new(key.shortfall_m.to_bits()),
+            value: AtomicU64::new(key.value.to_bits()),
+        }
+    }
+
+    fn load(&self) -> Key {
+        Key {
+            shortfall_m: f64::from_bits(self.shortfall_m.load(AtomicOrdering::Relaxed)),
+            value: f64::from_bits(self.value.load(AtomicOrdering::Relaxed)),
+        }
+    }
+
+    fn store(&self, key: Key) {
+        self.shortfall_m
+            .store(key.shortfall_m.to_bits(), AtomicOrdering::Relaxed);
+        self.value
+            .store(key.value.to_bits(), AtomicOrdering::Relaxed);
+    }
 }
 
 /// Joins the parts of a split search ([`search_shard`] with the same pool,

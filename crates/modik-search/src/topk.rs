@@ -3,23 +3,13 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-/// Compares two ranking keys, lower first, with NaN after every number (a
-/// configuration whose cost could not be computed never outranks one whose
-/// cost could). `-0.0` and `0.0` compare equal.
-pub fn compare_keys(a: f64, b: f64) -> Ordering {
-    match (a.is_nan(), b.is_nan()) {
-        (false, false) => a.partial_cmp(&b).unwrap_or(Ordering::Equal),
-        (true, true) => Ordering::Equal,
-        (true, false) => Ordering::Greater,
-        (false, true) => Ordering::Less,
-    }
-}
+use crate::sort::{Key, compare_keys};
 
 /// One entry of a [`TopK`]: the ranking key, the enumeration index that
 /// breaks ties, and the item.
 #[derive(Debug, Clone)]
 struct Entry<T> {
-    key: f64,
+    key: Key,
     index: u64,
     item: T,
 }
@@ -91,13 +81,13 @@ impl<T> TopK<T> {
 
     /// Offers an item with its ranking key and enumeration index; keeps it
     /// if it is among the best `capacity` seen so far.
-    pub fn push(&mut self, key: f64, index: u64, item: T) {
+    pub fn push(&mut self, key: Key, index: u64, item: T) {
         self.push_with(key, index, || item);
     }
 
     /// The key of the worst kept item once the selection is full (`None`
     /// before): an item with a larger key cannot be kept.
-    pub fn worst_key(&self) -> Option<f64> {
+    pub fn worst_key(&self) -> Option<Key> {
         if self.heap.len() < self.capacity {
             return None;
         }
@@ -105,7 +95,7 @@ impl<T> TopK<T> {
     }
 
     /// Whether an item with this key and index would be kept now.
-    pub fn admits(&self, key: f64, index: u64) -> bool {
+    pub fn admits(&self, key: Key, index: u64) -> bool {
         if self.heap.len() < self.capacity {
             return true;
         }
@@ -117,7 +107,7 @@ impl<T> TopK<T> {
     }
 
     /// [`TopK::push`] with the item made only when it is kept.
-    pub fn push_with(&mut self, key: f64, index: u64, item: impl FnOnce() -> T) {
+    pub fn push_with(&mut self, key: Key, index: u64, item: impl FnOnce() -> T) {
         if !self.admits(key, index) {
             return;
         }
@@ -148,16 +138,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn nan_ranks_after_infinity() {
-        assert_eq!(compare_keys(f64::NAN, f64::INFINITY), Ordering::Greater);
-        assert_eq!(compare_keys(f64::NEG_INFINITY, f64::NAN), Ordering::Less);
-        assert_eq!(compare_keys(-0.0, 0.0), Ordering::Equal);
-    }
-
-    #[test]
     fn zero_capacity_keeps_nothing() {
         let mut top = TopK::new(0);
-        top.push(1.0, 0, "a");
+        top.push(Key::of(1.0), 0, "a");
         assert!(top.is_empty());
     }
 
@@ -165,7 +148,7 @@ mod tests {
     fn ties_go_to_the_earlier_index() {
         let mut top = TopK::new(2);
         for (index, item) in ["c", "a", "b"].into_iter().enumerate().rev() {
-            top.push(1.0, index as u64, item);
+            top.push(Key::of(1.0), index as u64, item);
         }
         assert_eq!(top.into_sorted_vec(), ["c", "a"]);
     }

@@ -7,7 +7,8 @@ use modik_modular::{Catalog, Configuration, JointStart, ModularRobot, ModuleDesc
 use modik_path::nalgebra::{Point3, Vector3};
 use modik_path::{CurvedSinusoid, Interval, Parametric, Path, Sampling};
 use modik_search::{
-    EvaluationSettings, Evaluator, Method, SearchSettings, SortKey, Verify, search,
+    EvaluationSettings, Evaluator, Key, Method, SearchSettings, SortKey, Verify, compare_keys,
+    search,
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
@@ -343,6 +344,14 @@ fn the_simple_robot_s_motion_maps_onto_the_arm_with_its_turns_as_angle_sums() {
     assert!(matches!(error, Error::NoRotaryModule), "{error}");
 }
 
+/// `key` with both its parts scaled by `factor`.
+fn scaled(key: Key, factor: f64) -> Key {
+    Key {
+        shortfall_m: key.shortfall_m * factor,
+        value: key.value * factor,
+    }
+}
+
 /// The keys a run can be stopped on (every key but the operation count,
 /// which no run changes).
 fn run_keys() -> impl Iterator<Item = SortKey> {
@@ -382,7 +391,7 @@ proptest! {
             let value = key.value(&full);
             let at = evaluator.evaluate_below(&configuration, key, value).unwrap();
             prop_assert_eq!(at.as_ref(), Some(&full), "{} at its key {}", key, value);
-            let below = evaluator.evaluate_below(&configuration, key, value * fraction).unwrap();
+            let below = evaluator.evaluate_below(&configuration, key, scaled(value, fraction)).unwrap();
             prop_assert!(below.is_none() || below.as_ref() == Some(&full), "{}", key);
         }
     }
@@ -405,10 +414,10 @@ fn a_tracked_run_is_stopped_part_way_by_every_key() {
     assert_eq!(full.method, Method::Track);
     for key in run_keys() {
         let value = key.value(&full);
-        let half = 0.5 * value;
-        assert!(value > 0.0, "{key}: {value}");
+        let half = scaled(value, 0.5);
+        assert!(value.value > 0.0, "{key}: {value}");
         assert!(
-            evaluator.lower_bound(&configuration, key) <= half,
+            compare_keys(evaluator.lower_bound(&configuration, key), half).is_le(),
             "{key}: ruled out before it is followed"
         );
         assert_eq!(
@@ -417,4 +426,147 @@ fn a_tracked_run_is_stopped_part_way_by_every_key() {
             "{key}: {value} > {half}"
         );
     }
+}
+
+/// How many drawn paths [`a_path_drawn_from_anywhere_in_the_ranges_is_followed_by_its_configuration`]
+/// ranks: 64 under `cargo test`; `MODIK_CLAIM_CASES=500` for the documented
+/// run of docs/performance.md.
+fn claim_cases() -> u32 {
+    std::env::var("MODIK_CLAIM_CASES")
+        .ok()
+        .and_then(|text| text.parse().ok())
+        .unwrap_or(64)
+}
+
+/// A path that `configuration` draws with its own forward kinematics along
+/// `q_j(t) = q_j(0) + a_j (sin(ω_j t + φ_j) − sin φ_j)`, `t ∈ [0, 1]`, 40
+/// samples, from `q(0)` at `fractions` of every range (uniform in the
+/// range; within ±π for an unlimited joint): the amplitude is at most half
+/// the distance from `q(0)` to the nearer end (and a quarter of the
+/// half-range), so the motion stays strictly inside every range. `None`
+/// where the motion leaves the tool still (repeated points).
+fn path_drawn_from(
+    catalog: &Catalog,
+    configuration: &Configuration,
+    fractions: &[f64],
+    waves: &[(f64, f64, f64)],
+) -> Option<Path> {
+    let robot = ModularRobot::new(catalog, configuration).unwrap();
+    let chain = robot.chain().clone();
+    let motion: Vec<(f64, f64, f64, f64)> = chain
+        .joints()
+        .iter()
+        .zip(fractions.iter().cycle())
+        .zip(waves.iter().cycle())
+        .map(|((joint, &fraction), &(size, omega, phase))| {
+            let (lower, upper) = joint
+                .limits
+                .map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| {
+                    (l.lower, l.upper)
+                });
+            let start = lower + fraction * (upper - lower);
+            let room = (start - lower).min(upper - start);
+            let amplitude = size * 0.49 * room;
+            (start, amplitude, omega, phase)
+        })
+        .collect();
+    let joints_at = move |t: f64| -> Vec<f64> {
+        motion
+            .iter()
+            .map(|&(start, a, omega, phase)| start + a * ((omega * t + phase).sin() - phase.sin()))
+            .collect()
+    };
+    let curve = Parametric::new(Interval::new(0.0, 1.0), move |t: f64| {
+        Point3::from(chain.forward_kinematics(&joints_at(t)).translation.vector)
+    });
+    Path::from_curve(&curve, &Sampling::Count { n: 40 }).ok()
+}
+
+/// A catalog of 2–5 modules of the benchmark pool `catalogs/pool-10.toml`
+/// (its slides with offsets, revolute joints and the rotary module), in any
+/// order.
+fn pool_10_part() -> impl Strategy<Value = Catalog> {
+    (
+        Just((0..10).collect::<Vec<usize>>()).prop_shuffle(),
+        2..=5usize,
+    )
+        .prop_map(|(order, len)| {
+            let mut description = pool_10().description();
+            description.modules = order[..len]
+                .iter()
+                .map(|&i| description.modules[i].clone())
+                .collect();
+            Catalog::from_description(description).unwrap()
+        })
+}
+
+/// The claim of `modik rank`'s default options: a configuration that can
+/// follow a path is reported following it (verified max error within the
+/// tolerance), wherever in its ranges the motion that draws the path
+/// starts. Catalogs of 2–5 modules — random ones (slides, revolute joints
+/// and the rotary module about any axes, with offsets, slots of any pose,
+/// limited or not) and parts of the benchmark pool —, a random
+/// configuration of them, a path drawn by its forward kinematics from a
+/// uniformly random point of its ranges over up to the whole room to the
+/// nearer end, the default settings of a catalog. All cases must pass at 64
+/// cases; a larger run (`MODIK_CLAIM_CASES`) allows 1 % and prints every
+/// failure.
+#[test]
+fn a_path_drawn_from_anywhere_in_the_ranges_is_followed_by_its_configuration() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let cases = claim_cases();
+    let strategy = (
+        prop_oneof![random_catalog(module_description(), 2..=5), pool_10_part()],
+        Just(vec![0usize, 1, 2, 3, 4]).prop_shuffle(),
+        1..=5usize,
+        prop::collection::vec(0.01..0.99f64, 12),
+        prop::collection::vec((-1.0..1.0f64, 0.5..3.0f64, -3.2..3.2f64), 12),
+    );
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
+    );
+    let (mut drawn, mut failures) = (0u32, Vec::new());
+    while drawn < cases {
+        let (catalog, order, len, fractions, waves) =
+            strategy.new_tree(&mut runner).unwrap().current();
+        let configuration = drawn_configuration(&catalog, order, len);
+        let Some(path) = path_drawn_from(&catalog, &configuration, &fractions, &waves) else {
+            continue;
+        };
+        drawn += 1;
+        let settings = SearchSettings::for_catalog(&catalog);
+        let ranking = search(&catalog, &path, &settings).unwrap();
+        let entry = ranking
+            .results
+            .iter()
+            .find(|r| r.evaluation.configuration == configuration)
+            .unwrap();
+        let m = entry.evaluation.metrics();
+        if !(entry.evaluation.verified.is_some() && m.max_error_m <= 1e-6) {
+            failures.push(format!(
+                "case {drawn}: {} (of {} modules) rank {}: max error {:.3e} m, first off-path sample {:?}, {} limited samples, verified {}",
+                entry.evaluation.label,
+                catalog.len(),
+                entry.rank,
+                m.max_error_m,
+                m.first_off_path_sample,
+                m.limit_steps,
+                entry.evaluation.verified.is_some()
+            ));
+        }
+    }
+    for failure in &failures {
+        eprintln!("{failure}");
+    }
+    eprintln!(
+        "{} of {cases} drawn paths not followed by their configuration",
+        failures.len()
+    );
+    assert!(
+        failures.len() as u32 <= cases / 100,
+        "{} of {cases} drawn paths not followed",
+        failures.len()
+    );
 }

@@ -9,8 +9,8 @@ use std::collections::HashMap;
 
 use modik_modular::ModularRobot;
 use modik_search::{
-    Evaluation, EvaluationSettings, Evaluator, FollowMethod, SearchSettings, Shard, ShardRanking,
-    TopK, compare_keys, merge, search, search_shard,
+    Evaluation, EvaluationSettings, Evaluator, FollowMethod, Key, SearchSettings, Shard,
+    ShardRanking, TopK, compare_keys, merge, search, search_shard,
 };
 use modik_testkit::tol;
 use proptest::prelude::*;
@@ -264,24 +264,24 @@ proptest! {
     ) {
         let mut top = TopK::new(k);
         for (index, &key) in keys.iter().enumerate() {
-            top.push(key, index as u64, index);
+            top.push(Key::of(key), index as u64, index);
         }
         let mut all: Vec<usize> = (0..keys.len()).collect();
-        all.sort_by(|&a, &b| compare_keys(keys[a], keys[b]).then(a.cmp(&b)));
+        all.sort_by(|&a, &b| compare_keys(Key::of(keys[a]), Key::of(keys[b])).then(a.cmp(&b)));
         all.truncate(k);
         prop_assert_eq!(top.into_sorted_vec(), all);
     }
 }
 
 /// Pruning by lower bounds keeps exactly the top K of the exhaustive search
-/// of `catalog` on `path` by `sort_by`, and evaluates the rest; so do 3 and
-/// 7 parts merged, each pruning by the pilot of the whole pool from the
-/// start.
+/// of `catalog` on `path` by `sort_by` with every other setting the
+/// default (every configuration verified, a free start), and evaluates the
+/// rest; so do 3 and 7 parts merged, each pruning by the pilot of the whole
+/// pool from the start.
 fn check_pruning(catalog: &Catalog, path: &Path, sort_by: modik_search::SortKey, top: usize) {
     let settings = SearchSettings {
         sort_by,
         top,
-        verify: modik_search::Verify::None,
         ..SearchSettings::for_catalog(catalog)
     };
     let pruned = search(catalog, path, &settings).unwrap();
