@@ -624,8 +624,17 @@ impl<'a> Evaluator<'a> {
                 )
             }
             Method::Track => {
-                let track = self.track(configuration, &robot, &placed, &q_start, limit.as_ref())?;
+                let (track, ruled_out) =
+                    self.track(configuration, &robot, &placed, &q_start, limit.as_ref())?;
                 let min_sigma = track.samples().iter().map(|s| s.sigma_min).reduce(f64::min);
+                // A run ruled out by the limit is reported as stopped: short
+                // of the path's end, by one sample if it went to the end.
+                let samples = if ruled_out {
+                    track.len().min(placed.targets.len().saturating_sub(1))
+                } else {
+                    track.len()
+                };
+                let dof = robot.dof();
                 let run = ConfigurationRun::new(
                     placed
                         .chain
@@ -633,10 +642,17 @@ impl<'a> Evaluator<'a> {
                         .iter()
                         .map(|j| j.name.clone())
                         .collect(),
-                    JointTrajectory::from_values(robot.dof(), track.joint_values().to_vec()),
-                    track.achieved_m().to_vec(),
-                    &placed.targets[..track.len()],
-                    track.limited_samples(),
+                    JointTrajectory::from_values(
+                        dof,
+                        track.joint_values()[..samples * dof].to_vec(),
+                    ),
+                    track.achieved_m()[..samples].to_vec(),
+                    &placed.targets[..samples],
+                    track
+                        .limited_samples()
+                        .into_iter()
+                        .filter(|&k| k < samples)
+                        .collect(),
                 );
                 (run, min_sigma)
             }
@@ -650,17 +666,18 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    /// The exact tracker's run of `robot` on its placed path. From a pinned
-    /// start, the one run from `q_start`. From a free start
-    /// ([`JointStart::Free`], SPEC §6.1), the run from `q_start` (the
-    /// middle of the ranges) first; while no run follows the path, the
-    /// first sample is solved again from the next seed of
-    /// [`start_seeds`] and, where that gives joint values none of the runs
-    /// so far started from, the path is tracked from them, up to
+    /// The exact tracker's run of `robot` on its placed path, and whether
+    /// the limit ruled it out. From a pinned start, the one run from
+    /// `q_start`. From a free start ([`JointStart::Free`], SPEC §6.1), the
+    /// run from `q_start` (the middle of the ranges) first; while no run
+    /// follows the path, the first sample is solved again from the next
+    /// seed of [`start_seeds`] and, where that gives joint values none of
+    /// the runs so far started from, the path is tracked from them, up to
     /// [`START_RUNS`] runs. The first run that follows the path stands;
-    /// where none does, the complete run with the smallest largest error
-    /// (then mean error) stands, and where every run was stopped by the
-    /// limit, a stopped one.
+    /// where none does, the run from the middle. Under a limit the choice
+    /// is the same: a run the limit rules out while every sample so far is
+    /// within the tolerance goes on until one is not (so that whether it
+    /// follows the path is known), and stands, ruled out, if none is.
     fn track(
         &self,
         configuration: &Configuration,
@@ -668,24 +685,24 @@ impl<'a> Evaluator<'a> {
         placed: &Placed,
         q_start: &[f64],
         limit: Option<&(KeyBound, Key)>,
-    ) -> Result<ClosestTrack> {
+    ) -> Result<(ClosestTrack, bool)> {
         let label = || configuration.label(self.catalog, self.settings.label_style);
         let wrap = |error| Error::Tracker {
             label: label(),
             error: Box::new(error),
         };
+        let free = self.settings.start == JointStart::Free;
         let first = self
-            .track_from(robot, placed, q_start, limit)
+            .track_from(robot, placed, q_start, limit, free)
             .map_err(wrap)?;
-        if self.settings.start != JointStart::Free || self.follows(&first, placed) {
+        if !free || self.follows(&first.0, placed) {
             return Ok(first);
         }
         let Some(target) = placed.targets.first() else {
             return Ok(first);
         };
         let dimensions = seed_dimensions(robot);
-        let mut started = vec![first.joints(0).to_vec()];
-        let mut best = first;
+        let mut started = vec![first.0.joints(0).to_vec()];
         for seed in start_seeds(&placed.chain, &dimensions).into_iter().skip(1) {
             if started.len() == START_RUNS {
                 break;
@@ -700,38 +717,49 @@ impl<'a> Evaluator<'a> {
                 continue;
             }
             started.push(q.to_vec());
-            let run = self.track_from(robot, placed, q, limit).map_err(wrap)?;
-            if self.follows(&run, placed) {
+            let run = self
+                .track_from(robot, placed, q, limit, free)
+                .map_err(wrap)?;
+            if self.follows(&run.0, placed) {
                 return Ok(run);
             }
-            if better_run(&run, &best, placed) {
-                best = run;
-            }
         }
-        Ok(best)
+        Ok(first)
     }
 
-    /// One tracked run from `q_start`, stopped by `limit` as
-    /// [`Evaluator::evaluate_below`] says.
+    /// One tracked run from `q_start`, and whether `limit` ruled it out
+    /// ([`Evaluator::evaluate_below`]): it stops at the sample where the
+    /// bound exceeds the threshold, or, with `until_off_path`, where a
+    /// sample leaves the tolerance from then on (at once if one did).
     fn track_from(
         &self,
         robot: &ModularRobot,
         placed: &Placed,
         q_start: &[f64],
         limit: Option<&(KeyBound, Key)>,
-    ) -> modik_mapping::Result<ClosestTrack> {
+        until_off_path: bool,
+    ) -> modik_mapping::Result<(ClosestTrack, bool)> {
+        let tolerance_m = self.settings.reach_tol_m;
         let mut limit = limit.cloned();
         let mut sum = limit.as_ref().map(|_| CostSum::new(robot));
         let mut so_far = RunSoFar::default();
+        let mut ruled_out = false;
         let mut keep_going = |track: &ClosestTrack| {
+            let k = track.len() - 1;
+            let error_m = track.samples()[k].error_m;
+            if ruled_out {
+                return if error_m > tolerance_m {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                };
+            }
             let (Some((bound, threshold)), Some(sum)) = (limit.as_mut(), sum.as_mut()) else {
                 return ControlFlow::Continue(());
             };
-            let k = track.len() - 1;
             if k == 0 {
                 bound.start_at(robot, placed, track.joints(0));
             }
-            let error_m = track.samples()[k].error_m;
             sum.add(track.joints(k), error_m);
             so_far = RunSoFar {
                 samples: k + 1,
@@ -739,24 +767,30 @@ impl<'a> Evaluator<'a> {
                 error_sum_m: so_far.error_sum_m + error_m,
                 error_max_m: so_far.error_max_m.max(error_m),
             };
-            if bound.rules_out(&so_far, *threshold) {
-                ControlFlow::Break(())
-            } else {
+            if !bound.rules_out(&so_far, *threshold) {
+                return ControlFlow::Continue(());
+            }
+            ruled_out = true;
+            if until_off_path && so_far.error_max_m <= tolerance_m {
                 ControlFlow::Continue(())
+            } else {
+                ControlFlow::Break(())
             }
         };
-        track_closest_while(
+        let track = track_closest_while(
             &placed.chain,
             &placed.targets,
             q_start,
             &self.tracker,
             &mut keep_going,
-        )
+        )?;
+        Ok((track, ruled_out))
     }
 
     /// Whether a tracked run follows its whole placed path within the
     /// tolerance.
     fn follows(&self, track: &ClosestTrack, placed: &Placed) -> bool {
+        // A run stopped short of the end does not show that it follows.
         track.len() == placed.targets.len()
             && track
                 .samples()
@@ -886,25 +920,6 @@ fn same_start(chain: &modik_mapping::Chain, a: &[f64], b: &[f64]) -> bool {
                 .map_or(1.0, |l| (0.5 * l.span()).max(f64::MIN_POSITIVE));
             (x - y).abs() <= SAME_START * scale
         })
-}
-
-/// Whether run `a` is better than `b` on the placed path: complete before
-/// stopped, then by the largest error, then by the mean error.
-fn better_run(a: &ClosestTrack, b: &ClosestTrack, placed: &Placed) -> bool {
-    let complete = |t: &ClosestTrack| t.len() == placed.targets.len();
-    let errors = |t: &ClosestTrack| {
-        let max = t.samples().iter().map(|s| s.error_m).fold(0.0, f64::max);
-        let sum: f64 = t.samples().iter().map(|s| s.error_m).sum();
-        (max, sum)
-    };
-    match (complete(a), complete(b)) {
-        (true, false) => true,
-        (false, _) => false,
-        (true, true) => {
-            let ((a_max, a_sum), (b_max, b_sum)) = (errors(a), errors(b));
-            (a_max, a_sum) < (b_max, b_sum)
-        }
-    }
 }
 
 /// The sequence dimension of each of `robot`'s joints for [`start_seeds`]:
