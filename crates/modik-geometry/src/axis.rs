@@ -158,7 +158,7 @@ mod tests {
     use super::*;
     use modik_testkit::{SeededRng, tol};
 
-    /// Issue 12: huge and tiny finite vectors have directions; zero and
+    /// docs/bad-input.md, huge but finite axes: huge and tiny finite vectors have directions; zero and
     /// non-finite ones have none.
     #[test]
     fn unit_axis_scales_before_normalising() {

@@ -186,7 +186,7 @@ fn zero_axis_is_invalid() {
     assert!(err.to_string().contains("[0.0, 0.0, 0.0]"), "{err}");
 }
 
-/// Issue 12, class 5: an arm file's errors name the element as the file
+/// docs/bad-input.md, an arm file's element numbers: its errors name the element as the file
 /// numbers it (here element 1, the second joint's limits after a fixed
 /// element), not the joint's index in the chain (0).
 #[test]
@@ -235,7 +235,7 @@ fn a_huge_axis_is_its_direction() {
     assert_eq!(chain.joints()[0].axis.into_inner(), Vector3::x());
 }
 
-/// Issue 12: a fixed element turning by 1e200 rad is refused, naming it.
+/// docs/bad-input.md, huge rotation vectors: a fixed element turning by 1e200 rad is refused, naming it.
 #[test]
 fn a_rotation_of_1e200_rad_is_refused() {
     let description = ChainDescription {

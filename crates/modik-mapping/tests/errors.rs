@@ -45,7 +45,7 @@ fn parallel_slides() -> Chain {
 
 /// Unwraps a [`Error::SampleFailed`] into its sample, cause and completed
 /// length, checking that the cause is in the message once and not also a
-/// separate source (issue 12: a chain of causes printed it twice).
+/// separate source (docs/bad-input.md, a cause printed twice).
 fn sample_failure(error: Error) -> (usize, Error, usize) {
     assert!(std::error::Error::source(&error).is_none(), "{error:?}");
     match error {
@@ -567,7 +567,7 @@ fn joint_limit_violation_is_flagged_or_rejected() {
     assert!(matches!(cause, Error::JointLimit { joint: 2, upper, .. } if upper == 1.405));
     assert!(cause.to_string().contains("joint 2 ('q3')"), "{cause}");
 
-    // Issue 12, class 4: enforced, q3 is held at its upper limit from the
+    // docs/bad-input.md, an arm's joint limits in `track`: enforced, q3 is held at its upper limit from the
     // first sample that crossed it, and the other joints still reach the
     // targets (the arm is redundant for a position).
     let enforce = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
@@ -588,7 +588,7 @@ fn joint_limit_violation_is_flagged_or_rejected() {
     assert!(summary.error.max_m < 1e-9, "{}", summary.error.max_m);
 }
 
-/// Issue 12, class 4: a slide limited to [0, 0.5] m along a path to 1 m
+/// docs/bad-input.md, a sample that fails in `track`: a slide limited to [0, 0.5] m along a path to 1 m
 /// (with an unlimited y slide, so that the reach sphere does not refuse the
 /// path first).
 /// Enforced, the closed loop holds it at 0.5 m and reports the error of

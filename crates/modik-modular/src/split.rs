@@ -532,7 +532,8 @@ mod tests {
         }
     }
 
-    /// Issue 12: two revolute axes 1e-9 apart (each within the planar
+    /// docs/bad-input.md, revolute axes a hair apart on a planar
+    /// path: two revolute axes 1e-9 apart (each within the planar
     /// method's tolerance of the normal) are two groups of the translation
     /// split, but one rotation: shared, no assertion.
     #[test]

@@ -211,8 +211,9 @@ fn an_inverted_range_is_rejected() {
     assert!(err.to_string().contains("[1, -1]"), "{err}");
 }
 
-/// Issue 12: finite ends whose width overflows passed validation and then
-/// made NaN bounds in the split (a panic in `f64::clamp`).
+/// docs/bad-input.md, ranges whose width overflows: finite ends whose width
+/// overflows are refused at load (unchecked, they make NaN bounds in the
+/// split, a panic in `f64::clamp`).
 #[test]
 fn a_range_too_wide_to_subtract_is_rejected() {
     let err = toml_error(&ONE_MODULE.replace("[[0.0, 1.0]]", "[[-1e308, 1e308]]"));
@@ -280,8 +281,9 @@ fn a_non_finite_offset_is_rejected() {
     assert!(err.to_string().contains("inf"), "{err}");
 }
 
-/// Issue 12: a rotation vector of 1e200 rad passed loading and failed at
-/// ranking as a NaN without slot, field or line.
+/// docs/bad-input.md, huge rotation vectors: a rotation vector of 1e200 rad
+/// is refused at load, naming slot, field and line (unchecked, it fails at
+/// ranking as a NaN without any of them).
 #[test]
 fn a_slot_rotation_of_1e200_rad_is_refused_where_it_is_written() {
     let err = toml_error(&format!(
@@ -375,8 +377,8 @@ fn masses_and_inertias_beyond_their_bounds_are_refused() {
     );
 }
 
-/// Issue 12: an axis `[1e200, 0, 0]` normalised to a zero axis (its norm
-/// overflowed); it is the x axis.
+/// docs/bad-input.md, huge but finite axes: an axis `[1e200, 0, 0]` is the
+/// x axis (its norm overflows, so it is scaled before it is normalised).
 #[test]
 fn a_huge_axis_is_its_direction() {
     let catalog =

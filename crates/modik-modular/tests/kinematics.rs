@@ -102,10 +102,9 @@ fn centres_of_mass_ride_on_their_modules() {
     assert!((centres[2] - expected).norm() <= tol::COMPOSE);
 }
 
-/// Offsets whose sum overflowed (1e308 + 1e308) used to load and fail when
-/// the robot was built, as a geometry error naming a chain element; they
-/// are now refused at load, where they are written (beyond ±1e6 m no sum
-/// of a configuration's offsets can overflow).
+/// Offsets whose sum would overflow (1e308 + 1e308) are refused at load,
+/// where they are written, not when the robot is built (beyond ±1e6 m no
+/// sum of a configuration's offsets can overflow).
 #[test]
 fn an_overflowing_offset_is_refused_where_it_is_written() {
     let text = r#"

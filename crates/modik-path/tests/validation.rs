@@ -79,8 +79,8 @@ fn closure_returning_nan_is_a_non_finite_coordinate() {
     assert!(message(&err).contains("point 5"), "{err}");
 }
 
-/// Issue 12: coordinates of 1e160 m were reported as a "collinear" path;
-/// they are refused where they enter, naming point, axis and value.
+/// docs/bad-input.md, path coordinates beyond ±1e6 m: coordinates of 1e160 m
+/// are refused where they enter, naming point, axis and value.
 #[test]
 fn a_coordinate_beyond_a_million_metres_is_refused() {
     let mut points = square(6);
@@ -93,7 +93,7 @@ fn a_coordinate_beyond_a_million_metres_is_refused() {
     assert!(message(&err).contains("point 4"), "{}", message(&err));
 }
 
-/// Issue 12: a 1e-300 m segment reported "= NaN" further on; it is refused
+/// docs/bad-input.md, degenerate segments: a 1e-300 m segment is refused
 /// with its length and the shortest accepted.
 #[test]
 fn a_segment_of_1e_300_m_is_refused_with_its_length() {
