@@ -14,13 +14,14 @@ use std::process::Command;
 /// crates' tests use modik-testkit, which depends on no modik crate).
 /// modik-fuzz (the fuzz targets, not published) sits beside the CLI: no
 /// crate depends on it.
-const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 12] = [
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
     ("modik-geometry", &[]),
     ("modik-testkit", &[]),
     ("modik-path", &["modik-geometry"]),
     ("modik-modular", &["modik-geometry", "modik-path"]),
     ("modik-mapping", &["modik-geometry", "modik-path"]),
     ("modik-transport", &["modik-geometry"]),
+    ("modik-timor", &["modik-geometry"]),
     ("modik-urdf", &["modik-geometry", "modik-modular"]),
     ("modik-plot", &[]),
     (
