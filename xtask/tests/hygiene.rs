@@ -22,7 +22,10 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
     ("modik-mapping", &["modik-geometry", "modik-path"]),
     ("modik-transport", &["modik-geometry"]),
     ("modik-timor", &["modik-geometry"]),
-    ("modik-urdf", &["modik-geometry", "modik-modular"]),
+    (
+        "modik-urdf",
+        &["modik-geometry", "modik-modular", "modik-timor"],
+    ),
     ("modik-plot", &[]),
     (
         "modik-search",

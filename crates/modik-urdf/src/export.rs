@@ -121,7 +121,7 @@ pub fn export_string(catalog: &Catalog, configuration: &Configuration) -> Result
     Ok(text)
 }
 
-fn link(name: &str, inertial: Option<Inertial>) -> Link {
+pub(crate) fn link(name: &str, inertial: Option<Inertial>) -> Link {
     Link {
         name: name.to_owned(),
         inertial: inertial.unwrap_or_default(),
@@ -131,16 +131,22 @@ fn link(name: &str, inertial: Option<Inertial>) -> Link {
 }
 
 fn inertial(module: &modik_modular::Module) -> Inertial {
-    let c = module.centre_of_mass_m();
-    let i = module.inertia_kg_m2();
+    inertial_of(
+        module.mass_kg(),
+        module.centre_of_mass_m(),
+        module.inertia_kg_m2(),
+    )
+}
+
+/// An inertial: mass (kg), centre of mass (m) and inertia about it in the
+/// link's axes (kg m²).
+pub(crate) fn inertial_of(mass_kg: f64, c: &Vector3<f64>, i: &nalgebra::Matrix3<f64>) -> Inertial {
     Inertial {
         origin: urdf_rs::Pose {
             xyz: Vec3([c.x, c.y, c.z]),
             rpy: Vec3([0.0; 3]),
         },
-        mass: Mass {
-            value: module.mass_kg(),
-        },
+        mass: Mass { value: mass_kg },
         inertia: Inertia {
             ixx: i[(0, 0)],
             ixy: i[(0, 1)],
@@ -152,7 +158,7 @@ fn inertial(module: &modik_modular::Module) -> Inertial {
     }
 }
 
-fn limits(lower: f64, upper: f64) -> JointLimit {
+pub(crate) fn limits(lower: f64, upper: f64) -> JointLimit {
     JointLimit {
         lower,
         upper,
@@ -164,7 +170,7 @@ fn limits(lower: f64, upper: f64) -> JointLimit {
 /// joint and omits non-finite numbers; parsers (urdfdom) require effort and
 /// velocity where they read one, and ignore lower and upper on continuous
 /// and fixed joints.
-fn no_limits() -> JointLimit {
+pub(crate) fn no_limits() -> JointLimit {
     JointLimit {
         lower: f64::NAN,
         upper: f64::NAN,
