@@ -16,6 +16,9 @@ Long calls release the GIL. Bad input raises ``ValueError`` with the
 library's message; a tracking run that fails at a sample raises
 ``TrackingError`` with the samples before it.
 
+``modik.view`` writes the 3-D page of ``modik view``: a configuration
+following the path, to orbit and play in a browser or a notebook.
+
 ``modik.distributed`` runs a split ranking on Ray or any executor.
 """
 
@@ -31,10 +34,12 @@ from ._modik import (
     rank,
     track,
 )
+from ._page import Page, view
 
 __all__ = [
     "Arm",
     "Catalog",
+    "Page",
     "Path",
     "Track",
     "TrackingError",
@@ -43,4 +48,5 @@ __all__ = [
     "merge",
     "rank",
     "track",
+    "view",
 ]

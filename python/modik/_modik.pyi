@@ -130,3 +130,15 @@ def track(
     limits: Limits = "enforce",
     solver: Literal["svd", "normal-equations"] = "svd",
 ) -> Track: ...
+def view(
+    catalog: Catalog,
+    label: str,
+    path: Union[Path, ArrayLike],
+    file: Optional[Union[str, "PathLike[str]"]] = None,
+    *,
+    method: Method = "auto",
+    placement: Placement = "absolute",
+    start: Start = "lower",
+) -> str:
+    """The HTML page of ``modik view`` (``modik.view`` wraps it in a
+    ``Page``)."""

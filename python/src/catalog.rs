@@ -20,7 +20,8 @@ pub struct Catalog {
 }
 
 impl Catalog {
-    fn configuration(&self, label: &str) -> PyResult<modik_modular::Configuration> {
+    /// The configuration `label` of the pool.
+    pub(crate) fn configuration(&self, label: &str) -> PyResult<modik_modular::Configuration> {
         modik_modular::Configuration::parse(&self.pool, label)
             .map_err(|e| value_error(format!("configuration {label}: {e}")))
     }

@@ -1,5 +1,5 @@
 //! The `modik._modik` extension: modik's catalogs, arms, paths, ranking and
-//! tracking for Python, on plain data and numpy arrays. The pure-Python
+//! tracking and the 3-D view for Python, on plain data and numpy arrays. The pure-Python
 //! package `modik` (python/modik) re-exports it and adds
 //! `modik.distributed`.
 //!
@@ -13,6 +13,7 @@ mod path;
 mod rank;
 mod track;
 mod values;
+mod view;
 
 use pyo3::prelude::*;
 
@@ -34,6 +35,7 @@ fn _modik(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rank::merge, m)?)?;
     m.add_function(wrap_pyfunction!(rank::configuration_count, m)?)?;
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
+    m.add_function(wrap_pyfunction!(view::view, m)?)?;
     m.add("TrackingError", m.py().get_type::<TrackingError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -38,21 +38,21 @@ impl VerifyArg {
 }
 
 /// The options of a ranking, as `rank`'s keywords give them.
-struct Options<'a> {
-    top: Option<usize>,
-    sort_by: &'a str,
-    weights: Option<HashMap<String, f64>>,
-    method: &'a str,
-    placement: &'a str,
-    start: &'a str,
-    verify: VerifyArg,
-    dedup: bool,
+pub(crate) struct Options<'a> {
+    pub(crate) top: Option<usize>,
+    pub(crate) sort_by: &'a str,
+    pub(crate) weights: Option<HashMap<String, f64>>,
+    pub(crate) method: &'a str,
+    pub(crate) placement: &'a str,
+    pub(crate) start: &'a str,
+    pub(crate) verify: VerifyArg,
+    pub(crate) dedup: bool,
 }
 
 impl Options<'_> {
     /// The search settings for `catalog`, whose pool has `total`
     /// configurations; names as on the command line.
-    fn settings(self, catalog: &modik_modular::Catalog, total: u64) -> PyResult<SearchSettings> {
+    pub(crate) fn settings(self, catalog: &modik_modular::Catalog, total: u64) -> PyResult<SearchSettings> {
         let mut settings = SearchSettings::for_catalog(catalog);
         let evaluation = &mut settings.evaluation;
         evaluation.method = match self.method {

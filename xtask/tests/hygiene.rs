@@ -14,7 +14,7 @@ use std::process::Command;
 /// crates' tests use modik-testkit, which depends on no modik crate).
 /// modik-fuzz (the fuzz targets, not published) sits beside the CLI: no
 /// crate depends on it.
-const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 12] = [
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
     ("modik-geometry", &[]),
     ("modik-testkit", &[]),
     ("modik-path", &["modik-geometry"]),
@@ -23,6 +23,10 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 12] = [
     ("modik-transport", &["modik-geometry"]),
     ("modik-urdf", &["modik-geometry", "modik-modular"]),
     ("modik-plot", &[]),
+    (
+        "modik-view",
+        &["modik-geometry", "modik-modular", "modik-search"],
+    ),
     (
         "modik-search",
         &[
@@ -42,6 +46,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 12] = [
             "modik-plot",
             "modik-search",
             "modik-urdf",
+            "modik-view",
         ],
     ),
     (

@@ -35,6 +35,53 @@ pub enum Command {
     /// its joint trajectory along a path, for RViz, Pinocchio,
     /// roboticstoolbox or MoveIt.
     Export(ExportArgs),
+    /// Write a self-contained 3-D HTML page of a configuration of a catalog
+    /// (with `--configuration`) or of an arm following the path: orbit,
+    /// play and scrub it in any browser, offline.
+    View(ViewArgs),
+}
+
+/// Arguments of `modik view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// With `--configuration`: a module catalog, TOML or JSON (default: the
+    /// simple robot). Without: an arm, TOML, JSON or URDF (default: the
+    /// built-in 6-DOF arm).
+    #[arg(value_name = "CATALOG|ARM")]
+    pub file: Option<PathBuf>,
+    /// The configuration to draw, by its modules' labels in order, e.g.
+    /// `1234` or `1-2-3`; it is evaluated as `rank` evaluates it and drawn
+    /// along the exact tracker's run.
+    #[arg(long, value_name = "LABEL")]
+    pub configuration: Option<String>,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Where to write the page.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: PathBuf,
+    /// How the configuration is screened (as `rank --method`).
+    #[arg(long, value_enum, default_value = "auto", requires = "configuration")]
+    pub method: MethodName,
+    /// Where the path lies and which point of the robot follows it (as
+    /// `rank --placement`).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "absolute",
+        requires = "configuration"
+    )]
+    pub placement: PlacementName,
+    /// Where joints start: `lower` or `middle` of their ranges (a
+    /// configuration; default lower), or values, comma-separated (rad or m;
+    /// an arm's default is `track`'s).
+    #[arg(long, value_name = "START", allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// The URDF link an arm's chain starts at (default: the root link).
+    #[arg(long, value_name = "LINK", conflicts_with = "configuration")]
+    pub base: Option<String>,
+    /// The URDF link an arm's chain ends at (default: the only leaf).
+    #[arg(long, value_name = "LINK", conflicts_with = "configuration")]
+    pub tip: Option<String>,
 }
 
 /// Arguments of `modik export`.
@@ -126,6 +173,21 @@ pub enum MethodName {
     Track,
 }
 
+impl MethodName {
+    /// The library's method of this name.
+    pub fn follow_method(self) -> modik_search::FollowMethod {
+        use modik_search::FollowMethod;
+        match self {
+            MethodName::Auto => FollowMethod::Auto,
+            MethodName::SimpleIk => {
+                FollowMethod::SimpleIk(modik_modular::BranchRule::SmallestMagnitude)
+            }
+            MethodName::Planar => FollowMethod::Planar(FollowMethod::planar_map()),
+            MethodName::Track => FollowMethod::Track,
+        }
+    }
+}
+
 /// Where the path lies and which point of the robot follows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlacementName {
@@ -136,6 +198,18 @@ pub enum PlacementName {
     /// The tool is the point on the path's start, fixed to the last module
     /// (the paper's simple robot, Table 4).
     ToolAtPath,
+}
+
+impl PlacementName {
+    /// The library's placement of this name.
+    pub fn placement(self) -> modik_modular::Placement {
+        use modik_modular::Placement;
+        match self {
+            PlacementName::Absolute => Placement::Absolute,
+            PlacementName::PathAtTool => Placement::PathAtTool,
+            PlacementName::ToolAtPath => Placement::ToolAtPath,
+        }
+    }
 }
 
 /// Where joints start.

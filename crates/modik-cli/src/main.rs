@@ -13,6 +13,7 @@ mod plots;
 mod progress;
 mod rank;
 mod track;
+mod view;
 
 use std::process::ExitCode;
 
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
         Command::Catalog(args) => catalog::run(args),
         Command::Merge(args) => merge::run(args),
         Command::Export(args) => export::run(args),
+        Command::View(args) => view::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

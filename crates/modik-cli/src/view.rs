@@ -1,0 +1,156 @@
+//! `modik view`: a configuration or an arm following its path, as one
+//! self-contained HTML page (the modik-view crate writes it).
+
+use anyhow::{Context as _, Result};
+use modik_mapping::{LimitPolicy, MappingSettings, PAPER_ARM_Q_START, Task, track};
+use modik_modular::{Configuration, JointStart};
+use modik_path::nalgebra::Point3;
+use modik_search::{EvaluationSettings, Evaluator};
+use modik_view::{PanelRow, Run, Sources, configuration_page, page};
+
+use crate::atomic::{check_outputs, present, write_atomically};
+use crate::cli::{CurveName, ViewArgs};
+use crate::input::{
+    ArmInput, CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
+};
+
+/// Runs `modik view`.
+///
+/// # Errors
+/// Bad input files or options, an unknown configuration, and evaluation or
+/// tracking failures, each as one line naming the file or option.
+pub fn run(args: &ViewArgs) -> Result<()> {
+    let what = if args.configuration.is_some() {
+        "catalog"
+    } else {
+        "arm"
+    };
+    let inputs = [(what, &args.file), ("--path", &args.path.path)];
+    let out = Some(args.out.clone());
+    check_outputs(&present(&inputs), &present(&[("--out", &out)]))?;
+    let (html, what) = match &args.configuration {
+        Some(label) => configuration(args, label)?,
+        None => arm(args)?,
+    };
+    write_atomically(&args.out, html.as_bytes())?;
+    eprintln!("{what}: {} bytes in {}", html.len(), args.out.display());
+    Ok(())
+}
+
+/// The page of `label` of the catalog, and what it shows.
+fn configuration(args: &ViewArgs, label: &str) -> Result<(String, String)> {
+    let CatalogInput { catalog, source } = load_catalog(args.file.as_deref())?;
+    let configuration = Configuration::parse(&catalog, label)
+        .with_context(|| format!("--configuration {label}: {source}"))?;
+    let PathInput {
+        path,
+        source: path_source,
+    } = load_path(&args.path, CurveName::CurvedSinusoid, PointLimit::LIBRARY)?;
+    let start = match args.start.as_deref() {
+        None | Some("lower") => JointStart::Lower,
+        Some("middle") => JointStart::Middle,
+        Some(values) => JointStart::Values(parse_values(values)?),
+    };
+    let settings = EvaluationSettings {
+        method: args.method.follow_method(),
+        placement: args.placement.placement(),
+        start,
+        ..EvaluationSettings::for_catalog(&catalog)
+    };
+    let evaluator = Evaluator::new(&catalog, &path, &settings)
+        .with_context(|| format!("{source} on {path_source}"))?;
+    let sources = Sources {
+        catalog: &source,
+        path: &path_source,
+    };
+    let html = configuration_page(&evaluator, &configuration, sources)
+        .with_context(|| format!("{label} of {source} on {path_source}"))?;
+    Ok((html, format!("{label} of {source} on {path_source}")))
+}
+
+/// The page of the arm tracking the path as `modik track` tracks it
+/// (Newton's method to 1e-9 m per sample, joint limits enforced), and what
+/// it shows.
+fn arm(args: &ViewArgs) -> Result<(String, String)> {
+    let ends = UrdfEnds {
+        base: args.base.as_deref(),
+        tip: args.tip.as_deref(),
+    };
+    let ArmInput { chain, built_in } = load_arm(args.file.as_deref(), ends)?;
+    let arm_source = args
+        .file
+        .as_ref()
+        .map_or_else(|| "built-in arm".to_owned(), |f| f.display().to_string());
+    let PathInput {
+        path,
+        source: path_source,
+    } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
+    let start = match args.start.as_deref() {
+        Some(values) => parse_values(values)?,
+        None if built_in => PAPER_ARM_Q_START.to_vec(),
+        None => vec![0.0; chain.dof()],
+    };
+    let settings = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
+    let task = Task::from_path(&path);
+    let context = || format!("tracking {path_source} with {arm_source}");
+    let trajectory = track(&chain, &task, &start, &settings).with_context(context)?;
+    let summary = trajectory.summary();
+    let targets: Vec<Point3<f64>> = task.targets().iter().map(|t| t.position_m).collect();
+    let joint_values: Vec<f64> = trajectory.joint_rows().flatten().copied().collect();
+    let errors: Vec<f64> = trajectory
+        .steps()
+        .iter()
+        .map(|s| s.position_error_m)
+        .collect();
+    let number = |v: f64| format!("{v:.3e}");
+    let panel = vec![
+        PanelRow::new("arm", &arm_source),
+        PanelRow::new("path", &path_source),
+        PanelRow::new("joints", chain.dof().to_string()),
+        PanelRow::heading("tracked as modik track tracks it"),
+        PanelRow::new("mode", "newton, limits enforced"),
+        PanelRow::new("samples", summary.samples.to_string()),
+        PanelRow::new("mean error", format!("{} m", number(summary.error.mean_m))),
+        PanelRow::new("max error", format!("{} m", number(summary.error.max_m))),
+        PanelRow::new("max joint jump", number(summary.max_joint_jump)),
+        PanelRow::new(
+            "flagged samples",
+            trajectory
+                .steps()
+                .iter()
+                .filter(|s| s.is_flagged())
+                .count()
+                .to_string(),
+        ),
+        PanelRow::new(
+            "smallest σ",
+            summary.min_sigma.map_or_else(|| "-".to_owned(), number),
+        ),
+    ];
+    let run = Run {
+        chain: &chain,
+        waypoints: &[],
+        targets: &targets,
+        joint_values: &joint_values,
+        achieved: trajectory.achieved_m(),
+        errors_m: &errors,
+        tolerance_m: settings.newton.position_tol_m,
+        times: path.times(),
+    };
+    let title = format!("{arm_source} on {path_source}");
+    let html = page(&title, &panel, &run).with_context(context)?;
+    Ok((html, title))
+}
+
+/// Comma-separated joint values of `--start`.
+fn parse_values(text: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|value| {
+            value.trim().parse::<f64>().map_err(|_| {
+                anyhow::anyhow!(
+                    "--start: '{value}' is not a number (expected lower, middle or comma-separated joint values)"
+                )
+            })
+        })
+        .collect()
+}
