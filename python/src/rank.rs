@@ -52,7 +52,11 @@ pub(crate) struct Options<'a> {
 impl Options<'_> {
     /// The search settings for `catalog`, whose pool has `total`
     /// configurations; names as on the command line.
-    pub(crate) fn settings(self, catalog: &modik_modular::Catalog, total: u64) -> PyResult<SearchSettings> {
+    pub(crate) fn settings(
+        self,
+        catalog: &modik_modular::Catalog,
+        total: u64,
+    ) -> PyResult<SearchSettings> {
         let mut settings = SearchSettings::for_catalog(catalog);
         let evaluation = &mut settings.evaluation;
         evaluation.method = match self.method {

@@ -56,7 +56,12 @@ pub fn view(
             let evaluator = Evaluator::new(pool, &path, &settings)?;
             configuration_page(&evaluator, &configuration, sources)
         })
-        .map_err(|e| value_error(format!("{label} of {} on {path_source}: {e}", catalog.source)))?;
+        .map_err(|e| {
+            value_error(format!(
+                "{label} of {} on {path_source}: {e}",
+                catalog.source
+            ))
+        })?;
     if let Some(file) = file {
         std::fs::write(&file, &html)
             .map_err(|e| value_error(format!("cannot write {}: {e}", file.display())))?;

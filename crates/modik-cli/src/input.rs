@@ -4,7 +4,9 @@
 use std::path::Path as FsPath;
 
 use anyhow::{Context as _, Result};
-use modik_mapping::{Chain, FileFormat, chain_from_json, chain_from_toml, paper_arm};
+use modik_mapping::{
+    Chain, FileFormat, PAPER_ARM_Q_START, chain_from_json, chain_from_toml, paper_arm,
+};
 use modik_modular::Catalog;
 use modik_path::{Path, Sampling};
 
@@ -58,6 +60,20 @@ pub struct ArmInput {
     pub chain: Chain,
     /// Whether it is the built-in 6-DOF arm (no file given).
     pub built_in: bool,
+    /// The file it was read from, or `built-in arm`.
+    pub source: String,
+}
+
+impl ArmInput {
+    /// The joint values a run starts from: those `given`, else the paper's
+    /// start for the built-in arm, else all zero.
+    pub fn start(&self, given: Option<&[f64]>) -> Vec<f64> {
+        match given {
+            Some(values) => values.to_vec(),
+            None if self.built_in => PAPER_ARM_Q_START.to_vec(),
+            None => vec![0.0; self.chain.dof()],
+        }
+    }
 }
 
 /// A path and where it comes from.
@@ -124,6 +140,7 @@ pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
         return Ok(ArmInput {
             chain: paper_arm(),
             built_in: true,
+            source: "built-in arm".to_owned(),
         });
     };
     let text = read_text(file)?;
@@ -143,6 +160,7 @@ pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
     Ok(ArmInput {
         chain,
         built_in: false,
+        source: file.display().to_string(),
     })
 }
 

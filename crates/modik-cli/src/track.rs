@@ -6,8 +6,7 @@ use std::ops::ControlFlow;
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
 use modik_mapping::{
-    Chain, LimitPolicy, MappingSettings, PAPER_ARM_Q_START, StepSolver, Task, TrackedSample,
-    track_each,
+    Chain, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, track_each,
 };
 use modik_modular::{Catalog, Configuration, LabelStyle};
 use modik_path::Path;
@@ -40,20 +39,17 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
     };
-    let ArmInput { chain, built_in } = load_arm(args.arm.as_deref(), ends)?;
-    let arm_source = args
-        .arm
-        .as_ref()
-        .map_or_else(|| "built-in arm".to_owned(), |f| f.display().to_string());
+    let arm = load_arm(args.arm.as_deref(), ends)?;
+    let start = arm.start(args.start.as_deref());
+    let ArmInput {
+        chain,
+        source: arm_source,
+        ..
+    } = arm;
     let PathInput {
         path,
         source: path_source,
     } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
-    let start = match &args.start {
-        Some(values) => values.clone(),
-        None if built_in => PAPER_ARM_Q_START.to_vec(),
-        None => vec![0.0; chain.dof()],
-    };
     let limits = match args.limits {
         LimitsName::Enforce => LimitPolicy::Enforce,
         LimitsName::Report => LimitPolicy::Report,

@@ -2,7 +2,7 @@
 //! self-contained HTML page (the modik-view crate writes it).
 
 use anyhow::{Context as _, Result};
-use modik_mapping::{LimitPolicy, MappingSettings, PAPER_ARM_Q_START, Task, track};
+use modik_mapping::{LimitPolicy, MappingSettings, Task, track};
 use modik_modular::{Configuration, JointStart};
 use modik_path::nalgebra::Point3;
 use modik_search::{EvaluationSettings, Evaluator};
@@ -11,7 +11,7 @@ use modik_view::{PanelRow, Run, Sources, configuration_page, page};
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, ViewArgs};
 use crate::input::{
-    ArmInput, CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
+    CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
 };
 
 /// Runs `modik view`.
@@ -76,24 +76,18 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
     };
-    let ArmInput { chain, built_in } = load_arm(args.file.as_deref(), ends)?;
-    let arm_source = args
-        .file
-        .as_ref()
-        .map_or_else(|| "built-in arm".to_owned(), |f| f.display().to_string());
+    let arm = load_arm(args.file.as_deref(), ends)?;
+    let given = args.start.as_deref().map(parse_values).transpose()?;
+    let start = arm.start(given.as_deref());
+    let (chain, arm_source) = (&arm.chain, &arm.source);
     let PathInput {
         path,
         source: path_source,
     } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
-    let start = match args.start.as_deref() {
-        Some(values) => parse_values(values)?,
-        None if built_in => PAPER_ARM_Q_START.to_vec(),
-        None => vec![0.0; chain.dof()],
-    };
     let settings = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
     let task = Task::from_path(&path);
     let context = || format!("tracking {path_source} with {arm_source}");
-    let trajectory = track(&chain, &task, &start, &settings).with_context(context)?;
+    let trajectory = track(chain, &task, &start, &settings).with_context(context)?;
     let summary = trajectory.summary();
     let targets: Vec<Point3<f64>> = task.targets().iter().map(|t| t.position_m).collect();
     let joint_values: Vec<f64> = trajectory.joint_rows().flatten().copied().collect();
@@ -104,7 +98,7 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
         .collect();
     let number = |v: f64| format!("{v:.3e}");
     let panel = vec![
-        PanelRow::new("arm", &arm_source),
+        PanelRow::new("arm", arm_source),
         PanelRow::new("path", &path_source),
         PanelRow::new("joints", chain.dof().to_string()),
         PanelRow::heading("tracked as modik track tracks it"),
@@ -128,7 +122,7 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
         ),
     ];
     let run = Run {
-        chain: &chain,
+        chain,
         waypoints: &[],
         targets: &targets,
         joint_values: &joint_values,

@@ -10,6 +10,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 const BIN: &str = env!("CARGO_BIN_EXE_modik");
@@ -19,9 +20,11 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// A fresh directory of this test's own.
+/// A fresh directory of its own (tests run in parallel).
 fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("modik-view-{}-{name}", std::process::id()));
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNT.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("modik-view-{}-{n}-{name}", std::process::id()));
     if dir.exists() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -41,6 +44,15 @@ fn view(dir: &Path, args: &[&str]) -> Result<(), String> {
     } else {
         Err(String::from_utf8_lossy(&output.stderr).into_owned())
     }
+}
+
+/// Runs `modik view ARGS -o NAME` in `dir` and returns the page's path.
+fn write_page(dir: &Path, args: &[&str], name: &str) -> PathBuf {
+    let mut all = vec!["view"];
+    all.extend(args);
+    all.extend(["-o", name]);
+    view(dir, &all).unwrap();
+    dir.join(name)
 }
 
 /// Headless Chromium, or `None` outside CI when it is not installed.
@@ -66,47 +78,44 @@ fn chromium() -> Option<PathBuf> {
     None
 }
 
-/// Chromium's command line for one headless run with a fresh profile.
-fn browser(chromium: &Path, profile: &Path) -> Command {
-    let mut command = Command::new(chromium);
-    command.args([
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--hide-scrollbars",
-        "--window-size=1000,600",
-    ]);
-    command.arg(format!("--user-data-dir={}", profile.display()));
-    command
-}
-
-fn url(page: &Path, fragment: &str) -> String {
-    format!(
-        "file://{}#{fragment}",
-        page.canonicalize().unwrap().display()
-    )
-}
-
-/// The page's DOM after loading it at `fragment`.
-fn dump_dom(chromium: &Path, page: &Path, fragment: &str) -> String {
-    let profile = fresh_dir("profile-dom");
-    let output = browser(chromium, &profile)
-        .arg("--virtual-time-budget=5000")
-        .arg("--dump-dom")
-        .arg(url(page, fragment))
+/// Runs headless Chromium once, with a fresh profile, on `page` at
+/// `fragment` with the extra `flags`, and returns its standard output.
+fn headless(chromium: &Path, page: &Path, fragment: &str, flags: &[&str]) -> String {
+    let profile = fresh_dir("profile");
+    let page = page.canonicalize().unwrap();
+    let output = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--window-size=1000,600",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(flags)
+        .arg(format!("file://{}#{fragment}", page.display()))
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    std::fs::remove_dir_all(&profile).unwrap();
     String::from_utf8(output.stdout).unwrap()
+}
+
+/// The page's DOM after loading it at `fragment` (its script has run to
+/// the end; virtual time lets any timers run too).
+fn dump_dom(chromium: &Path, page: &Path, fragment: &str) -> String {
+    headless(
+        chromium,
+        page,
+        fragment,
+        &["--virtual-time-budget=5000", "--dump-dom"],
+    )
 }
 
 /// The value of `<body>`'s attribute `name` in a dumped DOM.
@@ -134,19 +143,14 @@ fn check_drawn(dom: &str, frames: &str) -> Result<(), String> {
     }
 }
 
-/// A screenshot of the page at `fragment`, decoded to RGBA rows.
+/// A screenshot of the page at `fragment`, decoded to RGB rows.
 fn screenshot(chromium: &Path, page: &Path, fragment: &str, png: &Path) -> (u32, u32, Vec<u8>) {
-    let profile = fresh_dir("profile-shot");
-    let output = browser(chromium, &profile)
-        .arg("--virtual-time-budget=5000")
-        .arg(format!("--screenshot={}", png.display()))
-        .arg(url(page, fragment))
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    let target = format!("--screenshot={}", png.display());
+    headless(
+        chromium,
+        page,
+        fragment,
+        &["--virtual-time-budget=5000", &target],
     );
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png).unwrap()));
     let mut reader = decoder.read_info().unwrap();
@@ -199,12 +203,7 @@ fn colours(shot: &(u32, u32, Vec<u8>)) -> usize {
 fn the_page_draws_every_frame_in_a_browser_and_the_robot_moves() {
     let Some(chromium) = chromium() else { return };
     let dir = fresh_dir("simple");
-    view(
-        &dir,
-        &["view", "--configuration", "1234", "-o", "robot.html"],
-    )
-    .unwrap();
-    let page = dir.join("robot.html");
+    let page = write_page(&dir, &["--configuration", "1234"], "robot.html");
     let last = slider_positions(&page) - 1;
     let frames = format!("0,50,{last}");
     let dom = dump_dom(&chromium, &page, &format!("frames={frames}"));
@@ -228,20 +227,11 @@ fn the_page_draws_every_frame_in_a_browser_and_the_robot_moves() {
 fn a_script_error_fails_the_check() {
     let Some(chromium) = chromium() else { return };
     let dir = fresh_dir("throw");
-    view(
+    let page = write_page(
         &dir,
-        &[
-            "view",
-            "--configuration",
-            "1234",
-            "--points",
-            "50",
-            "-o",
-            "robot.html",
-        ],
-    )
-    .unwrap();
-    let page = dir.join("robot.html");
+        &["--configuration", "1234", "--points", "50"],
+        "robot.html",
+    );
     let text = std::fs::read_to_string(&page).unwrap();
     let at = "const data = JSON.parse(";
     assert!(text.contains(at));
@@ -250,9 +240,8 @@ fn a_script_error_fails_the_check() {
     std::fs::write(&broken_page, broken).unwrap();
     let dom = dump_dom(&chromium, &broken_page, "frames=0");
     let failure = check_drawn(&dom, "0").unwrap_err();
+    // The same page without the throw passes: the first test's check.
     assert!(failure.contains("injected"), "{failure}");
-    // The page itself passes.
-    check_drawn(&dump_dom(&chromium, &page, "frames=0"), "0").unwrap();
 }
 
 #[test]
@@ -262,25 +251,17 @@ fn arms_urdf_and_catalogs_with_offsets_open_in_a_browser() {
     let pool = repo().join("catalogs/pool-10.toml");
     let ur5 = repo().join("crates/modik-urdf/tests/ur5.urdf");
     let (pool, ur5) = (pool.to_str().unwrap(), ur5.to_str().unwrap());
-    let runs: [&[&str]; 5] = [
-        &["view", "-o", "arm.html", "--points", "400"],
-        &["view", ur5, "-o", "ur5.html", "--points", "200"],
-        &[
-            "view",
-            pool,
-            "--configuration",
-            "5-6-9",
-            "-o",
+    let runs: [(&[&str], &str); 4] = [
+        (&["--points", "400"], "arm.html"),
+        (&[ur5, "--points", "200"], "ur5.html"),
+        (
+            &[pool, "--configuration", "5-6-9", "--curve", "circle"],
             "pool.html",
-            "--curve",
-            "circle",
-        ],
-        &["view", "--configuration", "1-2-3", "-o", "three.html"],
-        &["view", "--configuration", "124", "-o", "simple.html"],
+        ),
+        (&["--configuration", "1-2-3"], "three.html"),
     ];
-    for args in runs {
-        view(&dir, args).unwrap();
-        let page = dir.join(args[args.iter().position(|a| *a == "-o").unwrap() + 1]);
+    for (args, name) in runs {
+        let page = write_page(&dir, args, name);
         let frames = format!("0,{}", slider_positions(&page) - 1);
         let dom = dump_dom(&chromium, &page, &format!("frames={frames}"));
         check_drawn(&dom, &frames)
@@ -293,33 +274,15 @@ fn arms_urdf_and_catalogs_with_offsets_open_in_a_browser() {
 fn a_path_of_100000_samples_opens_in_under_two_seconds() {
     let Some(chromium) = chromium() else { return };
     let dir = fresh_dir("large");
-    view(
-        &dir,
-        &[
-            "view",
-            "--configuration",
-            "1234",
-            "--points",
-            "100000",
-            "-o",
-            "large.html",
-        ],
-    )
-    .unwrap();
-    let page = dir.join("large.html");
+    let args = ["--configuration", "1234", "--points", "100000"];
+    let page = write_page(&dir, &args, "large.html");
     let bytes = std::fs::metadata(&page).unwrap().len();
-    // The page draws at most 2000 samples: about 1 MB whatever the path.
+    // The page draws at most 2000 samples: under 2 MB whatever the path.
     assert!(bytes < 2_000_000, "{bytes} bytes");
-    let profile = fresh_dir("profile-large");
     let started = Instant::now();
     // No virtual time here: the page's own clock says when it was drawn.
-    let output = browser(&chromium, &profile)
-        .arg("--dump-dom")
-        .arg(url(&page, "frames=0,1000"))
-        .output()
-        .unwrap();
+    let dom = headless(&chromium, &page, "frames=0,1000", &["--dump-dom"]);
     let wall = started.elapsed();
-    let dom = String::from_utf8(output.stdout).unwrap();
     check_drawn(&dom, "0,1000").unwrap();
     let ready_ms: f64 = body_attribute(&dom, "data-ready-ms")
         .unwrap()

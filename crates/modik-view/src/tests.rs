@@ -51,6 +51,26 @@ fn run_of(chain: &Chain, n: usize) -> (Vec<Point3<f64>>, Vec<f64>) {
     (achieved, q)
 }
 
+/// The run of `chain` through `achieved` at `q`, its targets being the
+/// tool positions themselves, with these `errors` (tolerance 1 nm).
+fn run_along<'a>(
+    chain: &'a Chain,
+    achieved: &'a [Point3<f64>],
+    q: &'a [f64],
+    errors: &'a [f64],
+) -> Run<'a> {
+    Run {
+        chain,
+        waypoints: &[],
+        targets: achieved,
+        joint_values: q,
+        achieved,
+        errors_m: errors,
+        tolerance_m: 1e-9,
+        times: None,
+    }
+}
+
 /// The JSON data block of a page.
 fn data_of(page: &str) -> Value {
     let start = page.find("id=\"modik-data\">").unwrap() + "id=\"modik-data\">".len();
@@ -72,16 +92,7 @@ fn the_skeleton_ends_at_the_tool_and_passes_every_joint() {
     let chain = two_link();
     let (achieved, q) = run_of(&chain, 50);
     let errors = vec![0.0; 50];
-    let run = Run {
-        chain: &chain,
-        waypoints: &[],
-        targets: &achieved,
-        joint_values: &q,
-        achieved: &achieved,
-        errors_m: &errors,
-        tolerance_m: 1e-9,
-        times: None,
-    };
+    let run = run_along(&chain, &achieved, &q, &errors);
     let data = data_of(&page("two links", &[], &run).unwrap());
     // Base, then before and after each joint's motion, then the tool.
     let skeleton = data["skeleton"].as_u64().unwrap() as usize;
@@ -112,16 +123,7 @@ fn a_long_run_is_drawn_at_evenly_spread_samples_and_keeps_what_is_off_the_path()
     // drawn ones are about 50 apart).
     let hidden = 10 * (n - 1) / (MAX_DRAWN_SAMPLES - 1) + 1;
     errors[hidden] = 1e-3;
-    let run = Run {
-        chain: &chain,
-        waypoints: &[],
-        targets: &achieved,
-        joint_values: &q,
-        achieved: &achieved,
-        errors_m: &errors,
-        tolerance_m: 1e-9,
-        times: None,
-    };
+    let run = run_along(&chain, &achieved, &q, &errors);
     let text = page("long", &[], &run).unwrap();
     let data = data_of(&text);
     let drawn: Vec<usize> = numbers(&data["drawn"])
@@ -151,16 +153,7 @@ fn names_cannot_end_the_data_block() {
     let chain = two_link();
     let (achieved, q) = run_of(&chain, 3);
     let errors = vec![0.0; 3];
-    let run = Run {
-        chain: &chain,
-        waypoints: &[],
-        targets: &achieved,
-        joint_values: &q,
-        achieved: &achieved,
-        errors_m: &errors,
-        tolerance_m: 1e-9,
-        times: None,
-    };
+    let run = run_along(&chain, &achieved, &q, &errors);
     let title = "</script><script>alert(1)</script> @DATA@";
     let text = page(title, &[PanelRow::new("a<b", "@SCRIPT@")], &run).unwrap();
     // The data block's and the script's own ends only.
@@ -174,16 +167,7 @@ fn inconsistent_runs_are_refused_by_name() {
     let chain = two_link();
     let (achieved, q) = run_of(&chain, 4);
     let errors = vec![0.0; 3];
-    let run = Run {
-        chain: &chain,
-        waypoints: &[],
-        targets: &achieved,
-        joint_values: &q,
-        achieved: &achieved,
-        errors_m: &errors,
-        tolerance_m: 1e-9,
-        times: None,
-    };
+    let run = run_along(&chain, &achieved, &q, &errors);
     let error = page("bad", &[], &run).unwrap_err();
     assert!(matches!(
         error,
