@@ -23,6 +23,7 @@ use crate::values::value_error;
     catalog, label, path, file = None, *, method = "auto", placement = "absolute",
     start = "lower"
 ))]
+#[allow(clippy::too_many_arguments)]
 pub fn view(
     py: Python<'_>,
     catalog: PyRef<'_, Catalog>,
