@@ -299,6 +299,10 @@ pub struct RankArgs {
     /// terms as bars, and the path with the best three's followed paths.
     #[arg(long, value_name = "FILE", conflicts_with = "shard")]
     pub plot: Option<PathBuf>,
+    /// Also write the best configuration's 3-D page as HTML (as `modik
+    /// view` writes it with the same options).
+    #[arg(long, value_name = "FILE", conflicts_with = "shard")]
+    pub view: Option<PathBuf>,
 }
 
 /// Arguments of `modik merge`.

@@ -113,6 +113,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
         ("--json", &args.json),
         ("--csv", &args.csv),
         ("--plot", &args.plot),
+        ("--view", &args.view),
     ];
     check_outputs(&present(&inputs), &present(&outputs))?;
     let CatalogInput {
@@ -177,6 +178,9 @@ pub fn run(args: &RankArgs) -> Result<()> {
             crate::plots::ranking_svg(&ranking, &inputs)
         })??;
         write_atomically(file, svg.as_bytes())?;
+    }
+    if let Some(file) = &args.view {
+        crate::view::write_best(&ranking, &inputs, file)?;
     }
     Ok(())
 }

@@ -5,7 +5,9 @@ use anyhow::{Context as _, Result};
 use modik_mapping::{LimitPolicy, MappingSettings, Task, track};
 use modik_modular::{Configuration, JointStart};
 use modik_path::nalgebra::Point3;
-use modik_search::{EvaluationSettings, Evaluator};
+use std::path::Path as FsPath;
+
+use modik_search::{EvaluationSettings, Evaluator, Ranking, RankingInputs};
 use modik_view::{PanelRow, Run, Sources, configuration_page, page};
 
 use crate::atomic::{check_outputs, present, write_atomically};
@@ -134,6 +136,26 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
     let title = format!("{arm_source} on {path_source}");
     let html = page(&title, &panel, &run).with_context(context)?;
     Ok((html, title))
+}
+
+/// `rank --view FILE`: the page of the ranking's best configuration,
+/// evaluated with the ranking's own settings.
+///
+/// # Errors
+/// When the ranking is empty, or the page cannot be built or written.
+pub fn write_best(ranking: &Ranking, inputs: &RankingInputs<'_>, file: &FsPath) -> Result<()> {
+    let best = ranking
+        .results
+        .first()
+        .context("--view: the ranking has no configuration to draw")?;
+    let evaluator = Evaluator::new(inputs.catalog, inputs.path, &inputs.settings.evaluation)?;
+    let sources = Sources {
+        catalog: inputs.catalog_source,
+        path: inputs.path_source,
+    };
+    let html = configuration_page(&evaluator, &best.evaluation.configuration, sources)
+        .with_context(|| format!("--view: {}", best.evaluation.label))?;
+    write_atomically(file, html.as_bytes())
 }
 
 /// Comma-separated joint values of `--start`.

@@ -370,3 +370,31 @@ fn bad_input_gets_one_line_naming_it_and_no_page() {
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
 }
+
+#[test]
+fn rank_view_writes_the_best_configurations_page() {
+    let dir = fresh_dir("rank");
+    let args = ["--curve", "circle", "--points", "60"];
+    let mut rank = vec![
+        "rank",
+        "-q",
+        "--top",
+        "3",
+        "--json",
+        "r.json",
+        "--view",
+        "best.html",
+    ];
+    rank.extend(args);
+    view(&dir, &rank).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r.json")).unwrap()).unwrap();
+    let label = json["results"][0]["label"].as_str().unwrap();
+    let bare = label.trim_matches(|c| c == '(' || c == ')');
+    let mut direct = vec!["--configuration", bare];
+    direct.extend(args);
+    let page = write_page(&dir, &direct, "direct.html");
+    let best = std::fs::read_to_string(dir.join("best.html")).unwrap();
+    assert!(best.contains(&format!("{label} of")), "{label}");
+    assert_eq!(best, std::fs::read_to_string(page).unwrap());
+}
