@@ -260,15 +260,9 @@ fn configuration_panel(
 fn metric_rows(rows: &mut Vec<PanelRow>, m: &Metrics) {
     rows.extend([
         PanelRow::new("cost", number(m.cost)),
-        PanelRow::new(
-            "terms a, i, e",
-            format!(
-                "{}, {}, {}",
-                number(m.cost_terms.actuation),
-                number(m.cost_terms.inertia),
-                number(m.cost_terms.error)
-            ),
-        ),
+        PanelRow::new("actuation term", number(m.cost_terms.actuation)),
+        PanelRow::new("inertia term", number(m.cost_terms.inertia)),
+        PanelRow::new("error term", number(m.cost_terms.error)),
         PanelRow::new("mean error", format!("{} m", number(m.mean_error_m))),
         PanelRow::new("max error", format!("{} m", number(m.max_error_m))),
         PanelRow::new("followed", format!("{:.1} %", 100.0 * m.fraction_followed)),
