@@ -28,6 +28,10 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
     ),
     ("modik-plot", &[]),
     (
+        "modik-view",
+        &["modik-geometry", "modik-modular", "modik-search"],
+    ),
+    (
         "modik-search",
         &[
             "modik-geometry",
@@ -46,6 +50,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
             "modik-plot",
             "modik-search",
             "modik-urdf",
+            "modik-view",
         ],
     ),
     (
