@@ -58,9 +58,23 @@ impl ModularRobot {
         for (position, module) in modules.iter().enumerate() {
             pending *= catalog.slot(position);
             first_joint.push(joints.len());
-            for mj in module.joints() {
+            let suffixes: Vec<String> = module
+                .joints()
+                .iter()
+                .map(|mj| joint_suffix(mj.kind, &mj.axis))
+                .collect();
+            for (k, mj) in module.joints().iter().enumerate() {
+                // Two joints of a module along one basis axis, or along
+                // two other directions, are numbered apart: a chain's (and
+                // a URDF robot's) joint names are unique.
+                let suffix = &suffixes[k];
+                let name = if suffixes.iter().filter(|&other| other == suffix).count() > 1 {
+                    format!("{}.{suffix}_{k}", module.label())
+                } else {
+                    format!("{}.{suffix}", module.label())
+                };
                 joints.push(Joint {
-                    name: format!("{}.{}", module.label(), joint_suffix(mj.kind, &mj.axis)),
+                    name,
                     kind: mj.kind,
                     axis: mj.axis,
                     parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
@@ -171,7 +185,8 @@ impl ModularRobot {
 }
 
 /// `d_x`, `theta_z`, … for a basis axis; `d_axis` or `theta_axis` for any
-/// other direction.
+/// other direction (a module's joints with one suffix are numbered apart by
+/// their index in the module: `d_axis_0`, `d_axis_1`).
 fn joint_suffix(kind: JointKind, axis: &Unit<Vector3<f64>>) -> String {
     let prefix = match kind {
         JointKind::Prismatic => "d",

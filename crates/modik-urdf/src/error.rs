@@ -84,9 +84,10 @@ pub enum Error {
         of: String,
     },
     /// A revolute or prismatic joint whose limits are empty (an absent
-    /// `<limit>` reads as `[0, 0]`) or inverted.
+    /// `<limit>` reads as `[0, 0]`), inverted, or so wide that
+    /// `upper − lower` overflows.
     #[error(
-        "joint '{joint}' has limits [{lower}, {upper}]: give lower < upper (an absent <limit> reads as [0, 0]; use type=\"continuous\" for an unlimited revolute joint)"
+        "joint '{joint}' has limits [{lower}, {upper}]: give lower < upper, a finite width apart (an absent <limit> reads as [0, 0]; use type=\"continuous\" for an unlimited revolute joint)"
     )]
     EmptyLimits {
         /// The joint.
@@ -103,6 +104,61 @@ pub enum Error {
         joint: String,
         /// Its axis.
         axis: [f64; 3],
+    },
+    /// Elements nested deeper than [`MAX_URDF_DEPTH`](crate::MAX_URDF_DEPTH)
+    /// (checked before urdf-rs, whose reader recurses once a level).
+    #[error(
+        "line {line}: the XML nests deeper than {max} elements (a URDF robot nests a handful): refusing to read it"
+    )]
+    TooDeep {
+        /// The line of the first element too deep.
+        line: usize,
+        /// The deepest nesting read.
+        max: usize,
+    },
+    /// A number of an `<origin>`, `<axis>` or `<limit>` that is malformed,
+    /// not finite, out of bounds, or a quaternion that is no rotation.
+    #[error("{owner} (line {line}): <{element} {attribute}=\"{value}\">: {problem}")]
+    BadValue {
+        /// The joint or link it is in, e.g. `joint 'j1'`.
+        owner: String,
+        /// Its line.
+        line: usize,
+        /// The element, e.g. `origin`.
+        element: &'static str,
+        /// The attribute, e.g. `xyz`.
+        attribute: &'static str,
+        /// The attribute's value as written.
+        value: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// Two links, or two joints, of one name.
+    #[error("the robot has two {what}s named '{name}'")]
+    Duplicate {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// Joints whose parents lead round in a cycle.
+    #[error("the joints make a cycle through links {links} (a URDF robot is a tree)")]
+    Cycle {
+        /// The links of the cycle, comma-separated.
+        links: String,
+    },
+    /// Limits with one side infinite (URDF 1.2 reads an omitted `lower` or
+    /// `upper` as unbounded).
+    #[error(
+        "joint '{joint}' has limits [{lower}, {upper}]: modik's joints are limited on both sides or not at all (give both, or neither)"
+    )]
+    OneSidedLimits {
+        /// The joint.
+        joint: String,
+        /// Its lower limit.
+        lower: f64,
+        /// Its upper limit.
+        upper: f64,
     },
     /// The geometry crate rejected the chain (a non-finite origin, say).
     #[error(transparent)]

@@ -3,8 +3,10 @@
 mod error;
 mod export;
 mod import;
+mod scan;
 
 pub use error::{Error, Result};
 pub use export::{PRISMATIC_UNLIMITED_M, export, export_string};
 pub use import::{chain_from_robot, chain_from_urdf};
+pub use scan::MAX_URDF_DEPTH;
 pub use urdf_rs;
