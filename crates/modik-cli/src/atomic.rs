@@ -5,7 +5,10 @@
 //! A target that exists and is not a regular file (`/dev/null`, a FIFO, a
 //! terminal) is written in place: there is nothing there to replace
 //! atomically, and a rename would put a regular file where the device node
-//! was.
+//! was. So is a name of an open file descriptor (`/dev/stdout`,
+//! `/dev/fd/N`, `/proc/self/fd/N`), whatever it refers to: `--json
+//! /dev/stdout >> log` appends to the log, as the program's own standard
+//! output does, instead of replacing it.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
@@ -51,9 +54,16 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
 /// removed and the target left as it was.
 ///
 /// A symbolic link is written through: the file it points to is replaced and
-/// the link kept. An existing file keeps its permissions. An existing target
-/// that is not a regular file (a device such as `/dev/null`, a FIFO) is
-/// opened and written directly.
+/// the link kept. An existing file keeps its permissions (the temporary file
+/// is created with them, so its contents are never readable more widely); a
+/// read-only one is refused. A file with other hard links is replaced under
+/// this name only: the other names keep the old contents. An existing
+/// target that is not a regular file (a device such as `/dev/null`, a FIFO)
+/// is opened and written directly, and so is a descriptor's name:
+/// `/dev/stdout` and `/dev/stderr` write through the program's own standard
+/// output and error (sharing their offset and append mode, as the shell's
+/// `>&1` does), another `/dev/fd/N` or `/proc/self/fd/N` is opened for
+/// appending.
 #[derive(Debug)]
 pub struct AtomicFile {
     /// The file to replace (a link's target).
@@ -72,16 +82,15 @@ impl AtomicFile {
     /// `path`.
     pub fn create(path: &Path) -> Result<Self> {
         let context = || format!("cannot write {}", path.display());
+        if let Some(file) = open_descriptor(path).with_context(context)? {
+            return Ok(Self::in_place(path, file));
+        }
         if is_special(path) {
             let file = OpenOptions::new()
                 .write(true)
                 .open(path)
                 .with_context(context)?;
-            return Ok(Self {
-                target: path.to_owned(),
-                temporary: None,
-                file: Some(io::BufWriter::new(file)),
-            });
+            return Ok(Self::in_place(path, file));
         }
         let target = match fs::symlink_metadata(path) {
             Ok(meta) if meta.file_type().is_symlink() => {
@@ -89,12 +98,34 @@ impl AtomicFile {
             }
             _ => path.to_owned(),
         };
-        let (temporary, file) = create_temporary(&target).with_context(context)?;
+        let mode = match fs::metadata(&target) {
+            Ok(meta) if meta.is_file() && meta.permissions().readonly() => {
+                anyhow::bail!(
+                    "{} is read-only: refusing to replace it (make it writable, or remove it)",
+                    path.display()
+                );
+            }
+            Ok(meta) => {
+                use std::os::unix::fs::PermissionsExt as _;
+                Some(meta.permissions().mode() & 0o7777)
+            }
+            Err(_) => None,
+        };
+        let (temporary, file) = create_temporary(&target, mode).with_context(context)?;
         Ok(Self {
             target,
             temporary: Some(temporary),
             file: Some(io::BufWriter::new(file)),
         })
+    }
+
+    /// `file`, written in place as `path`.
+    fn in_place(path: &Path, file: File) -> Self {
+        Self {
+            target: path.to_owned(),
+            temporary: None,
+            file: Some(io::BufWriter::new(file)),
+        }
     }
 
     /// Flushes the bytes to disk and renames the temporary file over the
@@ -158,9 +189,48 @@ impl Drop for AtomicFile {
 }
 
 /// Whether `path` exists (through links) and is not a regular file or a
-/// directory: a device, a FIFO or a socket, written in place.
+/// directory: a device, a FIFO or a socket, written in place; or is the
+/// name of an open file descriptor.
 fn is_special(path: &Path) -> bool {
-    fs::metadata(path).is_ok_and(|meta| !meta.is_file() && !meta.is_dir())
+    descriptor(path).is_some()
+        || fs::metadata(path).is_ok_and(|meta| !meta.is_file() && !meta.is_dir())
+}
+
+/// Whether `path` names this program's standard output (`/dev/stdout`,
+/// `/dev/fd/1`, `/proc/self/fd/1`).
+pub fn is_stdout(path: &Path) -> bool {
+    descriptor(path) == Some(1)
+}
+
+/// The file descriptor `path` names, as written: `/dev/stdout` (1),
+/// `/dev/stderr` (2), `/dev/fd/N`, `/proc/self/fd/N`.
+fn descriptor(path: &Path) -> Option<u32> {
+    let text = path.to_str()?;
+    match text {
+        "/dev/stdin" => Some(0),
+        "/dev/stdout" => Some(1),
+        "/dev/stderr" => Some(2),
+        _ => text
+            .strip_prefix("/dev/fd/")
+            .or_else(|| text.strip_prefix("/proc/self/fd/"))?
+            .parse()
+            .ok(),
+    }
+}
+
+/// The file a descriptor's name is written through, if `path` is one
+/// ([`descriptor`]): standard output or error duplicated (one open file,
+/// its offset and append mode shared with this program's own writes),
+/// another descriptor opened for appending.
+fn open_descriptor(path: &Path) -> io::Result<Option<File>> {
+    use std::os::fd::AsFd as _;
+    let duplicate = |fd: std::os::fd::BorrowedFd<'_>| fd.try_clone_to_owned().map(File::from);
+    Ok(Some(match descriptor(path) {
+        None => return Ok(None),
+        Some(1) => duplicate(io::stdout().as_fd())?,
+        Some(2) => duplicate(io::stderr().as_fd())?,
+        Some(_) => OpenOptions::new().append(true).open(path)?,
+    }))
 }
 
 /// What identifies a file: its device and inode when it exists (so two
@@ -222,8 +292,11 @@ pub fn present<'a>(arguments: &[(&'a str, &'a Option<PathBuf>)]) -> Vec<(&'a str
         .collect()
 }
 
-/// Creates a new, uniquely named temporary file in `path`'s directory.
-fn create_temporary(path: &Path) -> io::Result<(PathBuf, File)> {
+/// Creates a new, uniquely named temporary file in `path`'s directory, with
+/// permissions `mode` (those of the file it replaces) when given, else the
+/// default a new file gets.
+fn create_temporary(path: &Path, mode: Option<u32>) -> io::Result<(PathBuf, File)> {
+    use std::os::unix::fs::OpenOptionsExt as _;
     let name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file name"))?;
@@ -237,11 +310,12 @@ fn create_temporary(path: &Path) -> io::Result<(PathBuf, File)> {
         temporary_name.push(name);
         temporary_name.push(format!(".{}.{attempt}.tmp", std::process::id()));
         let temporary = directory.join(temporary_name);
-        match OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&temporary)
-        {
+        let mut options = OpenOptions::new();
+        options.write(true).create_new(true);
+        if let Some(mode) = mode {
+            options.mode(mode);
+        }
+        match options.open(&temporary) {
             Ok(file) => {
                 if let Ok(mut temporaries) = TEMPORARIES.lock() {
                     temporaries.push(temporary.clone());
@@ -304,6 +378,70 @@ mod tests {
         let mode = fs::metadata(&real).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode, 0o600);
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_temporary_has_the_targets_permissions_from_its_creation() {
+        use std::os::unix::fs::PermissionsExt as _;
+        // Was created 0644 and narrowed at the commit: a 0600 result was
+        // readable by everyone while it was written.
+        let dir = scratch("mode");
+        let target = dir.join("secret.json");
+        fs::write(&target, "old").unwrap();
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o600)).unwrap();
+        let file = AtomicFile::create(&target).unwrap();
+        let temporary = file.temporary.clone().unwrap();
+        let mode = fs::metadata(&temporary).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+        file.commit().unwrap();
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_read_only_output_is_refused_and_kept() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = scratch("read-only");
+        let target = dir.join("kept.csv");
+        fs::write(&target, "old").unwrap();
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o444)).unwrap();
+        let message = format!("{:#}", write_atomically(&target, b"new").unwrap_err());
+        assert!(
+            message.ends_with(
+                "kept.csv is read-only: refusing to replace it (make it writable, or remove it)"
+            ),
+            "{message}"
+        );
+        assert_eq!(fs::read_to_string(&target).unwrap(), "old");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_hard_link_keeps_the_old_contents_under_its_other_name() {
+        // As documented: the rename replaces this name's file; the other
+        // name still refers to the old one.
+        let dir = scratch("hard-link");
+        let (target, other) = (dir.join("out.csv"), dir.join("other.csv"));
+        fs::write(&target, "old").unwrap();
+        fs::hard_link(&target, &other).unwrap();
+        write_atomically(&target, b"new").unwrap();
+        assert_eq!(fs::read_to_string(&target).unwrap(), "new");
+        assert_eq!(fs::read_to_string(&other).unwrap(), "old");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn descriptor_names_are_recognised_as_written() {
+        for (path, fd) in [
+            ("/dev/stdout", Some(1)),
+            ("/dev/stderr", Some(2)),
+            ("/dev/fd/7", Some(7)),
+            ("/proc/self/fd/1", Some(1)),
+            ("/dev/null", None),
+            ("/dev/fd/x", None),
+            ("out/dev/stdout", None),
+        ] {
+            assert_eq!(descriptor(Path::new(path)), fd, "{path}");
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@ use modik_geometry::JointKind;
 use modik_modular::Configuration;
 use modik_search::{EvaluationSettings, Evaluator, Method};
 
-use crate::atomic::{check_outputs, present, write_atomically};
+use crate::atomic::{AtomicFile, check_outputs, present, write_atomically};
 use crate::cli::{CurveName, ExportArgs};
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 
@@ -27,14 +27,26 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         let PathInput {
             path,
             source: path_source,
-        } = load_path(&args.path, CurveName::CurvedSinusoid, PointLimit::LIBRARY)?;
+        } = load_path(
+            &args.path,
+            CurveName::CurvedSinusoid,
+            PointLimit {
+                workers: 1,
+                dof: configuration
+                    .indices()
+                    .iter()
+                    .map(|&i| catalog.modules()[i].dof())
+                    .sum(),
+            },
+        )?;
         let settings = EvaluationSettings::for_catalog(&catalog);
         let evaluator = Evaluator::new(&catalog, &path, &settings)?;
         let followed = evaluator
             .follow(&configuration, Some(Method::Track))
             .with_context(|| format!("tracking {path_source} with {}", args.configuration))?;
         let run = &followed.run;
-        let mut writer = csv::Writer::from_writer(Vec::new());
+        // Streamed to the file: the rows are not also held in memory.
+        let mut writer = csv::Writer::from_writer(AtomicFile::create(file)?);
         let mut header = vec!["sample".to_owned()];
         for joint in followed.robot.chain().joints() {
             let unit = match joint.kind {
@@ -49,10 +61,10 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             row.extend(run.trajectory.sample(k).iter().map(|v| format!("{v:?}")));
             writer.write_record(&row)?;
         }
-        let bytes = writer
+        writer
             .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", file.display(), e.error()))?;
-        write_atomically(file, &bytes)?;
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", file.display(), e.error()))?
+            .commit()?;
         eprintln!(
             "tracked {path_source} with {}: max error {:.3e} m, {} samples in {}",
             args.configuration,

@@ -146,42 +146,32 @@ pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
     })
 }
 
-/// The most points a command accepts, and why (for the message).
+/// What a command keeps in memory per path point, for the one memory rule
+/// of every command and binding ([`modik_path::check_points_fit`]).
 #[derive(Debug, Clone, Copy)]
-pub struct PointLimit<'a> {
-    /// The most points.
-    pub max: usize,
-    /// Why, e.g. "fit in 8 GiB on 2 threads".
-    pub reason: &'a str,
+pub struct PointLimit {
+    /// Runs of a chain kept in memory at once (a ranking's threads; 0 for
+    /// a run whose samples are streamed out).
+    pub workers: usize,
+    /// The joints of each run's chain.
+    pub dof: usize,
 }
 
-impl PointLimit<'_> {
-    /// The library's own limit, [`modik_path::MAX_SAMPLES`].
-    pub const LIBRARY: PointLimit<'static> = PointLimit {
-        max: modik_path::MAX_SAMPLES,
-        reason: "a path may have",
-    };
-
+impl PointLimit {
     fn check(&self, what: &str, count: usize) -> Result<()> {
-        if count > self.max {
-            anyhow::bail!(
-                "{what}: {count} points, more than the {} that {}",
-                self.max,
-                self.reason
-            );
-        }
-        Ok(())
+        modik_path::check_points_fit(count, self.workers, self.dof)
+            .map_err(|error| anyhow::anyhow!("{what}: {error}"))
     }
 }
 
 /// The path the arguments name: a CSV file, or a named curve (by default
 /// `default`) sampled as asked or by the curve's default, with a short
-/// description of its source. A path of more than `limit.max` points is
-/// refused (a curve's before it is sampled).
+/// description of its source. A path of more points than fit in memory
+/// (`limit`) is refused (a curve's before it is sampled).
 ///
 /// # Errors
 /// A message naming the file or the option and the problem.
-pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit<'_>) -> Result<PathInput> {
+pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit) -> Result<PathInput> {
     if let Some(file) = &args.path {
         let text = read_text(file)?;
         let path = Path::read_csv(text.as_bytes())

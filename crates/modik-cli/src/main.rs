@@ -31,6 +31,12 @@ fn main() -> ExitCode {
         std::process::exit(INTERRUPTED_STATUS);
     });
     let cli = Cli::parse();
+    if output::stdout_was_closed() {
+        eprintln!(
+            "error: standard output is closed: give it a file (> FILE), or > /dev/null to discard it"
+        );
+        return ExitCode::FAILURE;
+    }
     let outcome = match &cli.command {
         Command::Rank(args) => rank::run(args),
         Command::Track(args) => track::run(args),

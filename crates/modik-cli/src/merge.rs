@@ -11,7 +11,8 @@ use crate::cli::MergeArgs;
 use crate::rank::{report, with_threads};
 
 /// Writes one part of a split ranking to `file` (a
-/// [`PartDocument`]), with a line on stdout saying what it holds.
+/// [`PartDocument`]), with a line on stdout saying what it holds (on
+/// stderr when `file` is standard output, so that it holds the JSON alone).
 ///
 /// # Errors
 /// When the file cannot be written.
@@ -29,7 +30,12 @@ pub fn write_part(inputs: &RankingInputs<'_>, part: ShardRanking, file: &FsPath)
     );
     let text = PartDocument::new(inputs, part).to_json()?;
     write_atomically(file, text.as_bytes())?;
-    crate::output::write_stdout(format!("{said}\n").as_bytes())
+    if crate::atomic::is_stdout(file) {
+        eprintln!("{said}");
+        Ok(())
+    } else {
+        crate::output::write_stdout(format!("{said}\n").as_bytes())
+    }
 }
 
 /// Runs `modik merge`.

@@ -39,6 +39,26 @@ pub fn printable(text: &str) -> String {
         .collect()
 }
 
+/// Whether the program was started with standard output closed (`modik
+/// rank >&-`). Rust's runtime opens `/dev/null` read–write on a closed
+/// standard descriptor before `main`, so the writes would succeed and go
+/// nowhere; a shell's `> /dev/null` opens it write-only. (Linux: read from
+/// `/proc/self`; elsewhere, or if that cannot be read, not detected.
+/// `1<> /dev/null` is taken for a closed standard output.)
+pub fn stdout_was_closed() -> bool {
+    /// `O_ACCMODE` and `O_RDWR` of Linux's `open(2)` flags.
+    const ACCESS_MODE: u32 = 0o3;
+    const READ_WRITE: u32 = 0o2;
+    let is_null = std::fs::read_link("/proc/self/fd/1").is_ok_and(|p| p == Path::new("/dev/null"));
+    let read_write = std::fs::read_to_string("/proc/self/fdinfo/1").is_ok_and(|info| {
+        info.lines()
+            .find_map(|line| line.strip_prefix("flags:"))
+            .and_then(|flags| u32::from_str_radix(flags.trim(), 8).ok())
+            .is_some_and(|flags| flags & ACCESS_MODE == READ_WRITE)
+    });
+    is_null && read_write
+}
+
 /// Writes `bytes` to standard output and flushes it.
 ///
 /// # Errors

@@ -115,21 +115,16 @@ pub fn run(args: &RankArgs) -> Result<()> {
         ("--plot", &args.plot),
     ];
     check_outputs(&present(&inputs), &present(&outputs))?;
+    modik_search::check_threads(args.threads).context("--threads")?;
     let CatalogInput {
         catalog,
         source: catalog_source,
     } = load_catalog(args.catalog.as_deref())?;
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let dof = catalog.modules().iter().map(|m| m.dof()).sum();
-    let reason = format!(
-        "fit in {} GiB on {threads} threads (about {} bytes a point)",
-        MEMORY_BUDGET_BYTES >> 30,
-        bytes_per_point(threads, dof)
-    );
     let limit = PointLimit {
-        max: usize::try_from(MEMORY_BUDGET_BYTES / bytes_per_point(threads, dof))
-            .unwrap_or(usize::MAX),
-        reason: &reason,
+        workers: threads,
+        dof,
     };
     let PathInput {
         path,
@@ -248,7 +243,13 @@ fn say_before_doing(
         timed += 1;
     }
     let per_second = timed as f64 / started.elapsed().as_secs_f64().max(1e-9) * threads as f64;
-    let estimate = Duration::from_secs_f64((count as f64 / per_second).min(1e15));
+    // An empty part (`--shard 0/100` of a small pool) takes no time; its
+    // rate, 0/0, is not a number.
+    let estimate = if timed == 0 {
+        Duration::ZERO
+    } else {
+        Duration::from_secs_f64((count as f64 / per_second).min(1e15))
+    };
     let said = format!(
         "{count} configurations at about {per_second:.0} a second on {threads} threads (timed on {timed}): up to {} (identical ones are evaluated once, and bounds skip or stop many, so it may take far less)",
         HumanDuration(estimate)
@@ -268,20 +269,6 @@ fn say_before_doing(
         eprintln!("ranking {said}");
     }
     Ok(())
-}
-
-/// The memory a ranking allows itself for the data it keeps per path point,
-/// bytes: a third of a 24 GiB machine.
-const MEMORY_BUDGET_BYTES: u64 = 8 << 30;
-
-/// The bytes a ranking holds per path point on `threads` threads for a
-/// catalog of `dof` joints in all, measured with `/usr/bin/time` (peak
-/// resident memory of `rank --points 400000`): about 100 for the path and its
-/// placed copy, and per thread about 150 for the run of the configuration it
-/// evaluates (the tracker's verification the most) plus 16 per joint (its
-/// values and displacements).
-fn bytes_per_point(threads: usize, dof: usize) -> u64 {
-    100 + threads as u64 * (150 + 16 * dof as u64)
 }
 
 fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {

@@ -48,7 +48,15 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
+    } = load_path(
+        &args.path,
+        CurveName::ArmSinusoid,
+        // The samples are streamed out, unless the plot keeps them.
+        PointLimit {
+            workers: usize::from(args.plot.is_some()),
+            dof: chain.dof(),
+        },
+    )?;
     let start = match &args.start {
         Some(values) => values.clone(),
         None if built_in => PAPER_ARM_Q_START.to_vec(),

@@ -171,6 +171,21 @@ pub enum Error {
         /// Upper end given, m.
         upper: f64,
     },
+    /// A revolute or rotary module's range reaching beyond
+    /// [`modik_geometry::MAX_ROTATION_ANGLE_RAD`].
+    #[error(
+        "{at}: range {dof} is [{lower}, {upper}] rad, beyond the ±1e3 rad accepted (give the range in radians, a few turns at most)"
+    )]
+    AngleRangeTooLarge {
+        /// Where the range is.
+        at: Location,
+        /// 0-based degree of freedom of the module.
+        dof: usize,
+        /// Lower end given, rad.
+        lower: f64,
+        /// Upper end given, rad.
+        upper: f64,
+    },
     /// A slot translation, centre of mass or end-effector offset with a
     /// component beyond [`modik_geometry::MAX_TRANSLATION_M`].
     #[error(

@@ -2,7 +2,9 @@
 
 use std::fmt;
 
-use modik_geometry::{JointKind, JointLimits, MAX_TRANSLATION_M, unit_axis};
+use modik_geometry::{
+    JointKind, JointLimits, MAX_ROTATION_ANGLE_RAD, MAX_TRANSLATION_M, unit_axis,
+};
 use nalgebra::{Matrix3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -340,9 +342,17 @@ pub(crate) fn validate_module(d: ModuleDescription, locator: &Locator<'_>) -> Re
                         upper,
                     });
                 }
-                if kind == ModuleKind::Prismatic && lower.abs().max(upper.abs()) > MAX_TRANSLATION_M
-                {
+                let reach = lower.abs().max(upper.abs());
+                if kind == ModuleKind::Prismatic && reach > MAX_TRANSLATION_M {
                     return Err(Error::RangeTooLarge {
+                        at: loc.module("ranges"),
+                        dof,
+                        lower,
+                        upper,
+                    });
+                }
+                if kind != ModuleKind::Prismatic && reach > MAX_ROTATION_ANGLE_RAD {
+                    return Err(Error::AngleRangeTooLarge {
                         at: loc.module("ranges"),
                         dof,
                         lower,

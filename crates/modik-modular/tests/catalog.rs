@@ -343,11 +343,33 @@ fn module_lengths_beyond_a_million_metres_are_refused() {
         }
         other => panic!("unexpected {other:?}"),
     }
-    // A revolute range is in rad: only its width is bounded.
-    let revolute = ONE_MODULE
-        .replace("prismatic", "revolute")
-        .replace("[[0.0, 1.0]]", "[[-1e7, 1e7]]");
-    assert!(Catalog::from_toml_str(&revolute).is_ok());
+}
+
+/// A revolute range of ±1e20 rad loaded, and the ranking then failed as a
+/// whole without naming the module: ranges in rad are bounded as rotations
+/// are, ±1e3 rad, and refused where they are written.
+#[test]
+fn revolute_ranges_beyond_a_thousand_radians_are_refused_at_load() {
+    let revolute = |range: &str| {
+        ONE_MODULE
+            .replace("prismatic", "revolute")
+            .replace("[[0.0, 1.0]]", range)
+    };
+    let err = toml_error(&revolute("[[-1e20, 1e20]]"));
+    match &err {
+        Error::AngleRangeTooLarge { at, dof, lower, .. } => {
+            assert_eq!((at.field, *dof, *lower), ("ranges", 0, -1e20));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    let message = err.to_string();
+    assert!(message.contains("line "), "{message}");
+    assert!(
+        message.contains("beyond the ±1e3 rad accepted"),
+        "{message}"
+    );
+    // The bound itself is accepted.
+    assert!(Catalog::from_toml_str(&revolute("[[-1e3, 1e3]]")).is_ok());
 }
 
 /// Found by the fuzzer (`search`, docs/fuzzing.md): a module of 1.4e306 kg

@@ -143,6 +143,21 @@ pub enum Error {
         /// The limit, [`MAX_SAMPLES`](crate::MAX_SAMPLES).
         limit: usize,
     },
+    /// A path whose data would not fit in
+    /// [`MEMORY_BUDGET_BYTES`](crate::MEMORY_BUDGET_BYTES).
+    #[error(
+        "{count} points, more than the {max} that fit in {gib} GiB on {workers} threads (about {bytes_per_point} bytes a point)", gib = crate::MEMORY_BUDGET_BYTES >> 30
+    )]
+    TooLargeForMemory {
+        /// The points asked for.
+        count: usize,
+        /// The most that fit, [`max_points`](crate::max_points).
+        max: usize,
+        /// The runs kept in memory at once (threads).
+        workers: usize,
+        /// [`bytes_per_point`](crate::bytes_per_point).
+        bytes_per_point: u64,
+    },
     /// A CSV file could not be opened.
     #[error("cannot open csv file {path}: {error}", path = path.display())]
     Io {

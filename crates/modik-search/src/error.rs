@@ -151,6 +151,14 @@ pub enum Error {
     /// A thread count of zero.
     #[error("0 threads: must be at least 1")]
     NoThreads,
+    /// More threads than [`MAX_THREADS`](crate::MAX_THREADS).
+    #[error("{count} threads: more than the {max} a run starts")]
+    TooManyThreads {
+        /// The count asked for.
+        count: usize,
+        /// [`MAX_THREADS`](crate::MAX_THREADS).
+        max: usize,
+    },
     /// The thread pool could not be started.
     #[error("cannot start the thread pool: {problem}")]
     ThreadPool {

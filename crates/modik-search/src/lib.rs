@@ -32,5 +32,5 @@ pub use search::{
     search_with_progress,
 };
 pub use sort::{SortKey, UnknownSortKey};
-pub use threads::with_threads;
+pub use threads::{MAX_THREADS, check_threads, thread_count, with_threads};
 pub use topk::{TopK, compare_keys};
