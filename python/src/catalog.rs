@@ -135,10 +135,14 @@ impl Catalog {
     }
 
     /// Every configuration's label, in enumeration order (shorter first).
-    fn configurations(&self) -> Vec<String> {
-        modik_modular::Configurations::new(self.pool.len())
+    /// Refuses (`ValueError`) pools of more than `max_configurations`
+    /// (default 1e8) configurations, as `rank` does.
+    #[pyo3(signature = (*, max_configurations = None))]
+    fn configurations(&self, max_configurations: Option<u64>) -> PyResult<Vec<String>> {
+        crate::rank::check_pool_size(self, max_configurations)?;
+        Ok(modik_modular::Configurations::new(self.pool.len())
             .map(|c| c.label(&self.pool, modik_modular::LabelStyle::Compact))
-            .collect()
+            .collect())
     }
 
     /// The catalog as TOML text.

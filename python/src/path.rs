@@ -80,7 +80,8 @@ impl Path {
     /// A named curve — `curved-sinusoid`, `circle`, `planar-sinusoid` or
     /// `arm-sinusoid` — sampled every `dt` (end excluded) or at `points`
     /// evenly spaced parameters (ends included), by default as
-    /// `modik rank` and `modik track` sample it.
+    /// `modik rank` and `modik track` sample it. Refuses more points than
+    /// fit in memory (`ValueError`), by the rule every command follows.
     #[staticmethod]
     #[pyo3(signature = (name, dt = None, points = None))]
     fn curve(name: &str, dt: Option<f64>, points: Option<usize>) -> PyResult<Self> {
@@ -93,7 +94,11 @@ impl Path {
             (None, Some(n)) => Sampling::Count { n },
             (None, None) => named.default_sampling(),
         };
-        let path = Points::from_curve(named.curve().as_ref(), &sampling).map_err(value_error)?;
+        let curve = named.curve();
+        let count = sampling.count(curve.domain()).map_err(value_error)?;
+        // A path alone: no run of a chain kept beside it.
+        modik_path::check_points_fit(count, 0, 0).map_err(value_error)?;
+        let path = Points::from_curve(curve.as_ref(), &sampling).map_err(value_error)?;
         Ok(Self {
             path,
             source: named.describe(&sampling),

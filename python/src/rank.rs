@@ -6,7 +6,8 @@ use std::collections::HashMap;
 use modik_modular::{BranchRule, JointStart, Placement, configuration_count as count};
 use modik_search::{
     CostWeights, FollowMethod, MAX_CONFIGURATIONS, PartDocument, RankingInputs, SearchSettings,
-    Shard, SortKey, Verify, default_top, merge_parts, search, search_shard, with_threads,
+    Shard, SortKey, Verify, check_threads, default_top, merge_parts, search, search_shard,
+    with_threads,
 };
 use pyo3::prelude::*;
 
@@ -94,13 +95,17 @@ impl Options<'_> {
             .parse::<SortKey>()
             .map_err(|e| value_error(format!("sort_by: {e}")))?;
         settings.verify = self.verify.verify()?;
-        settings.top = match self.top {
-            Some(0) => return Err(value_error("top=0: keep at least one configuration")),
-            Some(k) => k,
-            None => default_top(total),
-        };
+        settings.top = checked_top(self.top)?.unwrap_or_else(|| default_top(total));
         settings.deduplicate = self.dedup;
         Ok(settings)
+    }
+}
+
+/// `top` as `rank` and `merge` take it: at least one.
+fn checked_top(top: Option<usize>) -> PyResult<Option<usize>> {
+    match top {
+        Some(0) => Err(value_error("top=0: keep at least one configuration")),
+        top => Ok(top),
     }
 }
 
@@ -143,20 +148,13 @@ pub fn rank(
     max_configurations: Option<u64>,
 ) -> PyResult<Py<PyAny>> {
     let pool = &catalog.pool;
+    check_threads(threads).map_err(|e| value_error(format!("threads: {e}")))?;
     let (path, path_source) = path.resolve()?;
-    let total = count(pool.len()).ok_or_else(|| {
-        value_error(format!(
-            "a pool of {} modules has more than 2^64 configurations",
-            pool.len()
-        ))
-    })?;
-    let limit = max_configurations.unwrap_or(MAX_CONFIGURATIONS);
-    if total > limit {
-        return Err(value_error(format!(
-            "{}: {total} configurations, more than the {limit} allowed: raise max_configurations, split the run with shard=(i, n), or use fewer modules",
-            catalog.source
-        )));
-    }
+    let dof = pool.modules().iter().map(|m| m.dof()).sum();
+    let workers = modik_search::thread_count(threads);
+    modik_path::check_points_fit(path.point_count(), workers, dof)
+        .map_err(|e| value_error(format!("path: {e}")))?;
+    let total = check_pool_size(&catalog, max_configurations)?;
     let options = Options {
         top,
         sort_by,
@@ -216,6 +214,8 @@ pub fn merge(
     top: Option<usize>,
     threads: Option<usize>,
 ) -> PyResult<Py<PyAny>> {
+    let top = checked_top(top)?;
+    check_threads(threads).map_err(|e| value_error(format!("threads: {e}")))?;
     let documents = parts
         .iter()
         .enumerate()
@@ -230,6 +230,29 @@ pub fn merge(
         .map_err(value_error)?
         .map_err(value_error)?;
     results(py, &merged.ranking.results)
+}
+
+/// The number of configurations of `catalog`, if at most `max_configurations`
+/// (default [`MAX_CONFIGURATIONS`]).
+///
+/// # Errors
+/// `ValueError` naming the catalog, its count and the limit.
+pub fn check_pool_size(catalog: &Catalog, max_configurations: Option<u64>) -> PyResult<u64> {
+    let n = catalog.pool.len();
+    let total = count(n).ok_or_else(|| {
+        value_error(format!(
+            "{}: a pool of {n} modules has more than 2^64 configurations",
+            catalog.source
+        ))
+    })?;
+    let limit = max_configurations.unwrap_or(MAX_CONFIGURATIONS);
+    if total > limit {
+        return Err(value_error(format!(
+            "{}: {total} configurations, more than the {limit} allowed: raise max_configurations, split the run with shard=(i, n), or use fewer modules",
+            catalog.source
+        )));
+    }
+    Ok(total)
 }
 
 /// The number of configurations of `catalog`: every ordered selection of

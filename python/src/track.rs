@@ -155,6 +155,9 @@ pub fn track(
     solver: &str,
 ) -> PyResult<Track> {
     let (path, _) = path.resolve()?;
+    // The whole run is kept (and copied into arrays): one run in memory.
+    modik_path::check_points_fit(path.point_count(), 1, arm.chain.dof())
+        .map_err(|e| value_error(format!("path: {e}")))?;
     let start = match start {
         Some(q) => arm.joint_values(&q, "start")?,
         None => arm.q_start.clone(),

@@ -2,6 +2,7 @@
 kinematics and the Jacobian; bad input raises ValueError with the message."""
 
 import pickle
+import time
 
 import numpy as np
 import pytest
@@ -115,3 +116,40 @@ def test_the_package_docstring_example_holds():
     import doctest
 
     assert doctest.testmod(modik).failed == 0
+
+
+def _pool_of(n):
+    """A catalog of `n` one-axis slides, as TOML text."""
+    module = "[[modules]]\nlabel = '{}'\nkind = 'prismatic'\naxes = [[1.0, 0.0, 0.0]]\nmass_kg = 1.0\n"
+    return modik.Catalog.from_toml("name = 'slides'\n" + "".join(module.format(i) for i in range(n)))
+
+
+@pytest.mark.parametrize("n, count", [(12, 1302061344), (20, 6613313319248080000)])
+def test_hostile_calls_raise_value_error(n, count):
+    # configurations() of 12 modules tried a 31 GB allocation and aborted;
+    # of 20 it raised PanicException, which `except Exception` misses.
+    pool = _pool_of(n)
+    with pytest.raises(ValueError, match=f"{count} configurations, more than the 100000000 allowed"):
+        pool.configurations()
+    assert len(_pool_of(3).configurations()) == 15
+    path = modik.Path.curve("curved-sinusoid", dt=0.05)
+    simple = modik.Catalog.builtin("simple-robot")
+    parts = [modik.rank(simple, path, shard=(0, 1))]
+    # merge(top=0) returned [] where rank(top=0) raises: both refuse it.
+    with pytest.raises(ValueError, match="top=0: keep at least one configuration"):
+        modik.merge(parts, 0)
+    # 100,000 threads took 52 s to fail; refused at once.
+    started = time.perf_counter()
+    with pytest.raises(ValueError, match="threads: 100000 threads: more than the 1024 a run starts"):
+        modik.rank(simple, path, threads=100000)
+    with pytest.raises(ValueError, match="threads: 100000 threads"):
+        modik.merge(parts, threads=100000)
+    assert time.perf_counter() - started < 1.0
+
+
+def test_paths_too_large_for_memory_are_refused():
+    # Path.curve at dt=1e-7 and track on it aborted at 5.7 GB.
+    with pytest.raises(ValueError, match="points, more than the .* that fit in 8 GiB on 0 threads"):
+        modik.Path.curve("arm-sinusoid", dt=1e-9)
+    # The bound is the one every command follows: a path that fits is read.
+    assert len(modik.Path.curve("arm-sinusoid", points=1000).points) == 1000
