@@ -141,7 +141,7 @@ pub enum Error {
         /// The name.
         name: String,
     },
-    /// Joints whose parents lead round in a cycle.
+    /// Joints whose parents form a cycle.
     #[error("the joints make a cycle through links {links} (a URDF robot is a tree)")]
     Cycle {
         /// The links of the cycle, comma-separated.
