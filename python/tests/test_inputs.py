@@ -148,8 +148,9 @@ def test_hostile_calls_raise_value_error(n, count):
 
 
 def test_paths_too_large_for_memory_are_refused():
-    # Path.curve at dt=1e-7 and track on it aborted at 5.7 GB.
+    # Path.curve at dt=1e-7 and track on it aborted at 5.7 GB. 90,000,000
+    # points are within the sampler's own limit, 1e8, and beyond memory.
     with pytest.raises(ValueError, match="points, more than the .* that fit in 8 GiB on 0 threads"):
-        modik.Path.curve("arm-sinusoid", dt=1e-9)
+        modik.Path.curve("arm-sinusoid", points=90_000_000)
     # The bound is the one every command follows: a path that fits is read.
     assert len(modik.Path.curve("arm-sinusoid", points=1000).points) == 1000
