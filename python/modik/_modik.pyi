@@ -139,7 +139,7 @@ def view(
     *,
     method: Method = "auto",
     placement: Placement = "absolute",
-    start: Start = "lower",
+    start: Start = "free",
 ) -> str:
     """The HTML page of ``modik view`` (``modik.view`` wraps it in a
     ``Page``)."""

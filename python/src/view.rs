@@ -21,7 +21,7 @@ use crate::values::value_error;
 #[pyfunction]
 #[pyo3(signature = (
     catalog, label, path, file = None, *, method = "auto", placement = "absolute",
-    start = "lower"
+    start = "free"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn view(

@@ -71,9 +71,9 @@ pub struct ViewArgs {
         requires = "configuration"
     )]
     pub placement: PlacementName,
-    /// Where joints start: `lower` or `middle` of their ranges (a
-    /// configuration; default lower), or values, comma-separated (rad or m;
-    /// an arm's default is `track`'s).
+    /// Where joints start: `free`, `lower` or `middle` of their ranges (a
+    /// configuration; default free, as `rank`), or values, comma-separated
+    /// (rad or m; an arm's default is `track`'s).
     #[arg(long, value_name = "START", allow_hyphen_values = true)]
     pub start: Option<String>,
     /// The URDF link an arm's chain starts at (default: the root link).

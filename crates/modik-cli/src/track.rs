@@ -49,7 +49,15 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
+    } = load_path(
+        &args.path,
+        CurveName::ArmSinusoid,
+        // The samples are streamed out, unless the plot keeps them.
+        PointLimit {
+            workers: usize::from(args.plot.is_some()),
+            dof: chain.dof(),
+        },
+    )?;
     let limits = match args.limits {
         LimitsName::Enforce => LimitPolicy::Enforce,
         LimitsName::Report => LimitPolicy::Report,

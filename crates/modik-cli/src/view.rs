@@ -47,9 +47,17 @@ fn configuration(args: &ViewArgs, label: &str) -> Result<(String, String)> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::CurvedSinusoid, PointLimit::LIBRARY)?;
+    } = load_path(
+        &args.path,
+        CurveName::CurvedSinusoid,
+        PointLimit {
+            workers: 1,
+            dof: catalog.modules().iter().map(|m| m.dof()).sum(),
+        },
+    )?;
     let start = match args.start.as_deref() {
-        None | Some("lower") => JointStart::Lower,
+        None | Some("free") => JointStart::Free,
+        Some("lower") => JointStart::Lower,
         Some("middle") => JointStart::Middle,
         Some(values) => JointStart::Values(parse_values(values)?),
     };
@@ -85,7 +93,14 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::ArmSinusoid, PointLimit::LIBRARY)?;
+    } = load_path(
+        &args.path,
+        CurveName::ArmSinusoid,
+        PointLimit {
+            workers: 1,
+            dof: chain.dof(),
+        },
+    )?;
     let settings = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
     let task = Task::from_path(&path);
     let context = || format!("tracking {path_source} with {arm_source}");

@@ -33,5 +33,5 @@ pub use search::{
     search_with_progress,
 };
 pub use sort::{Key, SortKey, UnknownSortKey, compare_keys};
-pub use threads::with_threads;
+pub use threads::{MAX_THREADS, check_threads, thread_count, with_threads};
 pub use topk::TopK;
