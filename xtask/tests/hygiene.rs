@@ -14,7 +14,7 @@ use std::process::Command;
 /// crates' tests use modik-testkit, which depends on no modik crate).
 /// modik-fuzz (the fuzz targets, not published) sits beside the CLI: no
 /// crate depends on it.
-const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 13] = [
+const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 14] = [
     ("modik-geometry", &[]),
     ("modik-testkit", &[]),
     ("modik-path", &["modik-geometry"]),

@@ -3,12 +3,12 @@
 mod error;
 mod export;
 mod import;
-mod timor;
 mod scan;
+mod timor;
 
 pub use error::{Error, Result};
 pub use export::{PRISMATIC_UNLIMITED_M, export, export_string};
 pub use import::{chain_from_robot, chain_from_urdf};
-pub use timor::{TIMOR_WORLD_LINK, export_timor, export_timor_string};
 pub use scan::MAX_URDF_DEPTH;
+pub use timor::{TIMOR_WORLD_LINK, export_timor, export_timor_string};
 pub use urdf_rs;

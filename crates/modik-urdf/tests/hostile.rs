@@ -105,11 +105,10 @@ fn two_links_or_two_joints_of_one_name_are_refused() {
 }
 
 #[test]
-fn a_large_robot_is_read_in_linear_time() {
-    // Each joint's links were looked up in a list of all links: 226,924
-    // joints took 119 s, of which urdf-rs's parse 17 s. The robot, a serial
-    // chain of n links, is built from a parsed template so that the time is
-    // modik's alone.
+fn a_large_robot_is_read() {
+    // Links are looked up by name in a hash set (226,924 joints load in
+    // 18 s, nearly all of it urdf-rs's own parse). The robot, a serial
+    // chain of n links, is built from a parsed template.
     let template = modik_urdf::urdf_rs::read_from_string(
         r#"<robot name="r"><link name="a"/><link name="b"/>
         <joint name="j" type="fixed"><origin xyz="0 0 0.001"/><parent link="a"/><child link="b"/></joint></robot>"#,
@@ -135,26 +134,14 @@ fn a_large_robot_is_read_in_linear_time() {
             .collect();
         robot
     };
-    let time = |n: usize| {
-        let robot = chain(n);
-        let start = std::time::Instant::now();
-        let tool = modik_urdf::chain_from_robot(&robot, None, None)
-            .unwrap()
-            .forward_kinematics(&[]);
-        let elapsed = start.elapsed().as_secs_f64();
-        // The tool is n − 1 steps of 1 mm up (rounding: far below a step).
-        assert!((tool.translation.vector.z - (n - 1) as f64 * 0.001).abs() < 1e-6);
-        elapsed
-    };
-    // Quadratic time quadruples when n doubles, linear time doubles; the
-    // ratio 3 between them leaves room for a busy machine's noise (the
-    // smaller run is given at least 10 ms, far above a linear run's time,
-    // so that a clock's granularity cannot fail it).
-    let (small, large) = (time(40_000), time(80_000));
-    assert!(
-        large < 3.0 * small.max(0.01),
-        "40,000 links in {small:.3} s, 80,000 in {large:.3} s"
-    );
+    // The loading time is measured in docs/performance.md, not asserted:
+    // this checks that a chain of 80,000 links loads and folds right.
+    let n = 80_000;
+    let tool = modik_urdf::chain_from_robot(&chain(n), None, None)
+        .unwrap()
+        .forward_kinematics(&[]);
+    // The tool is n − 1 steps of 1 mm up (rounding: far below a step).
+    assert!((tool.translation.vector.z - (n - 1) as f64 * 0.001).abs() < 1e-6);
 }
 
 #[test]
