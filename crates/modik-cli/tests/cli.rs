@@ -99,38 +99,33 @@ fn readme_walkthrough_works_as_written() {
         .unwrap();
     assert_success(&output);
     let printed = stdout(&output);
-    // Step 4: a table of the best 5 of 64 configurations.
+    // Step 4: a table of the best 5 of 64 configurations, feasibility
+    // first: the first row follows the path.
     assert!(printed.contains("64 configurations"), "{printed}");
     assert!(
-        printed.contains("on path.csv (7 points), by cost"),
+        printed.contains("on path.csv (7 points), by feasible"),
         "{printed}"
     );
-    // Step 5: every configuration, by max error, including the new module.
+    let first_row = printed
+        .lines()
+        .find(|line| line.trim_start().starts_with("1 "))
+        .unwrap();
+    assert!(first_row.contains(" yes "), "{first_row}");
+    // Step 5: every configuration, by cost, every one verified.
     let document: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ranking.json")).unwrap()).unwrap();
-    assert_eq!(document["schema"], "modik-rank/2");
+    assert_eq!(document["schema"], "modik-rank/3");
     assert_eq!(document["placement"], "absolute");
-    assert_eq!(document["sort_by"], "max-error");
+    assert_eq!(document["sort_by"], "cost");
+    assert_eq!(document["tolerance_m"], 1e-6);
     let results = document["results"].as_array().unwrap();
     assert_eq!(results.len(), 64);
     assert!(results.iter().any(|r| r["label"] == "(1234)"));
-    // The verified best ten first, by their verified max error; then the
-    // rest by the screen's.
-    let verified = results
+    let costs: Vec<f64> = results
         .iter()
-        .take_while(|r| !r["verified"].is_null())
-        .count();
-    assert_eq!(verified, 10);
-    for (part, key) in [(&results[..verified], true), (&results[verified..], false)] {
-        let max_errors: Vec<f64> = part
-            .iter()
-            .map(|r| {
-                let source = if key { &r["verified"] } else { r };
-                source["max_error_m"].as_f64().unwrap()
-            })
-            .collect();
-        assert!(max_errors.is_sorted(), "{max_errors:?}");
-    }
+        .map(|r| r["verified"]["cost"].as_f64().unwrap())
+        .collect();
+    assert!(costs.is_sorted(), "{costs:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -458,7 +453,7 @@ fn track_maps_a_configuration_s_increments_onto_the_arm() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 12: a reader that closes the pipe early (`modik rank | head -c 10`)
+/// A reader that closes the pipe early (`modik rank | head -c 10`)
 /// ends the program quietly with the status of SIGPIPE, not a panic.
 #[test]
 fn a_closed_stdout_ends_quietly_with_the_sigpipe_status() {
@@ -482,7 +477,7 @@ fn a_closed_stdout_ends_quietly_with_the_sigpipe_status() {
     assert_eq!(stderr(&output), "");
 }
 
-/// Issue 12: a full disk behind `> /dev/full` is an error message, exit 1.
+/// A full disk behind `> /dev/full` is an error message, exit 1.
 #[test]
 fn a_full_stdout_is_an_error_message() {
     let dir = scratch("full-stdout");
@@ -504,7 +499,7 @@ fn a_full_stdout_is_an_error_message() {
     assert_eq!(message.lines().count(), 1, "{message}");
 }
 
-/// Issue 12: a label longer than `format!`'s width limit (u16::MAX) is
+/// A label longer than `format!`'s width limit (u16::MAX) is
 /// printed in the table, not a panic.
 #[test]
 fn a_label_of_65534_characters_is_printed() {
@@ -518,7 +513,7 @@ fn a_label_of_65534_characters_is_printed() {
     assert!(stdout(&output).contains(&long));
 }
 
-/// Issue 12: finite range ends whose width overflows are refused at load,
+/// Finite range ends whose width overflows are refused at load,
 /// naming the file, module and range (they used to panic in the split).
 #[test]
 fn a_range_too_wide_to_subtract_is_refused() {
@@ -539,7 +534,7 @@ fn a_range_too_wide_to_subtract_is_refused() {
     );
 }
 
-/// Issue 12: an error's cause is printed once, not once in the message and
+/// An error's cause is printed once, not once in the message and
 /// again as its source.
 #[test]
 fn a_missing_path_file_is_named_once_with_its_cause() {
@@ -562,7 +557,7 @@ fn a_missing_path_file_is_named_once_with_its_cause() {
     }
 }
 
-/// Issue 12: an output that is an input (by identity, not by name) or two
+/// An output that is an input (by identity, not by name) or two
 /// outputs on one file are refused before any work, and the input survives.
 #[test]
 fn an_output_onto_an_input_or_another_output_is_refused() {
@@ -610,7 +605,7 @@ fn an_output_onto_an_input_or_another_output_is_refused() {
     assert!(!dir.join("x.out").exists());
 }
 
-/// Issue 12: a run interrupted by SIGINT, at whatever moment, leaves no
+/// A run interrupted by SIGINT, at whatever moment, leaves no
 /// hidden temporary file behind (a 54 MB one was left before). The delays
 /// span the computation and the write of a ~60 MB result.
 #[test]
@@ -646,7 +641,7 @@ fn an_interrupted_run_leaves_no_temporary_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Issue 12: `--top 0` printed an empty table and exited 0; it is a bad
+/// `--top 0` printed an empty table and exited 0; it is a bad
 /// command line.
 #[test]
 fn top_zero_is_refused() {
@@ -657,7 +652,7 @@ fn top_zero_is_refused() {
     assert_eq!(stdout(&output), "");
 }
 
-/// Issue 12: ESC and BEL in a catalog's name or labels reached the
+/// ESC and BEL in a catalog's name or labels reached the
 /// terminal; they are printed escaped.
 #[test]
 fn control_characters_in_names_are_escaped_in_the_table() {
@@ -700,7 +695,7 @@ fn column(header: &[String], name: &str) -> usize {
     header.iter().position(|h| h == name).unwrap()
 }
 
-/// Issue 12, class 4: `track` reported joint limits and never enforced
+/// `track` reported joint limits and never enforced
 /// them. An arm whose q3 is limited to 1.405 rad tracks the arm path with
 /// q3 held at the limit by default; `--limits report` is the old behaviour
 /// (q3 beyond its limit, flagged), `--limits reject` stops there.
@@ -757,7 +752,7 @@ fn track_enforces_an_arms_limits_by_default() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 12, class 6: a sample that fails discarded the samples before
+/// A sample that fails discarded the samples before
 /// it; they are written, the failure named, and the exit status is 1. A
 /// slide limited to 0.5 m cannot reach x = 0.6 m (sample 6).
 #[test]
@@ -803,7 +798,7 @@ axis = [0.0, 1.0, 0.0]
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 12, class 6: `rank --points 100000000` tried to allocate 10.4 GB;
+/// `rank --points 100000000` tried to allocate 10.4 GB;
 /// it is refused before the path is sampled, with the limit and why.
 #[test]
 fn a_ranking_too_large_for_memory_is_refused_before_it_starts() {
@@ -818,7 +813,7 @@ fn a_ranking_too_large_for_memory_is_refused_before_it_starts() {
     );
 }
 
-/// Issue 12, class 4: the table's columns were aligned by bytes, so a label
+/// The table's columns were aligned by bytes, so a label
 /// of wide or combining characters shifted its row; they are aligned by
 /// display width (`模` takes two columns, `e` with a combining accent one).
 #[test]
@@ -851,7 +846,7 @@ fn table_columns_align_by_display_width() {
     );
 }
 
-/// Issue 13: `rank --shard I/N` parts joined by `modik merge` give the
+/// `rank --shard I/N` parts joined by `modik merge` give the
 /// ranking of one `rank`, byte for byte in the results of the table, the
 /// JSON and the CSV, for N = 1, 2, 3 and 7, with the verification after the
 /// merge.
@@ -934,7 +929,7 @@ end_effector_m = [0.1, 0.0, 0.0]
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 13: a pool of 12 modules (1.3e9 configurations) is refused at once
+/// A pool of 12 modules (1.3e9 configurations) is refused at once
 /// with its count and an estimate, unless the limit is raised.
 #[test]
 fn a_pool_of_12_is_refused_with_its_count_and_estimate() {
@@ -952,7 +947,7 @@ fn a_pool_of_12_is_refused_with_its_count_and_estimate() {
     );
 }
 
-/// Issue 15: `export` writes a configuration as URDF whose joints are named
+/// `export` writes a configuration as URDF whose joints are named
 /// as modik names them, and `--trajectory` its tracked joint values under
 /// the same names; `track` reads the URDF back and follows the same path.
 #[test]
@@ -1030,7 +1025,7 @@ fn export_writes_urdf_and_a_trajectory_that_track_reads_back() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 15: a UR5 written from its DH table (modik-urdf's test fixture)
+/// A UR5 written from its DH table (modik-urdf's test fixture)
 /// tracks the arm path; a mimic joint is refused naming it.
 #[test]
 fn a_ur5_urdf_tracks_the_arm_path() {
@@ -1075,7 +1070,7 @@ fn has_text(svg: &str, text: &str) -> bool {
     svg.lines().any(|line| line.trim() == text)
 }
 
-/// Issue 15: `rank --plot` and `track --plot` draw SVG with every series
+/// `rank --plot` and `track --plot` draw SVG with every series
 /// named in its legend, and lines for each.
 #[test]
 fn plots_draw_every_series() {

@@ -1,5 +1,5 @@
 //! The general evaluator and the verification stage: right answers for any
-//! catalog on any path (issue 10's laws).
+//! catalog on any path.
 
 #![allow(clippy::unwrap_used)]
 
@@ -363,7 +363,7 @@ fn run_keys() -> impl Iterator<Item = SortKey> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
-    /// Issue 13: `evaluate_below` never stops a configuration whose key is
+    /// `evaluate_below` never stops a configuration whose key is
     /// within the threshold, and gives then exactly what `evaluate` gives;
     /// below its key it gives that evaluation or nothing. Every
     /// configuration is screened by the tracker, which is what can stop.
@@ -397,7 +397,7 @@ proptest! {
     }
 }
 
-/// Issue 13: a tracked run is stopped part-way when what its samples cost
+/// A tracked run is stopped part-way when what its samples cost
 /// so far exceeds the threshold, though nothing rules it out before it is
 /// followed: a plain revolute joint and slides of the benchmark pool
 /// (`catalogs/pool-10.toml`) on the curved sinusoid, by every key, at half

@@ -325,7 +325,7 @@ fn split(
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(8))]
 
-    /// Issue 13: pruning keeps the exhaustive top K on random pools of up
+    /// Pruning keeps the exhaustive top K on random pools of up
     /// to 7 modules (every slide limited, so that reach is bounded) and a
     /// path partly beyond the reach of the smaller configurations, by a
     /// random sort key (the test below takes every key on one pool).
@@ -340,7 +340,7 @@ proptest! {
     }
 }
 
-/// Issue 13: pruning keeps the exhaustive top K by every sort key, and
+/// Pruning keeps the exhaustive top K by every sort key, and
 /// prunes: a pool of five slides and a revolute joint (so that the tracker
 /// screens the configurations with it, and stops those whose samples so far
 /// cost more than the best ten) on a path 1 m out, which the small

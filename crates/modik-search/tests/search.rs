@@ -169,7 +169,7 @@ fn ranking_is_identical_on_one_and_two_threads() {
     assert_eq!(one, two);
 }
 
-/// Issue 13: a search split into N shards and merged is the search on one
+/// A search split into N shards and merged is the search on one
 /// machine, exactly in its results (every number, label and rank), for
 /// every sort key, in whatever order the parts arrive.
 #[test]
@@ -224,7 +224,7 @@ fn merged_shards_equal_one_search() {
     }
 }
 
-/// Issue 13: a part of a split search prunes by the pilot of the whole pool
+/// A part of a split search prunes by the pilot of the whole pool
 /// from the start: part 700 of 1000 of the benchmark pool
 /// (`catalogs/pool-10.toml`, 9864 configurations of all ten modules) keeps
 /// fewer than its ten best, since the short configurations of the pilot
@@ -248,7 +248,7 @@ fn a_part_prunes_by_the_pilot_of_the_whole_pool() {
     assert!(part.results.len() < 10, "{} kept", part.results.len());
 }
 
-/// Issue 13: merge refuses parts that are not each shard of one split once.
+/// Merge refuses parts that are not each shard of one split once.
 #[test]
 fn merge_refuses_missing_repeated_or_mixed_shards() {
     let catalog = Catalog::simple_robot();
@@ -604,7 +604,7 @@ fn invalid_weight_names_the_weight_and_value() {
     );
 }
 
-/// Issue 12, class 4: a cost that overflows (a 1e9 kg slide moved 0.5 m,
+/// A cost that overflows (a 1e9 kg slide moved 0.5 m,
 /// weighted by 1e300) is an error naming the configuration, the number and
 /// the terms; it was written as JSON `null` and CSV `inf`.
 #[test]
