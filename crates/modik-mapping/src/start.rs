@@ -18,6 +18,8 @@ pub const SEQUENCE_SEEDS: usize = 8;
 /// 3. every joint in turn at the lower and at the upper end of its range,
 ///    the others at the middle.
 ///
+/// Within steps 1 and 3 the joints come in the order of their dimensions.
+///
 /// Joint `j` takes the sequence's dimension `dimensions[j]`: giving a joint
 /// the same dimension wherever it stands in a chain (its module's place in
 /// the catalog, say) makes the seeds of two chains that differ by the order
@@ -45,9 +47,14 @@ pub fn start_seeds(chain: &Chain, dimensions: &[usize]) -> Vec<Vec<f64>> {
         .iter()
         .map(|joint| joint.limits.map_or(0.0, |l| l.lower + 0.5 * l.span()))
         .collect();
+    // Joints by their dimension, so that the seeds of permuted joints come
+    // in the same order.
+    let mut by_dimension: Vec<usize> = (0..joints.len()).collect();
+    by_dimension.sort_by_key(|&j| dimensions[j]);
     let mut seeds = vec![middle.clone()];
     let full_turn = 2.0 * std::f64::consts::PI;
-    for (j, joint) in joints.iter().enumerate() {
+    for &j in &by_dimension {
+        let joint = &joints[j];
         let Some(l) = joint
             .limits
             .filter(|l| joint.kind == JointKind::Revolute && l.span() > full_turn)
@@ -77,8 +84,8 @@ pub fn start_seeds(chain: &Chain, dimensions: &[usize]) -> Vec<Vec<f64>> {
                 .collect(),
         );
     }
-    for (j, joint) in joints.iter().enumerate() {
-        if let Some(l) = joint.limits {
+    for &j in &by_dimension {
+        if let Some(l) = joints[j].limits {
             for end in [l.lower, l.upper] {
                 let mut seed = middle.clone();
                 seed[j] = end;

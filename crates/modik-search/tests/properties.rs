@@ -91,14 +91,15 @@ fn pool() -> impl Strategy<Value = Catalog> {
         })
 }
 
-/// A pool of 3 to 7 modules whose slides all have ranges. Revolute modules
-/// (screened by the exact tracker, the slow method) are replaced by the
-/// rotary module, so that 2 × 7 exhaustive searches of up to 13,699
-/// configurations fit the test's time; the bound does not depend on the
-/// method.
+/// A pool of 3 to 5 modules whose slides all have ranges. Revolute modules
+/// (screened by the exact tracker) are replaced by the rotary module, and
+/// the pools stop at 5 modules (325 configurations), so that the exhaustive
+/// searches, every configuration verified by the tracker from a free start
+/// (up to six runs each), fit the test's time; the bound does not depend on
+/// the method.
 fn limited_pool() -> impl Strategy<Value = Catalog> {
     (
-        proptest::collection::vec(module_description(), 3..=7),
+        proptest::collection::vec(module_description(), 3..=5),
         proptest::collection::vec(slot(), 0..=3),
     )
         .prop_map(|(modules, slots)| {
@@ -210,7 +211,9 @@ proptest! {
     #[test]
     fn deduplication_equals_brute_force(catalog in pool(), planar in any::<bool>()) {
         let path = path();
+        // The law of the screens: their results, unverified.
         let mut settings = SearchSettings::for_catalog(&catalog);
+        settings.verify = modik_search::Verify::None;
         settings.evaluation.method = if planar {
             FollowMethod::Planar(FollowMethod::planar_map())
         } else {
@@ -326,7 +329,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(8))]
 
     /// Pruning keeps the exhaustive top K on random pools of up
-    /// to 7 modules (every slide limited, so that reach is bounded) and a
+    /// to 5 modules (every slide limited, so that reach is bounded) and a
     /// path partly beyond the reach of the smaller configurations, by a
     /// random sort key (the test below takes every key on one pool).
     #[test]
