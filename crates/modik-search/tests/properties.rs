@@ -206,7 +206,9 @@ fn check_permuted_run(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // Each case ranks a pool twice, whole, the tracker's configurations
+    // from a free start (up to six runs each).
+    #![proptest_config(ProptestConfig::with_cases(16))]
 
     #[test]
     fn deduplication_equals_brute_force(catalog in pool(), planar in any::<bool>()) {
