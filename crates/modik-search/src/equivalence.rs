@@ -73,6 +73,23 @@ pub(crate) struct Classifier {
     enabled: bool,
 }
 
+/// Per module of `catalog`, its identity: the smallest index of the modules
+/// identical to it (everything but the label equal, with every number's
+/// bits: `Debug` prints the shortest string that reads back to the same
+/// double, and −0 apart from 0).
+pub(crate) fn module_identities(catalog: &Catalog) -> Vec<usize> {
+    let modules = catalog.modules();
+    let key = |i: usize| {
+        let mut description = modules[i].description();
+        description.label.clear();
+        format!("{description:?}")
+    };
+    let keys: Vec<String> = (0..modules.len()).map(key).collect();
+    (0..modules.len())
+        .map(|i| (0..=i).find(|&j| keys[j] == keys[i]).unwrap_or(i))
+        .collect()
+}
+
 impl Classifier {
     /// The classifier of `catalog`; with `enabled` false every configuration
     /// is its own class.
@@ -82,24 +99,11 @@ impl Classifier {
             .iter()
             .map(|m| m.kind() == ModuleKind::Prismatic)
             .collect();
-        // Everything but the label, with every number's bits (`Debug`
-        // prints the shortest string that reads back to the same double,
-        // and −0 apart from 0).
-        let key = |i: usize| {
-            let mut description = modules[i].description();
-            description.label.clear();
-            format!("{description:?}")
+        let identity: Vec<usize> = if enabled {
+            module_identities(catalog)
+        } else {
+            (0..modules.len()).collect()
         };
-        let keys: Vec<String> = (0..modules.len()).map(key).collect();
-        let identity: Vec<usize> = (0..modules.len())
-            .map(|i| {
-                if enabled {
-                    (0..=i).find(|&j| keys[j] == keys[i]).unwrap_or(i)
-                } else {
-                    i
-                }
-            })
-            .collect();
         let mut identical = vec![Vec::new(); modules.len()];
         for (module, &id) in identity.iter().enumerate() {
             identical[id].push(module);

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bound::{KeyBound, PathBall, RunSoFar};
 use crate::cost::{CostSum, CostTerms, CostWeights};
+use crate::equivalence::module_identities;
 use crate::error::{Error, Result};
 use crate::sort::{Key, SortKey};
 
@@ -321,6 +322,9 @@ pub struct Evaluator<'a> {
     operations: ReferenceOperations,
     /// A ball holding the path, for the reach bound.
     ball: PathBall,
+    /// Per catalog module, its identity ([`module_identities`]): the seeds
+    /// of a free start take their dimensions from it.
+    identities: Vec<usize>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -359,6 +363,7 @@ impl<'a> Evaluator<'a> {
             },
             operations: ReferenceOperations::count(),
             ball: PathBall::of(path),
+            identities: module_identities(catalog),
         })
     }
 
@@ -701,7 +706,7 @@ impl<'a> Evaluator<'a> {
         let Some(target) = placed.targets.first() else {
             return Ok(first);
         };
-        let dimensions = seed_dimensions(robot);
+        let dimensions = seed_dimensions(robot, &self.identities);
         let mut started = vec![first.0.joints(0).to_vec()];
         for seed in start_seeds(&placed.chain, &dimensions).into_iter().skip(1) {
             if started.len() == START_RUNS {
@@ -923,15 +928,17 @@ fn same_start(chain: &modik_mapping::Chain, a: &[f64], b: &[f64]) -> bool {
 }
 
 /// The sequence dimension of each of `robot`'s joints for [`start_seeds`]:
-/// two per module of the catalog, by the module's index there and the
-/// joint's place in it, so that configurations that differ by the order of
-/// their modules get the same seeds, permuted (SPEC §8.2).
-fn seed_dimensions(robot: &ModularRobot) -> Vec<usize> {
+/// two per module identity of the catalog (`identities`, its module's
+/// index there unless an identical module comes first), by the joint's
+/// place in the module, so that configurations that differ by the order of
+/// their modules, or by identical modules, get the same seeds, permuted
+/// (SPEC §8.2).
+fn seed_dimensions(robot: &ModularRobot, identities: &[usize]) -> Vec<usize> {
     let indices = robot.configuration().indices();
     (0..robot.dof())
         .map(|j| {
             let position = robot.position_of_joint(j);
-            2 * indices[position] + (j - robot.joints_of(position).start)
+            2 * identities[indices[position]] + (j - robot.joints_of(position).start)
         })
         .collect()
 }
