@@ -134,8 +134,9 @@ mod tests {
         };
         let a = joint(JointKind::Revolute, -4.0, 4.0);
         let b = joint(JointKind::Prismatic, 0.0, 0.5);
-        let chain = Chain::new(vec![a.clone(), b.clone()], Pose::identity()).unwrap();
-        let swapped = Chain::new(vec![b, a], Pose::identity()).unwrap();
+        let chain =
+            Chain::new(vec![a.clone(), b.clone()], Pose::identity()).expect("two valid joints");
+        let swapped = Chain::new(vec![b, a], Pose::identity()).expect("two valid joints");
         let seeds = start_seeds(&chain, &[3, 5]);
         let seeds_swapped = start_seeds(&swapped, &[5, 3]);
         assert_eq!(seeds[0], [0.0, 0.25]);
