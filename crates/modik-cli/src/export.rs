@@ -1,7 +1,6 @@
 //! `modik export`: a configuration as URDF, and its joint trajectory.
 
 use anyhow::{Context as _, Result};
-use modik_geometry::JointKind;
 use modik_modular::Configuration;
 use modik_search::{EvaluationSettings, Evaluator, Method};
 
@@ -49,11 +48,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         let mut writer = csv::Writer::from_writer(AtomicFile::create(file)?);
         let mut header = vec!["sample".to_owned()];
         for joint in followed.robot.chain().joints() {
-            let unit = match joint.kind {
-                JointKind::Revolute => "rad",
-                JointKind::Prismatic => "m",
-            };
-            header.push(format!("{}_{unit}", joint.name));
+            header.push(format!("{}_{}", joint.name, joint.kind.unit()));
         }
         writer.write_record(&header)?;
         for k in 0..run.trajectory.sample_count() {

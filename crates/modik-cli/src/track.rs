@@ -4,7 +4,6 @@ use std::io;
 use std::ops::ControlFlow;
 
 use anyhow::{Context as _, Result};
-use modik_geometry::JointKind;
 use modik_mapping::{
     Chain, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, track_each,
 };
@@ -251,11 +250,7 @@ impl Rows {
         .map(str::to_owned)
         .to_vec();
         for joint in chain.joints() {
-            let unit = match joint.kind {
-                JointKind::Revolute => "rad",
-                JointKind::Prismatic => "m",
-            };
-            header.push(format!("{}_{unit}", joint.name));
+            header.push(format!("{}_{}", joint.name, joint.kind.unit()));
         }
         Self {
             writer: csv::WriterBuilder::new()

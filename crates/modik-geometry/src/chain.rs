@@ -28,6 +28,28 @@ pub enum JointKind {
     Prismatic,
 }
 
+impl JointKind {
+    /// The unit of the joint value: `"rad"` for a revolute joint, `"m"` for
+    /// a prismatic one.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Revolute => "rad",
+            Self::Prismatic => "m",
+        }
+    }
+
+    /// The largest magnitude of a joint value modik admits, in
+    /// [`JointKind::unit`]: [`MAX_ROTATION_ANGLE_RAD`] for an angle,
+    /// [`MAX_TRANSLATION_M`] for a length (the bounds of every pose modik
+    /// evaluates).
+    pub fn max_value(self) -> f64 {
+        match self {
+            Self::Revolute => MAX_ROTATION_ANGLE_RAD,
+            Self::Prismatic => MAX_TRANSLATION_M,
+        }
+    }
+}
+
 /// Inclusive joint range `[lower, upper]` in the joint's unit (rad or m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JointLimits {
@@ -70,6 +92,18 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// The values the joint takes: its range, or, without one, every value
+    /// up to [`JointKind::max_value`] in magnitude.
+    pub fn admitted_range(&self) -> JointLimits {
+        self.limits.unwrap_or_else(|| {
+            let max = self.kind.max_value();
+            JointLimits {
+                lower: -max,
+                upper: max,
+            }
+        })
+    }
+
     /// The joint's own motion `J(q)`: rotation by `q` about the axis, or
     /// translation by `q` along it.
     pub fn motion(&self, value: f64) -> Pose {

@@ -4,7 +4,7 @@
 
 use std::ops::ControlFlow;
 
-use modik_geometry::{Chain, JointKind, JointLimits, MAX_TRANSLATION_M};
+use modik_geometry::{Chain, Joint, JointKind, JointLimits, MAX_TRANSLATION_M};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -214,7 +214,8 @@ const NUDGE_GAIN: f64 = 1e-9;
 /// step reduces it any more ([`SampleStatus::Closest`]: the target is out
 /// of reach, and the error is the distance to the closest point reached) or
 /// at the iteration limit. Every reported error is `|x_k − p(q_k)|` of the
-/// reported joint values, every joint value lies within its range, and no
+/// reported joint values, every joint value lies within its range (a joint
+/// without one within ±[`JointKind::max_value`]), and no
 /// sample ends farther from its target than the point it started from (the
 /// previous sample's, `q_start`'s for the first).
 ///
@@ -305,7 +306,9 @@ pub fn track_closest_while(
 /// evaluated there, and scratch space.
 struct Solver<'a> {
     chain: &'a Chain,
-    limits: Vec<Option<JointLimits>>,
+    /// Each joint's admitted range ([`Joint::admitted_range`]): a joint
+    /// without a range still stays within the values modik admits.
+    limits: Vec<JointLimits>,
     q: Vec<f64>,
     jacobian: Matrix6xX<f64>,
     tool: Vector3<f64>,
@@ -330,7 +333,7 @@ impl<'a> Solver<'a> {
         let tool = chain.jacobian_into(q, &mut jacobian).translation.vector;
         Self {
             chain,
-            limits: chain.joints().iter().map(|j| j.limits).collect(),
+            limits: chain.joints().iter().map(Joint::admitted_range).collect(),
             q: q.to_vec(),
             trial_jacobian: jacobian.clone(),
             jacobian,
@@ -395,9 +398,10 @@ impl<'a> Solver<'a> {
             let j = self.revolute[index];
             // Joints at an end of their range only, nudged inwards.
             let q = self.stall_q[j];
-            let Some(l) = self.limits[j].filter(|l| q <= l.lower || q >= l.upper) else {
+            let l = self.limits[j];
+            if q > l.lower && q < l.upper {
                 continue;
-            };
+            }
             let budget = settings.max_iterations.saturating_sub(iterations);
             if budget == 0 {
                 break;
@@ -538,12 +542,8 @@ impl<'a> Solver<'a> {
         for j in 0..self.q.len() {
             let c = self.column(j);
             let g = c.dot(error);
-            let free = match self.limits[j] {
-                Some(l) => {
-                    !((self.q[j] <= l.lower && g < 0.0) || (self.q[j] >= l.upper && g > 0.0))
-                }
-                None => true,
-            };
+            let l = self.limits[j];
+            let free = !((self.q[j] <= l.lower && g < 0.0) || (self.q[j] >= l.upper && g > 0.0));
             self.free[j] = free;
             if free {
                 gradient += g * g;
@@ -576,9 +576,8 @@ impl<'a> Solver<'a> {
                     continue;
                 }
                 let value = self.q[j] + self.delta[j];
-                if let Some(l) = self.limits[j]
-                    && !l.contains(value)
-                {
+                let l = self.limits[j];
+                if !l.contains(value) {
                     let end = value.clamp(l.lower, l.upper);
                     remaining -= self.column(j) * (end - self.q[j]);
                     self.trial_q[j] = end;

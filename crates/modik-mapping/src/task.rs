@@ -212,16 +212,13 @@ impl Task {
 pub(crate) fn check_start(chain: &modik_geometry::Chain, q: &[f64]) -> Result<()> {
     check_joints(q)?;
     for (joint, (j, &value)) in chain.joints().iter().zip(q).enumerate() {
-        let (max, unit) = match j.kind {
-            modik_geometry::JointKind::Prismatic => (modik_geometry::MAX_TRANSLATION_M, "m"),
-            modik_geometry::JointKind::Revolute => (modik_geometry::MAX_ROTATION_ANGLE_RAD, "rad"),
-        };
+        let max = j.kind.max_value();
         if value.abs() > max {
             return Err(Error::JointTooLarge {
                 joint,
                 value,
                 max,
-                unit,
+                unit: j.kind.unit(),
             });
         }
     }

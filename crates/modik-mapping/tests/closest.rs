@@ -245,6 +245,38 @@ fn every_joint_stays_in_its_range() {
 }
 
 #[test]
+fn a_joint_without_a_range_stays_within_the_admitted_values() {
+    // Two slides without ranges, their axes 1e-5 rad apart: a target 100 m
+    // across them needs ±1e7 m of each, beyond the ±1e6 m modik admits (a
+    // run ending there could not even be started again from its joints).
+    let epsilon: f64 = 1e-5;
+    let chain = chain(vec![
+        slide([1.0, 0.0, 0.0], None),
+        slide([epsilon.cos(), epsilon.sin(), 0.0], None),
+    ]);
+    let targets = [Point3::new(0.0, 100.0, 0.0)];
+    let track =
+        track_closest(&chain, &targets, &[0.0, 0.0], &ClosestSettings::reference()).unwrap();
+    let q = track.joints(0);
+    let max = modik_geometry::JointKind::Prismatic.max_value();
+    assert!(q.iter().all(|v| v.abs() <= max), "{q:?}");
+    let tool = chain.forward_kinematics(q).translation.vector;
+    assert_eq!(
+        track.samples()[0].error_m,
+        (targets[0].coords - tool).norm()
+    );
+    // Within the admitted values the target is out of reach: the pair
+    // reaches at most 1e6 m · sin(1e-5) = 10 m across.
+    assert!(
+        track.samples()[0].error_m > 89.0,
+        "{:?}",
+        track.samples()[0]
+    );
+    // And the run starts again from where it ended.
+    track_closest(&chain, &targets, q, &ClosestSettings::reference()).unwrap();
+}
+
+#[test]
 fn bad_starts_and_targets_are_typed_errors() {
     let chain = chain(vec![slide([1.0, 0.0, 0.0], Some([0.0, 1.0]))]);
     let settings = ClosestSettings::reference();
