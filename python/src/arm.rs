@@ -88,6 +88,21 @@ impl Arm {
         Ok(Self::new(chain))
     }
 
+    /// The arm `assembly` of the Timor module database in file `path`
+    /// (`modules.json`): module IDs base first, joined by `-` as Timor's
+    /// labels are (`1-21-4-21-5-23-101`), or by `,` for IDs that hold a
+    /// `-`. Its base frame is Timor's world frame, its tool the last free
+    /// connector.
+    #[staticmethod]
+    fn from_timor(path: PathBuf, assembly: &str) -> PyResult<Self> {
+        let shown = path.display().to_string();
+        let in_file = |e: modik_timor::Error| value_error(format!("{shown}: {e}"));
+        let db = modik_timor::Database::from_path(&path).map_err(value_error)?;
+        let assembly = modik_timor::Assembly::parse(&db, assembly).map_err(in_file)?;
+        let chain = assembly.chain(&db).map_err(in_file)?;
+        Ok(Self::new(chain))
+    }
+
     /// A built-in arm: `arm`, the 6-DOF arm of SPEC §6, which starts at its
     /// own `q_start`.
     #[staticmethod]

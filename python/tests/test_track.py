@@ -88,3 +88,32 @@ def test_bad_track_input_raises_value_error():
         modik.track(arm, path, limits="soft")
     with pytest.raises(ValueError, match=r"start\[0\] is inf, not a finite number"):
         modik.track(arm, path, start=[np.inf, 0, 0, 0, 0, 0])
+
+
+def test_a_timor_assembly_tracks_the_path_it_draws(cli, tmp_path):
+    from conftest import REPO
+
+    database = REPO / "crates" / "modik-timor" / "tests" / "data" / "timor" / "IMPROV" / "modules.json"
+    committed = REPO / "crates" / "modik-cli" / "tests" / "data" / "improv-path.csv"
+    arm = modik.Arm.from_timor(database, "1-21-4-21-5-23-101")
+    assert arm.dof == 6 and arm.joint_kinds == ["revolute"] * 6
+    assert modik.Arm.from_timor(database, "1,21,4,21,5,23,101").fk([0.1] * 6).tolist() == (
+        arm.fk([0.1] * 6).tolist())
+    points = np.loadtxt(committed, delimiter=",", skiprows=3)
+    start = [-0.26, 0.9, 1.11, 0.17, 2.26, 1.58]
+    # The path's first point is the tool at the start it was drawn from
+    # (both sides the same chain's forward kinematics).
+    assert np.array_equal(arm.fk(start)[:3, 3], points[0])
+    tracked = modik.track(arm, modik.Path(points), start=start)
+    assert tracked.error.max() < 1e-9
+    run_cli(cli, "track", str(database), "--assembly", "1-21-4-21-5-23-101", "--path",
+            str(committed), "--start", ",".join(map(str, start)), "-o", "q.csv", "-q", cwd=tmp_path)
+    with open(tmp_path / "q.csv") as file:
+        rows = list(csv.DictReader(file))
+    names = [name for name in rows[0] if name.endswith("_rad")]
+    q = np.array([[float(row[name]) for name in names] for row in rows])
+    assert np.array_equal(tracked.q, q)
+    with pytest.raises(ValueError, match="no module '9'"):
+        modik.Arm.from_timor(database, "1-21-9-101")
+    with pytest.raises(ValueError, match="pool-10.toml"):
+        modik.Arm.from_timor(REPO / "catalogs" / "pool-10.toml", "1-21")

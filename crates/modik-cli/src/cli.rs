@@ -45,8 +45,8 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct ViewArgs {
     /// With `--configuration`: a module catalog, TOML or JSON (default: the
-    /// simple robot). Without: an arm, TOML, JSON or URDF (default: the
-    /// built-in 6-DOF arm).
+    /// simple robot). Without: an arm, TOML, JSON, URDF or a Timor module
+    /// database with `--assembly` (default: the built-in 6-DOF arm).
     #[arg(value_name = "CATALOG|ARM")]
     pub file: Option<PathBuf>,
     /// The configuration to draw, by its modules' labels in order, e.g.
@@ -82,6 +82,11 @@ pub struct ViewArgs {
     /// The URDF link an arm's chain ends at (default: the only leaf).
     #[arg(long, value_name = "LINK", conflicts_with = "configuration")]
     pub tip: Option<String>,
+    /// For a Timor module database (`modules.json`) as the arm: its
+    /// modules, by ID base first, joined by `-` (e.g. `1-21-4-21-101`) or,
+    /// for IDs that hold a `-`, by `,`.
+    #[arg(long, value_name = "IDS", conflicts_with = "configuration")]
+    pub assembly: Option<String>,
 }
 
 /// Arguments of `modik export`.
@@ -342,8 +347,10 @@ pub struct MergeArgs {
 /// Arguments of `modik track`.
 #[derive(Debug, Args)]
 pub struct TrackArgs {
-    /// An arm: TOML or JSON (as `modik catalog arm` prints), or a URDF
-    /// robot's serial chain (`.urdf`; default: the built-in 6-DOF arm).
+    /// An arm: TOML or JSON (as `modik catalog arm` prints), a URDF
+    /// robot's serial chain (`.urdf`), or an assembly of a Timor module
+    /// database (`modules.json` with `--assembly`; default: the built-in
+    /// 6-DOF arm).
     #[arg(value_name = "ARM")]
     pub arm: Option<PathBuf>,
     /// The URDF link the chain starts at (default: the root link).
@@ -352,6 +359,11 @@ pub struct TrackArgs {
     /// The URDF link the chain ends at, its tool (default: the only leaf).
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
+    /// For a Timor module database as the arm: its modules, by ID base
+    /// first, joined by `-` (e.g. `1-21-4-21-101`) or, for IDs that hold a
+    /// `-`, by `,`.
+    #[arg(long, value_name = "IDS")]
+    pub assembly: Option<String>,
     #[command(flatten)]
     pub path: PathArgs,
     /// How each sample is reached (default: newton).

@@ -112,31 +112,43 @@ pub fn load_catalog(file: Option<&FsPath>) -> Result<CatalogInput> {
     })
 }
 
-/// The chain's ends in a URDF file (`--base`, `--tip`).
+/// Which chain of an arm file: a URDF robot's between two links (`--base`,
+/// `--tip`), or an assembly of a Timor module database's modules
+/// (`--assembly`).
 #[derive(Debug, Clone, Copy, Default)]
-pub struct UrdfEnds<'a> {
-    /// The link the chain starts at (default: the root).
+pub struct ArmChoice<'a> {
+    /// The URDF link the chain starts at (default: the root).
     pub base: Option<&'a str>,
-    /// The link it ends at (default: the only leaf).
+    /// The URDF link it ends at (default: the only leaf).
     pub tip: Option<&'a str>,
+    /// The Timor assembly: module IDs base first, as
+    /// [`modik_timor::Assembly::parse`] reads them.
+    pub assembly: Option<&'a str>,
 }
 
-/// The arm in `file` (TOML, JSON, or the chain of a `.urdf` robot between
-/// `ends`), or the built-in 6-DOF arm.
+/// The arm in `file` (TOML, JSON, the chain of a `.urdf` robot between
+/// `choice`'s links, or `choice`'s assembly of a Timor module database, a
+/// `.json` file), or the built-in 6-DOF arm.
 ///
 /// # Errors
 /// A message naming the file, as [`load_catalog`]; `--base` or `--tip`
-/// given for an arm that is not URDF.
-pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
+/// given for an arm that is not URDF, `--assembly` for a file that is not
+/// a Timor module database, a database without `--assembly`.
+pub fn load_arm(file: Option<&FsPath>, choice: ArmChoice<'_>) -> Result<ArmInput> {
     let is_urdf = file.is_some_and(|f| {
         f.extension()
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
     });
-    if !is_urdf && (ends.base.is_some() || ends.tip.is_some()) {
+    if !is_urdf && (choice.base.is_some() || choice.tip.is_some()) {
         anyhow::bail!("--base and --tip choose the chain of a .urdf arm");
     }
     let Some(file) = file else {
+        if choice.assembly.is_some() {
+            anyhow::bail!(
+                "--assembly chooses the modules of a Timor module database (a .json arm)"
+            );
+        }
         return Ok(ArmInput {
             chain: paper_arm(),
             built_in: true,
@@ -144,23 +156,69 @@ pub fn load_arm(file: Option<&FsPath>, ends: UrdfEnds<'_>) -> Result<ArmInput> {
         });
     };
     let text = read_text(file)?;
-    let chain = if is_urdf {
-        modik_urdf::chain_from_urdf(&text, ends.base, ends.tip).map_err(|error| {
-            anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string()))
-        })?
-    } else {
-        let parsed = match format_of(file, "arm", "a .toml, .json or .urdf file")? {
-            FileFormat::Toml => chain_from_toml(&text),
-            FileFormat::Json => chain_from_json(&text),
-        };
-        parsed.map_err(|error| {
-            anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string()))
-        })?
+    let in_file = |error: &dyn std::fmt::Display| {
+        anyhow::anyhow!("{}: {}", file.display(), one_line(&error.to_string()))
     };
+    if is_urdf {
+        if choice.assembly.is_some() {
+            anyhow::bail!(
+                "--assembly chooses the modules of a Timor module database, not of a .urdf robot"
+            );
+        }
+        let chain = modik_urdf::chain_from_urdf(&text, choice.base, choice.tip)
+            .map_err(|error| in_file(&error))?;
+        return Ok(ArmInput {
+            chain,
+            built_in: false,
+            source: file.display().to_string(),
+        });
+    }
+    let format = format_of(file, "arm", "a .toml, .json or .urdf file")?;
+    if let Some(assembly) = choice.assembly {
+        if format != FileFormat::Json {
+            anyhow::bail!(
+                "--assembly chooses the modules of a Timor module database (a .json file), not of {}",
+                file.display()
+            );
+        }
+        let db = modik_timor::Database::from_json_str(&text).map_err(|error| in_file(&error))?;
+        let assembly =
+            modik_timor::Assembly::parse(&db, assembly).map_err(|error| in_file(&error))?;
+        let chain = assembly.chain(&db).map_err(|error| in_file(&error))?;
+        return Ok(ArmInput {
+            chain,
+            built_in: false,
+            source: format!("{} assembly {}", file.display(), assembly.label(&db)),
+        });
+    }
+    let parsed = match format {
+        FileFormat::Toml => chain_from_toml(&text),
+        FileFormat::Json => chain_from_json(&text),
+    };
+    let chain = parsed.map_err(|error| {
+        if format == FileFormat::Json && is_timor_database(&text) {
+            anyhow::anyhow!(
+                "{} is a Timor module database: name the arm's modules with --assembly (module IDs base first, e.g. --assembly 1-21-4-21-101)",
+                file.display()
+            )
+        } else {
+            in_file(&error)
+        }
+    })?;
     Ok(ArmInput {
         chain,
         built_in: false,
         source: file.display().to_string(),
+    })
+}
+
+/// Whether JSON `text` has the shape of a Timor module database: an object
+/// with a `modules` list.
+fn is_timor_database(text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|value| {
+        value
+            .get("modules")
+            .is_some_and(serde_json::Value::is_array)
     })
 }
 

@@ -15,7 +15,7 @@ use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, ma
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
 use crate::input::{
-    ArmInput, CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
+    ArmChoice, ArmInput, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
 };
 use crate::output::Sink;
 use crate::progress::Progress;
@@ -34,11 +34,12 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     ];
     let outputs = [("--out", &args.out), ("--plot", &args.plot)];
     check_outputs(&present(&inputs), &present(&outputs))?;
-    let ends = UrdfEnds {
+    let choice = ArmChoice {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
+        assembly: args.assembly.as_deref(),
     };
-    let arm = load_arm(args.arm.as_deref(), ends)?;
+    let arm = load_arm(args.arm.as_deref(), choice)?;
     let start = arm.start(args.start.as_deref());
     let ArmInput {
         chain,

@@ -13,7 +13,7 @@ use modik_view::{PanelRow, Run, Sources, configuration_page, page};
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, ViewArgs};
 use crate::input::{
-    CatalogInput, PathInput, PointLimit, UrdfEnds, load_arm, load_catalog, load_path,
+    ArmChoice, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
 };
 
 /// Runs `modik view`.
@@ -82,11 +82,12 @@ fn configuration(args: &ViewArgs, label: &str) -> Result<(String, String)> {
 /// (Newton's method to 1e-9 m per sample, joint limits enforced), and what
 /// it shows.
 fn arm(args: &ViewArgs) -> Result<(String, String)> {
-    let ends = UrdfEnds {
+    let choice = ArmChoice {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
+        assembly: args.assembly.as_deref(),
     };
-    let arm = load_arm(args.file.as_deref(), ends)?;
+    let arm = load_arm(args.file.as_deref(), choice)?;
     let given = args.start.as_deref().map(parse_values).transpose()?;
     let start = arm.start(given.as_deref());
     let (chain, arm_source) = (&arm.chain, &arm.source);

@@ -129,6 +129,122 @@ fn readme_walkthrough_works_as_written() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A Timor module database of the timor crate's test data.
+fn timor_database(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../modik-timor/tests/data/timor")
+        .join(name)
+        .join("modules.json")
+}
+
+#[test]
+fn a_timor_assembly_is_an_arm_that_tracks_its_own_path() {
+    let dir = scratch("timor-track");
+    let improv = timor_database("IMPROV");
+    let db = modik_timor::Database::from_path(&improv).unwrap();
+    let assembly = modik_timor::Assembly::parse(&db, "1-21-4-21-5-23-101").unwrap();
+    let chain = assembly.chain(&db).unwrap();
+    assert_eq!(chain.dof(), 6);
+    // The committed path is the one its header says the assembly draws: a
+    // straight joint motion from a start away from the singularities (all
+    // joints at zero stretch the arm straight up), one of Timor's own
+    // forward-kinematics cases. Written with 17 digits, it reads back to
+    // the last bit of what the chain computes here, up to the round-off
+    // of about thirty products (FK_ROUND_OFF_M).
+    const FK_ROUND_OFF_M: f64 = 1e-15;
+    let start = [-0.26, 0.9, 1.11, 0.17, 2.26, 1.58];
+    let direction = [0.3, -0.2, 0.4, 0.1, -0.3, 0.2];
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/improv-path.csv");
+    let path = TaskPath::read_csv_file(&file).unwrap();
+    assert_eq!(path.point_count(), 51);
+    for (k, point) in path.points().iter().enumerate() {
+        let s = k as f64 / 50.0;
+        let q: Vec<f64> = start
+            .iter()
+            .zip(direction)
+            .map(|(a, d)| a + d * s)
+            .collect();
+        let p = chain.forward_kinematics(&q).translation.vector;
+        assert!((p - point.coords).norm() <= FK_ROUND_OFF_M, "point {k}");
+    }
+    std::fs::copy(&file, dir.join("path.csv")).unwrap();
+    let improv = improv.to_str().unwrap();
+    for assembly in ["1-21-4-21-5-23-101", "1,21,4,21,5,23,101"] {
+        let output = modik(
+            &dir,
+            &[
+                "track",
+                improv,
+                "--assembly",
+                assembly,
+                "--path",
+                "path.csv",
+                "--start",
+                "-0.26,0.9,1.11,0.17,2.26,1.58",
+                "-o",
+                "q.csv",
+            ],
+        );
+        assert_success(&output);
+        let summary = stderr(&output);
+        assert!(
+            summary.contains("assembly 1-21-4-21-5-23-101")
+                && summary.contains("tracked 51 samples"),
+            "{summary}"
+        );
+        // Newton's method reaches every sample to its 1e-9 m tolerance.
+        let max: f64 = summary
+            .split("max ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(max <= 1e-9, "{summary}");
+    }
+    let toml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../catalogs/pool-10.toml");
+    let toml = toml.to_str().unwrap();
+    assert_bad_input(
+        &dir,
+        &["track", improv, "--path", "path.csv"],
+        &["is a Timor module database", "--assembly"],
+    );
+    assert_bad_input(
+        &dir,
+        &[
+            "track",
+            improv,
+            "--assembly",
+            "1-21-9-101",
+            "--path",
+            "path.csv",
+        ],
+        &["modules.json", "no module '9'", "'1-21-9-101'"],
+    );
+    assert_bad_input(
+        &dir,
+        &[
+            "track",
+            improv,
+            "--assembly",
+            "1-101-21",
+            "--path",
+            "path.csv",
+        ],
+        &["modules.json"],
+    );
+    assert_bad_input(
+        &dir,
+        &["track", toml, "--assembly", "1-21", "--path", "path.csv"],
+        &["--assembly", "Timor module database"],
+    );
+    assert_bad_input(
+        &dir,
+        &["track", "--assembly", "1-21", "--path", "path.csv"],
+        &["--assembly", "Timor module database"],
+    );
+}
+
 #[test]
 fn default_rank_equals_the_library_ranking_and_its_json() {
     let dir = scratch("default");

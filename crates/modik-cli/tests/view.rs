@@ -250,10 +250,25 @@ fn arms_urdf_and_catalogs_with_offsets_open_in_a_browser() {
     let dir = fresh_dir("inputs");
     let pool = repo().join("catalogs/pool-10.toml");
     let ur5 = repo().join("crates/modik-urdf/tests/ur5.urdf");
+    let improv = repo().join("crates/modik-timor/tests/data/timor/IMPROV/modules.json");
+    let improv_path = repo().join("crates/modik-cli/tests/data/improv-path.csv");
     let (pool, ur5) = (pool.to_str().unwrap(), ur5.to_str().unwrap());
-    let runs: [(&[&str], &str); 4] = [
+    let (improv, improv_path) = (improv.to_str().unwrap(), improv_path.to_str().unwrap());
+    let runs: [(&[&str], &str); 5] = [
         (&["--points", "400"], "arm.html"),
         (&[ur5, "--points", "200"], "ur5.html"),
+        (
+            &[
+                improv,
+                "--assembly",
+                "1-21-4-21-5-23-101",
+                "--path",
+                improv_path,
+                "--start",
+                "-0.26,0.9,1.11,0.17,2.26,1.58",
+            ],
+            "improv.html",
+        ),
         (
             &[pool, "--configuration", "5-6-9", "--curve", "circle"],
             "pool.html",

@@ -176,6 +176,27 @@ impl Assembly {
         Ok(Self { modules, ports })
     }
 
+    /// The assembly a user names: module IDs base first, joined by `,` or,
+    /// where there is no comma, by `-` as [`Assembly::label`] writes them
+    /// (`1-21-4-21-101`; `1,21,4` for IDs that hold a `-`).
+    ///
+    /// # Errors
+    /// [`Error::UnknownAssemblyModule`] naming the first ID the database
+    /// does not have; those of [`Assembly::from_ids`].
+    pub fn parse(db: &Database, text: &str) -> Result<Self> {
+        let separator = if text.contains(',') { ',' } else { '-' };
+        let ids: Vec<&str> = text.split(separator).map(str::trim).collect();
+        if let Some(id) = ids.iter().find(|id| db.index_of(id).is_none()) {
+            return Err(Error::UnknownAssemblyModule {
+                id: (*id).to_owned(),
+                assembly: text.to_owned(),
+                dashed_ids: separator == '-'
+                    && db.modules().iter().any(|m| m.header.id.contains('-')),
+            });
+        }
+        Self::from_ids(db, &ids)
+    }
+
     /// The modules' indices in the database, base first.
     pub fn modules(&self) -> &[usize] {
         &self.modules

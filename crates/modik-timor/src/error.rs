@@ -174,6 +174,21 @@ pub enum Error {
         /// The ID.
         id: String,
     },
+    /// A module ID of a named assembly ([`crate::Assembly::parse`]) that
+    /// the database does not have.
+    #[error(
+        "the database has no module '{id}' (in assembly '{assembly}'){}",
+        if *dashed_ids { "; some of its IDs hold a '-': separate the IDs by ','" } else { "" }
+    )]
+    UnknownAssemblyModule {
+        /// The ID.
+        id: String,
+        /// The assembly as named.
+        assembly: String,
+        /// Whether the IDs were split at `-` while some of the database's
+        /// IDs hold one.
+        dashed_ids: bool,
+    },
     /// An assembly without modules.
     #[error("an assembly needs at least one module")]
     EmptyAssembly,

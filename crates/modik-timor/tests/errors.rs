@@ -213,6 +213,38 @@ fn more_than_two_connectors_on_a_serial_path() {
 }
 
 #[test]
+fn an_assembly_is_named_by_its_label_or_by_commas() {
+    let mut json = sample();
+    let db = read(&json).unwrap();
+    let by_ids = Assembly::from_ids(&db, &["base", "J2", "i_15", "J2", "eef"]).unwrap();
+    let label = by_ids.label(&db);
+    assert_eq!(label, "base-J2-i_15-J2-eef");
+    assert_eq!(Assembly::parse(&db, &label).unwrap(), by_ids);
+    assert_eq!(
+        Assembly::parse(&db, "base, J2,i_15,J2,eef").unwrap(),
+        by_ids
+    );
+    let error = Assembly::parse(&db, "base-J9-eef").unwrap_err();
+    assert!(
+        matches!(&error, Error::UnknownAssemblyModule { id, dashed_ids: false, .. } if id == "J9"),
+        "{error}"
+    );
+    message_names(&error, &["'J9'", "'base-J9-eef'"]);
+    // An ID that holds a '-' cannot be told from two: the message says how
+    // to name it.
+    module(&mut json, "i_15")["header"]["ID"] = json!("i-15");
+    let db = read(&json).unwrap();
+    let error = Assembly::parse(&db, "base-J2-i-15-J2-eef").unwrap_err();
+    message_names(&error, &["'i'", "separate the IDs by ','"]);
+    assert_eq!(
+        Assembly::parse(&db, "base,J2,i-15,J2,eef")
+            .unwrap()
+            .label(&db),
+        "base-J2-i-15-J2-eef"
+    );
+}
+
+#[test]
 fn assemblies_that_do_not_join() {
     let db = read(&sample()).unwrap();
     // The end effector's connector is no base connector.
