@@ -218,7 +218,11 @@ pub fn rank(
 /// Joins the parts of a split ranking (the JSON strings `rank(...,
 /// shard=(i, n))` returns, or the files `modik rank --shard` writes, read as
 /// text) into the results one `rank` gives, keeping the best `top` (default:
-/// the parts' own), and verifies the best by the exact tracker.
+/// the parts' own), and verifies the best by the exact tracker. The parts
+/// are checked as `modik merge` checks them (the same library code,
+/// docs/search-json.md): a forged or inconsistent part raises `ValueError`
+/// naming it (`part I`, its place in `parts`), the result's position and
+/// index, the field and its value.
 #[pyfunction]
 #[pyo3(signature = (parts, top = None, *, threads = None))]
 pub fn merge(

@@ -1,6 +1,7 @@
 """Catalogs, arms and paths from text, files and built-in names; forward
 kinematics and the Jacobian; bad input raises ValueError with the message."""
 
+import json
 import pickle
 import time
 
@@ -145,6 +146,29 @@ def test_hostile_calls_raise_value_error(n, count):
     with pytest.raises(ValueError, match="threads: 100000 threads"):
         modik.merge(parts, threads=100000)
     assert time.perf_counter() - started < 1.0
+
+
+def test_forged_parts_are_refused_naming_the_part_result_and_field():
+    # A part is data from another machine: merge checks it as `modik merge`
+    # does (the same library code), and a part whose settings keep no
+    # results is refused as top=0 is.
+    path = modik.Path.curve("curved-sinusoid", dt=0.05)
+    simple = modik.Catalog.builtin("simple-robot")
+    parts = [json.loads(modik.rank(simple, path, shard=(i, 2))) for i in range(2)]
+    forged = json.loads(json.dumps(parts[1]))
+    forged["part"]["results"][0]["label"] = "(9)"
+    with pytest.raises(ValueError, match=r"part 1: result 0 \(index \d+\): label is \(9\): its modules give"):
+        modik.merge([json.dumps(parts[0]), json.dumps(forged)])
+    forged = json.loads(json.dumps(parts[1]))
+    forged["part"]["results"][0]["cost"] = -1.0
+    with pytest.raises(ValueError, match="cost is -1: not a finite non-negative number"):
+        modik.merge([json.dumps(parts[0]), json.dumps(forged)])
+    zero = [json.loads(json.dumps(part)) for part in parts]
+    for part in zero:
+        part["settings"]["top"] = 0
+    with pytest.raises(ValueError, match="top 0: keep at least one configuration"):
+        modik.merge([json.dumps(part) for part in zero])
+    assert modik.merge([json.dumps(part) for part in parts]) == modik.rank(simple, path)
 
 
 def test_paths_too_large_for_memory_are_refused():

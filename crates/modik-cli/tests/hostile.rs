@@ -1,5 +1,6 @@
 //! Hostile command lines: outputs through `/dev/stdout` or onto a closed
-//! standard output, thread counts and paths too large, empty shards.
+//! standard output, thread counts and paths too large, empty shards,
+//! forged parts.
 
 #![allow(clippy::unwrap_used)]
 
@@ -159,5 +160,89 @@ fn an_empty_shard_is_ranked_and_its_json_alone_reaches_stdout() {
     assert_eq!(part["part"]["shard"]["count"], 100, "{part}");
     assert_eq!(part["part"]["range"]["end"], 0, "{part}");
     assert!(stderr.contains("shard 0/100"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The simple robot's two parts (`rank --points 20 --shard I/2`), written
+/// into `dir` as `part-0.json` and `part-1.json`.
+fn write_parts(dir: &std::path::Path) {
+    for index in 0..2 {
+        let shard = format!("{index}/2");
+        let file = format!("part-{index}.json");
+        let args = ["rank", "--points", "20", "--shard", &shard, "--json", &file];
+        let (code, _, stderr) = run(dir, &args);
+        assert_eq!(code, Some(0), "{stderr}");
+    }
+}
+
+#[test]
+fn a_forged_part_is_refused_naming_the_file_result_field_and_value() {
+    // A part is data from another machine: forged `verified` numbers
+    // ranked an unreachable configuration first, "verified by the
+    // tracker", and a part relabelled as the other shard gave 32
+    // configurations twice and 32 not at all, with exit status 0.
+    let dir = scratch("forged-part");
+    write_parts(&dir);
+    let file = dir.join("part-1.json");
+    let honest = std::fs::read_to_string(&file).unwrap();
+    let part: serde_json::Value = serde_json::from_str(&honest).unwrap();
+    let forge = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut forged = part.clone();
+        edit(&mut forged);
+        std::fs::write(&file, forged.to_string()).unwrap();
+        let (code, stdout, stderr) = run(&dir, &["merge", "part-0.json", "part-1.json"]);
+        assert_eq!(code, Some(1), "{stdout}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        stderr
+    };
+    let last = part["part"]["results"].as_array().unwrap().len() - 1;
+    let index = part["part"]["results"][last]["index"].clone();
+    let stderr = forge(&|p| {
+        let verified = &mut p["part"]["results"][last]["verified"];
+        for field in [
+            "cost",
+            "mean_error_m",
+            "max_error_m",
+            "rms_error_m",
+            "one_norm_error_m",
+        ] {
+            verified[field] = 0.0.into();
+        }
+        for term in ["actuation", "inertia", "error"] {
+            verified["cost_terms"][term] = 0.0.into();
+        }
+        verified["reachable"] = true.into();
+        verified["fraction_followed"] = 1.0.into();
+        verified["first_off_path_sample"] = serde_json::Value::Null;
+    });
+    let named = format!("error: part-1.json: result {last} (index {index}): verified ");
+    assert!(stderr.starts_with(&named), "{stderr}");
+    assert!(
+        stderr.contains("the merge's own evaluation gives"),
+        "{stderr}"
+    );
+
+    let stderr = forge(&|p| {
+        let shard = &mut p["part"]["shard"]["index"];
+        *shard = 0.into();
+    });
+    assert!(stderr.contains("shard 0/2 is given twice"), "{stderr}");
+
+    let stderr = forge(&|p| p["part"]["results"][0]["label"] = "(9)".into());
+    assert!(
+        stderr.starts_with("error: part-1.json: result 0 (index ")
+            && stderr.contains("): label is (9): its modules give ("),
+        "{stderr}"
+    );
+
+    let stderr = forge(&|p| p["part"]["results"][0]["max_error_m"] = (-5.0).into());
+    assert!(
+        stderr.contains("): max error is -5: not a finite non-negative number"),
+        "{stderr}"
+    );
+
+    std::fs::write(&file, honest).unwrap();
+    let (code, _, stderr) = run(&dir, &["merge", "part-0.json", "part-1.json"]);
+    assert_eq!(code, Some(0), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -11,7 +11,7 @@ use modik_path::nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::search::{Ranking, SearchSettings, ShardRanking, merge};
+use crate::search::{Ranking, SearchSettings, ShardRanking, merge_named};
 
 /// The `schema` value of a whole ranking.
 pub const RANKING_SCHEMA: &str = "modik-rank/3";
@@ -211,13 +211,16 @@ impl MergedRanking {
 }
 
 /// Joins named parts of a split ranking into the ranking one search gives
-/// ([`merge`]), keeping the best `top` (default: the parts' own `top`).
+/// ([`merge`](crate::merge), which checks every part and result and
+/// evaluates again what it calls verified; its errors name the parts by
+/// the names given here), keeping the best `top` (default: the parts' own
+/// `top`).
 ///
 /// # Errors
 /// [`Error::NoParts`]; [`Error::DifferentRankings`] naming two parts of
 /// different pools, paths or settings; [`Error::TopAboveParts`] when `top`
 /// is more than the parts kept; [`Error::InvalidPart`] when a part's pool
-/// or path is invalid; those of [`merge`].
+/// or path is invalid; those of [`merge`](crate::merge).
 pub fn merge_parts(
     parts: Vec<(String, PartDocument)>,
     top: Option<usize>,
@@ -244,6 +247,7 @@ pub fn merge_parts(
     }
     .map_err(|e| invalid(e.to_string()))?;
     let mut settings = first.settings.clone();
+    let first_top = settings.top;
     if let Some(asked) = top {
         if asked > settings.top {
             return Err(Error::TopAboveParts {
@@ -254,8 +258,11 @@ pub fn merge_parts(
         settings.top = asked;
     }
     let (catalog_source, path_source) = (first.catalog_source.clone(), first.path_source.clone());
-    let shards: Vec<ShardRanking> = parts.into_iter().map(|(_, d)| d.part).collect();
-    let ranking = merge(&catalog, &path, &settings, shards)?;
+    let shards: Vec<(String, ShardRanking)> = parts
+        .into_iter()
+        .map(|(name, document)| (name, document.part))
+        .collect();
+    let ranking = merge_named(&catalog, &path, &settings, first_top, shards)?;
     Ok(MergedRanking {
         catalog,
         catalog_source,

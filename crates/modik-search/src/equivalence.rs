@@ -169,6 +169,28 @@ impl Classifier {
         smallest_in_order && self.run(modules).is_none_or(|run| modules[run].is_sorted())
     }
 
+    /// The representative of the class of the configuration `modules` (a
+    /// member of any class): each identity's appearances given that
+    /// identity's smallest modules in order, then its run sorted (which
+    /// keeps the order of each identity's modules, so the result passes
+    /// [`Classifier::is_representative`]).
+    pub(crate) fn representative(&self, modules: &[usize]) -> Vec<usize> {
+        let mut appearances = vec![0; self.identity.len()];
+        let mut representative: Vec<usize> = modules
+            .iter()
+            .map(|&m| {
+                let id = self.identity[m];
+                let k = appearances[id];
+                appearances[id] += 1;
+                self.identical[id][k]
+            })
+            .collect();
+        if let Some(run) = self.run(&representative) {
+            representative[run].sort_unstable();
+        }
+        representative
+    }
+
     /// Every member of the class of `representative`, as module index
     /// sequences, made one at a time: every arrangement of the identities of
     /// its run, and for each, every choice of the identical modules for the
@@ -405,7 +427,8 @@ mod tests {
 
     /// Every configuration is in exactly one class, each class's size is
     /// the count of its members, and its representative is its first
-    /// member in the enumeration.
+    /// member in the enumeration, the one
+    /// [`Classifier::representative`] gives for each member.
     fn assert_classes_partition(catalog: &Catalog) -> usize {
         let classifier = Classifier::new(catalog, true);
         let n = catalog.len();
@@ -434,6 +457,13 @@ mod tests {
                 )),
                 "{representative:?}: {members:?}"
             );
+            for member in &members {
+                assert_eq!(
+                    classifier.representative(member),
+                    representative.indices(),
+                    "{member:?}"
+                );
+            }
             covered.extend(members);
         }
         covered.sort();

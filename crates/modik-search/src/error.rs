@@ -138,6 +138,42 @@ pub enum Error {
         /// What is wrong.
         problem: String,
     },
+    /// A part whose shard, range or counts are not those of its place in
+    /// the split (an edited or forged file).
+    #[error("{part}: {field} is {value}: {problem}")]
+    InvalidPartField {
+        /// The part's name (its file).
+        part: String,
+        /// The field.
+        field: &'static str,
+        /// Its value in the part.
+        value: String,
+        /// What it should be, or why it cannot be.
+        problem: String,
+    },
+    /// A result of a part that is not what the pool, path and settings
+    /// give (an edited or forged file): a configuration outside the part's
+    /// range or given twice, a label its modules do not give, a number
+    /// outside its domain, or numbers the merge's own evaluation does not
+    /// reproduce.
+    #[error("{part}: result {position} (index {index}): {field} is {value}: {problem}")]
+    InvalidResult {
+        /// The part's name (its file).
+        part: String,
+        /// The result's position in the part, from 0.
+        position: usize,
+        /// The result's enumeration index, as the part gives it.
+        index: u64,
+        /// The field (`label`, `cost`, `verified max error`, …).
+        field: String,
+        /// Its value in the part.
+        value: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A ranking asked to keep no results.
+    #[error("top 0: keep at least one configuration")]
+    ZeroTop,
     /// A merge asked for more results than the parts kept.
     #[error(
         "top {asked}: the parts keep only their best {kept}, so the best {asked} cannot be known (rank the shards with top {asked})"

@@ -221,6 +221,27 @@ impl Metrics {
     /// The first number that is not finite, by name, or `None` when every
     /// number is finite (as every [`Evaluation`] guarantees).
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        self.non_negative()
+            .into_iter()
+            .find(|(_, value)| !value.is_finite())
+    }
+}
+
+/// Largest relative difference at which a number of a part counts as the
+/// one the merge's own evaluation gives: an evaluation is a pure function,
+/// so on one machine the two agree to the bit; this leaves room for
+/// another machine's round-off through a tracked run, and no room for a
+/// forged number.
+const SAME_NUMBER_REL: f64 = 1e-9;
+
+/// Largest absolute difference at which two numbers near zero count as
+/// one (m, kg m² or 1): the round-off of a chain's forward kinematics at a
+/// few metres.
+const SAME_NUMBER_ABS: f64 = 1e-12;
+
+impl Metrics {
+    /// The numbers, by name, that must be finite and non-negative.
+    fn non_negative(&self) -> [(&'static str, f64); 10] {
         let t = &self.cost_terms;
         [
             ("actuation cost term", t.actuation),
@@ -234,9 +255,128 @@ impl Metrics {
             ("max joint jump", self.max_joint_jump),
             ("smallest singular value", self.min_sigma.unwrap_or(0.0)),
         ]
-        .into_iter()
-        .find(|(_, value)| !value.is_finite())
     }
+
+    /// The first number that cannot be an evaluation's on a path of
+    /// `samples` points (a part read from a file is not trusted): by name,
+    /// its value and what is wrong. Every number must be finite and
+    /// non-negative, the fraction followed in [0, 1], the cost its terms
+    /// weighted by `weights` (to the round-off of the sum), `reachable`
+    /// and the first off-path sample what the largest error and
+    /// `reach_tol_m` give, sample numbers below `samples`.
+    pub(crate) fn first_invalid(
+        &self,
+        weights: &CostWeights,
+        reach_tol_m: f64,
+        samples: usize,
+    ) -> Option<(&'static str, String, String)> {
+        if let Some((name, value)) = self
+            .non_negative()
+            .into_iter()
+            .find(|(_, value)| !(value.is_finite() && *value >= 0.0))
+        {
+            let problem = "not a finite non-negative number".to_owned();
+            return Some((name, number(value), problem));
+        }
+        if !(0.0..=1.0).contains(&self.fraction_followed) {
+            let problem = "not a fraction in [0, 1]".to_owned();
+            return Some(("fraction followed", number(self.fraction_followed), problem));
+        }
+        let t = &self.cost_terms;
+        let weighted = t.weighted(weights);
+        let magnitude = (weights.actuation * t.actuation).abs()
+            + (weights.inertia * t.inertia).abs()
+            + (weights.error * t.error).abs();
+        if (self.cost - weighted).abs() > 4.0 * f64::EPSILON * magnitude {
+            let problem = format!("its cost terms, weighted, give {}", number(weighted));
+            return Some(("cost", number(self.cost), problem));
+        }
+        let reachable = self.max_error_m <= reach_tol_m;
+        if self.reachable != reachable {
+            let problem = format!(
+                "its max error is {} m and the tolerance {} m",
+                number(self.max_error_m),
+                number(reach_tol_m)
+            );
+            return Some(("reachable", self.reachable.to_string(), problem));
+        }
+        let off_path = self.first_off_path_sample;
+        if off_path.is_some() == reachable || off_path.is_some_and(|k| k >= samples) {
+            let problem = format!(
+                "the path has {samples} samples and the result is {}reachable",
+                if reachable { "" } else { "not " }
+            );
+            return Some(("first off-path sample", format!("{off_path:?}"), problem));
+        }
+        if self.limit_steps > samples {
+            let problem = format!("the path has {samples} samples");
+            return Some(("limit steps", self.limit_steps.to_string(), problem));
+        }
+        None
+    }
+
+    /// The first number of `self` (a part's) that differs from `other`'s
+    /// (the merge's own): by name, the two values. Numbers within
+    /// [`SAME_NUMBER_REL`] relative or [`SAME_NUMBER_ABS`] absolute are
+    /// the same.
+    pub(crate) fn first_difference(
+        &self,
+        other: &Metrics,
+    ) -> Option<(&'static str, String, String)> {
+        let same = |a: f64, b: f64| {
+            (a - b).abs() <= SAME_NUMBER_ABS.max(SAME_NUMBER_REL * a.abs().max(b.abs()))
+        };
+        let numbers = self.non_negative().into_iter().zip(other.non_negative());
+        let fraction = [(
+            ("fraction followed", self.fraction_followed),
+            ("fraction followed", other.fraction_followed),
+        )];
+        if let Some(((name, a), (_, b))) = numbers
+            .chain(fraction)
+            .find(|((_, a), (_, b))| !same(*a, *b))
+        {
+            return Some((name, number(a), number(b)));
+        }
+        let exact = [
+            (
+                "reachable",
+                self.reachable.to_string(),
+                other.reachable.to_string(),
+            ),
+            (
+                "first off-path sample",
+                format!("{:?}", self.first_off_path_sample),
+                format!("{:?}", other.first_off_path_sample),
+            ),
+            (
+                "limit steps",
+                self.limit_steps.to_string(),
+                other.limit_steps.to_string(),
+            ),
+            (
+                "smallest singular value",
+                presence(self.min_sigma).to_owned(),
+                presence(other.min_sigma).to_owned(),
+            ),
+        ];
+        exact.into_iter().find(|(_, a, b)| a != b)
+    }
+}
+
+/// `value` as a part's error message writes it: in full, or with an
+/// exponent below 1e-4 or from 1e16 (where `Display` writes a row of
+/// zeros).
+pub(crate) fn number(value: f64) -> String {
+    if value != 0.0 && value.is_finite() && !(1e-4..1e16).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
+/// `present` or `absent`.
+fn presence<T>(value: Option<T>) -> &'static str {
+    if value.is_some() { "present" } else { "absent" }
 }
 
 /// What one configuration does on the path.

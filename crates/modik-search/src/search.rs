@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::cost::CostWeights;
 use crate::equivalence::Classifier;
 use crate::error::{Error, Result};
-use crate::evaluate::{Evaluation, EvaluationSettings, Evaluator};
+use crate::evaluate::{Evaluation, EvaluationSettings, Evaluator, Method, Metrics};
 use crate::sort::{Key, SortKey, compare_keys};
 use crate::stream::evaluate_streamed;
 use crate::topk::TopK;
@@ -238,11 +238,13 @@ pub struct ShardRanking {
 /// streamed: at most a chunk of configurations and the best
 /// [`SearchSettings::top`] results are held at a time. The ranking does not
 /// depend on the number of threads, nor on how the work is split into
-/// shards: it is [`merge`] of the one [`Shard::WHOLE`].
+/// shards: it is the one [`Shard::WHOLE`] joined as [`merge`] joins parts
+/// (without checking it or evaluating its best again, since it was made
+/// here).
 ///
 /// # Errors
-/// Those of [`Evaluator::new`], and the first [`Error::Configuration`] in
-/// enumeration order.
+/// [`Error::ZeroTop`] for a `top` of 0, those of [`Evaluator::new`], and
+/// the first [`Error::Configuration`] in enumeration order.
 pub fn search(catalog: &Catalog, path: &Path, settings: &SearchSettings) -> Result<Ranking> {
     search_with_progress(catalog, path, settings, &mut |_| {})
 }
@@ -259,7 +261,18 @@ pub fn search_with_progress(
     progress: &mut dyn FnMut(SearchProgress),
 ) -> Result<Ranking> {
     let part = search_shard(catalog, path, settings, Shard::WHOLE, progress)?;
-    merge(catalog, path, settings, vec![part])
+    let evaluator = Evaluator::new(catalog, path, &settings.evaluation)?;
+    let configurations = part.configurations;
+    let part = ("the whole pool".to_owned(), part);
+    let classifier = classifier(catalog, settings);
+    join(
+        &evaluator,
+        &classifier,
+        settings,
+        configurations,
+        vec![part],
+        false,
+    )
 }
 
 /// Screens the configurations of one part of `catalog`'s enumeration on
@@ -276,6 +289,7 @@ pub fn search_shard(
     shard: Shard,
     progress: &mut dyn FnMut(SearchProgress),
 ) -> Result<ShardRanking> {
+    check_top(settings)?;
     let evaluator = Evaluator::new(catalog, path, &settings.evaluation)?;
     let configurations = configuration_count(catalog.len()).ok_or(Error::PoolTooLarge {
         modules: catalog.len(),
@@ -539,49 +553,168 @@ impl SharedKey {
 /// [`search`] gives on one machine, and verifies its best K by the exact
 /// tracker.
 ///
+/// The parts are not trusted (they may come from files written on other
+/// machines): every part must be its shard of the pool, with its range
+/// and counts; every result a configuration whose class's first member
+/// lies in its part's range, given once, with the labels its modules give
+/// and numbers that can be an evaluation's ([`Error::InvalidResult`]).
+/// What the merged ranking calls verified is the merge's own: the best K
+/// it keeps (all it keeps under [`Verify::All`]) are evaluated again and
+/// verified by the exact tracker, as [`search`] does, and a part whose
+/// numbers for them the merge does not reproduce is refused. The results
+/// past those K carry their part's screen numbers, checked but not
+/// evaluated again; a part that leaves out a configuration of its range
+/// cannot be told from one whose configurations were all worse without
+/// evaluating its range again.
+///
 /// # Errors
-/// [`Error::CannotMerge`] unless the parts are each shard of one count
-/// exactly once for this pool; those of [`Evaluator::new`] and of the
-/// verification.
+/// [`Error::ZeroTop`] for a `top` of 0; [`Error::CannotMerge`] unless the
+/// parts are each shard of one count exactly once for this pool;
+/// [`Error::InvalidPartField`] and [`Error::InvalidResult`] for a part
+/// that is not what its shard of this ranking can be; those of
+/// [`Evaluator::new`] and of the evaluation.
 pub fn merge(
     catalog: &Catalog,
     path: &Path,
     settings: &SearchSettings,
     parts: Vec<ShardRanking>,
 ) -> Result<Ranking> {
+    let named = parts
+        .into_iter()
+        .map(|part| {
+            let name = format!("shard {}/{}", part.shard.index, part.shard.count);
+            (name, part)
+        })
+        .collect();
+    merge_named(catalog, path, settings, settings.top, named)
+}
+
+/// [`merge`] of parts named by where they were read from (their files),
+/// which its errors name, ranked with a `top` of `parts_top` (at least
+/// `settings.top`, which the merge keeps).
+pub(crate) fn merge_named(
+    catalog: &Catalog,
+    path: &Path,
+    settings: &SearchSettings,
+    parts_top: usize,
+    parts: Vec<(String, ShardRanking)>,
+) -> Result<Ranking> {
+    check_top(settings)?;
     let evaluator = Evaluator::new(catalog, path, &settings.evaluation)?;
     let configurations = configuration_count(catalog.len()).ok_or(Error::PoolTooLarge {
         modules: catalog.len(),
     })?;
     check_parts(&parts, configurations)?;
-    check_results(catalog, &parts)?;
+    let parts_kept = kept(&SearchSettings {
+        top: parts_top,
+        ..settings.clone()
+    });
+    for (name, part) in &parts {
+        check_counts(name, part, configurations, parts_kept)?;
+    }
+    let classifier = classifier(catalog, settings);
+    check_results(
+        &evaluator,
+        &classifier,
+        settings,
+        &parts,
+        path.point_count(),
+    )?;
+    join(
+        &evaluator,
+        &classifier,
+        settings,
+        configurations,
+        parts,
+        true,
+    )
+}
+
+/// Refuses a `top` of 0.
+fn check_top(settings: &SearchSettings) -> Result<()> {
+    if settings.top == 0 {
+        return Err(Error::ZeroTop);
+    }
+    Ok(())
+}
+
+/// A result of a named part, with its position there.
+struct Claimed {
+    part: std::sync::Arc<str>,
+    position: usize,
+    evaluation: Evaluation,
+}
+
+/// Joins checked `parts` into the ranking: the best by their numbers, the
+/// best K of them verified by the exact tracker and ordered by their
+/// verified numbers first. With `reproduce` (parts not made by this
+/// process), those K are first evaluated again
+/// ([`reproduce`]).
+fn join(
+    evaluator: &Evaluator<'_>,
+    classifier: &Classifier,
+    settings: &SearchSettings,
+    configurations: u64,
+    parts: Vec<(String, ShardRanking)>,
+    reproduce_best: bool,
+) -> Result<Ranking> {
     let sort_by = settings.sort_by;
     let mut top = TopK::new(kept(settings));
     let (mut evaluated, mut pruned) = (0u64, 0u64);
-    for part in parts {
-        evaluated += part.evaluated;
-        pruned += part.pruned;
-        for evaluation in part.results {
-            top.push(sort_by.value(&evaluation), evaluation.index, evaluation);
+    for (name, part) in parts {
+        let sum = |total: u64, count: u64, field| {
+            total
+                .checked_add(count)
+                .ok_or_else(|| Error::InvalidPartField {
+                    part: name.clone(),
+                    field,
+                    value: count.to_string(),
+                    problem: format!("the parts' {field} counts sum beyond 2^64"),
+                })
+        };
+        evaluated = sum(evaluated, part.evaluated, "evaluated")?;
+        pruned = sum(pruned, part.pruned, "pruned")?;
+        let name: std::sync::Arc<str> = name.into();
+        for (position, evaluation) in part.results.into_iter().enumerate() {
+            let (key, index) = (sort_by.value(&evaluation), evaluation.index);
+            let part = name.clone();
+            top.push_with(key, index, || Claimed {
+                part,
+                position,
+                evaluation,
+            });
         }
     }
     let mut kept = top.into_sorted_vec();
-    if let Verify::Best(k) = settings.verify {
-        // The best K by the screen, verified and ordered by their verified
-        // numbers, come first; the rest keep the screen's order, so that a
-        // ranking's first `top` are those of the full ranking.
-        let mut verified: Vec<Evaluation> = kept
-            .par_drain(..k.min(kept.len()))
-            .map(|evaluation| evaluator.verify(evaluation))
-            .collect::<Result<_>>()?;
-        verified.sort_by(|a, b| {
-            compare_keys(sort_by.value(a), sort_by.value(b)).then(a.index.cmp(&b.index))
-        });
-        kept.splice(0..0, verified);
-    }
-    kept.truncate(settings.top);
-    let verified_count = kept.iter().filter(|e| e.verified.is_some()).count() as u64;
-    let results = kept
+    let verified = match settings.verify {
+        Verify::None => 0,
+        Verify::Best(k) => k.min(kept.len()),
+        Verify::All => kept.len(),
+    };
+    // The best K by the parts' numbers, verified and ordered by their
+    // verified numbers, come first; the rest keep the screen's order, so
+    // that a ranking's first `top` are those of the full ranking.
+    let mut best: Vec<Evaluation> = kept
+        .par_drain(..verified)
+        .map(|claimed| {
+            let evaluation = if reproduce_best {
+                reproduce(evaluator, classifier, settings, claimed)?
+            } else {
+                claimed.evaluation
+            };
+            match settings.verify {
+                Verify::Best(_) => evaluator.verify(evaluation),
+                Verify::None | Verify::All => Ok(evaluation),
+            }
+        })
+        .collect::<Result<_>>()?;
+    best.sort_by(|a, b| {
+        compare_keys(sort_by.value(a), sort_by.value(b)).then(a.index.cmp(&b.index))
+    });
+    best.extend(kept.into_iter().map(|claimed| claimed.evaluation));
+    best.truncate(settings.top);
+    let verified_count = best.iter().filter(|e| e.verified.is_some()).count() as u64;
+    let results = best
         .into_iter()
         .enumerate()
         .map(|(i, evaluation)| Ranked {
@@ -600,6 +733,90 @@ pub fn merge(
     })
 }
 
+/// The evaluation of a part's result made again, as the part's search
+/// made it: its class's first configuration screened (and under
+/// [`Verify::All`] verified), reported for the result's configuration.
+///
+/// # Errors
+/// [`Error::InvalidResult`] naming the first field where the part's
+/// numbers differ from these ([`Metrics::first_difference`]); those of the
+/// evaluation.
+fn reproduce(
+    evaluator: &Evaluator<'_>,
+    classifier: &Classifier,
+    settings: &SearchSettings,
+    claimed: Claimed,
+) -> Result<Evaluation> {
+    let catalog = evaluator.catalog();
+    let claim = claimed.evaluation;
+    let indices = claim.configuration.indices();
+    let representative =
+        Configuration::new(catalog, classifier.representative(indices)).map_err(|error| {
+            Error::Configuration {
+                label: claim.label.clone(),
+                error: Box::new(error),
+            }
+        })?;
+    let mut screened = evaluator.evaluate(&representative)?;
+    if settings.verify == Verify::All {
+        screened = evaluator.verify(screened)?;
+    }
+    let made = if representative.indices() == indices {
+        screened
+    } else {
+        relabel(
+            catalog,
+            &screened,
+            indices.to_vec(),
+            settings.evaluation.label_style,
+        )
+    };
+    let difference = |field: String, value: String, made: String| Error::InvalidResult {
+        part: claimed.part.to_string(),
+        position: claimed.position,
+        index: claim.index,
+        field,
+        value,
+        problem: format!(
+            "the merge's own evaluation gives {made} (the part was not made from this pool, path and settings, or was edited)"
+        ),
+    };
+    if claim.method != made.method {
+        let (value, made) = (
+            claim.method.name().to_owned(),
+            made.method.name().to_owned(),
+        );
+        return Err(difference("method".to_owned(), value, made));
+    }
+    if claim.operations_per_step != made.operations_per_step {
+        let value = format!("{:?}", claim.operations_per_step);
+        let made = format!("{:?}", made.operations_per_step);
+        return Err(difference("operations_per_step".to_owned(), value, made));
+    }
+    if let Some((field, value, made)) = claim.screen.first_difference(&made.screen) {
+        return Err(difference(field.to_owned(), value, made));
+    }
+    match (&claim.verified, &made.verified) {
+        (Some(part), Some(own)) => {
+            if let Some((field, value, made)) = part.first_difference(own) {
+                return Err(difference(format!("verified {field}"), value, made));
+            }
+        }
+        (None, None) => {}
+        (part, own) => {
+            let value = presence(part.as_ref());
+            let made = presence(own.as_ref());
+            return Err(difference("verified".to_owned(), value, made));
+        }
+    }
+    Ok(made)
+}
+
+/// `present` or `absent`.
+fn presence<T>(value: Option<T>) -> String {
+    if value.is_some() { "present" } else { "absent" }.to_owned()
+}
+
 /// The classifier the settings ask for: never with explicit start values,
 /// which are per position.
 fn classifier(catalog: &Catalog, settings: &SearchSettings) -> Classifier {
@@ -615,25 +832,163 @@ fn kept(settings: &SearchSettings) -> usize {
     }
 }
 
-/// Checks that every result of `parts` is a configuration of `catalog` at
-/// its own enumeration index (parts may come from files).
-fn check_results(catalog: &Catalog, parts: &[ShardRanking]) -> Result<()> {
-    for part in parts {
-        for evaluation in &part.results {
-            let indices = evaluation.configuration.indices();
-            let valid = Configuration::new(catalog, indices.to_vec()).is_ok()
-                && enumeration_index(catalog.len(), indices) == evaluation.index;
-            if !valid {
-                return Err(Error::CannotMerge {
-                    problem: format!(
-                        "shard {}/{}: result {} ({:?}, index {}) is not a configuration of this pool at its index",
-                        part.shard.index,
-                        part.shard.count,
-                        evaluation.label,
-                        indices,
-                        evaluation.index
-                    ),
-                });
+/// Checks a part's range and counts against its shard of a pool of
+/// `configurations` whose parts keep `kept` results each.
+fn check_counts(name: &str, part: &ShardRanking, configurations: u64, kept: usize) -> Result<()> {
+    let invalid = |field, value: String, problem: String| {
+        Err(Error::InvalidPartField {
+            part: name.to_owned(),
+            field,
+            value,
+            problem,
+        })
+    };
+    let shard = part.shard;
+    let range = shard.range(configurations);
+    if part.range != range {
+        let value = format!("{}..{}", part.range.start, part.range.end);
+        let problem = format!(
+            "shard {}/{} of {configurations} configurations is {}..{}",
+            shard.index, shard.count, range.start, range.end
+        );
+        return invalid("range", value, problem);
+    }
+    let length = range.end - range.start;
+    if part
+        .evaluated
+        .checked_add(part.pruned)
+        .is_none_or(|classes| classes > length)
+    {
+        let problem = format!(
+            "with {} pruned, more than the {length} configurations of its range",
+            part.pruned
+        );
+        return invalid("evaluated", part.evaluated.to_string(), problem);
+    }
+    let results = part.results.len();
+    let problem = if results as u64 > configurations {
+        format!("more than the pool's {configurations} configurations")
+    } else if results as u64 > part.covered {
+        format!("more than the {} configurations it covers", part.covered)
+    } else if results > kept {
+        format!("more than the {kept} a part of this ranking keeps")
+    } else {
+        return Ok(());
+    };
+    invalid("results", results.to_string(), problem)
+}
+
+/// Checks that every result of `parts` is a configuration of the pool at
+/// its own enumeration index, whose class's first member lies in its
+/// part's range, given once, with the labels and counts its modules give
+/// and numbers that can be an evaluation's under `settings`
+/// ([`Metrics::first_invalid`]), verified exactly when the parts verify
+/// ([`Verify::All`]).
+fn check_results(
+    evaluator: &Evaluator<'_>,
+    classifier: &Classifier,
+    settings: &SearchSettings,
+    parts: &[(String, ShardRanking)],
+    samples: usize,
+) -> Result<()> {
+    let catalog = evaluator.catalog();
+    let evaluation_settings = &settings.evaluation;
+    let style = evaluation_settings.label_style;
+    let mut seen = std::collections::HashMap::new();
+    for (name, part) in parts {
+        for (position, result) in part.results.iter().enumerate() {
+            let invalid = |field: &str, value: String, problem: String| {
+                Err(Error::InvalidResult {
+                    part: name.clone(),
+                    position,
+                    index: result.index,
+                    field: field.to_owned(),
+                    value,
+                    problem,
+                })
+            };
+            let indices = result.configuration.indices();
+            let Ok(configuration) = Configuration::new(catalog, indices.to_vec()) else {
+                let problem = format!(
+                    "not a configuration of this pool of {} modules",
+                    catalog.len()
+                );
+                return invalid("configuration", format!("{indices:?}"), problem);
+            };
+            let index = enumeration_index(catalog.len(), indices);
+            if index != result.index {
+                let problem = format!("configuration {indices:?} is at index {index}");
+                return invalid("index", result.index.to_string(), problem);
+            }
+            let representative = Configuration::new(catalog, classifier.representative(indices))
+                .expect("the first member of a configuration's class is a configuration");
+            let first = enumeration_index(catalog.len(), representative.indices());
+            if !part.range.contains(&first) {
+                let problem = format!(
+                    "its class's first configuration, at index {first}, is outside the part's range {}..{}",
+                    part.range.start, part.range.end
+                );
+                return invalid("index", index.to_string(), problem);
+            }
+            if let Some(first) = seen.insert(index, (name, position)) {
+                let problem = format!("given twice (also by {} as result {})", first.0, first.1);
+                return invalid("index", index.to_string(), problem);
+            }
+            let label = configuration.label(catalog, style);
+            if result.label != label {
+                return invalid(
+                    "label",
+                    result.label.clone(),
+                    format!("its modules give {label}"),
+                );
+            }
+            let evaluated_as = representative.label(catalog, style);
+            if result.evaluated_as != evaluated_as {
+                let problem = format!("its class's first configuration is {evaluated_as}");
+                return invalid("evaluated_as", result.evaluated_as.clone(), problem);
+            }
+            let dof: usize = indices.iter().map(|&m| catalog.modules()[m].dof()).sum();
+            for (field, value, expected) in [
+                ("modules", result.modules, indices.len()),
+                ("dof", result.dof, dof),
+            ] {
+                if value != expected {
+                    let problem = format!("the configuration has {expected}");
+                    return invalid(field, value.to_string(), problem);
+                }
+            }
+            if result.operations_per_step.is_some() != (result.method == Method::SimpleIk) {
+                let problem = format!("the method is {}", result.method.name());
+                let value = format!("{:?}", result.operations_per_step);
+                return invalid("operations_per_step", value, problem);
+            }
+            let check = |metrics: &Metrics| {
+                metrics.first_invalid(
+                    &evaluation_settings.weights,
+                    evaluation_settings.reach_tol_m,
+                    samples,
+                )
+            };
+            if let Some((field, value, problem)) = check(&result.screen) {
+                return invalid(field, value, problem);
+            }
+            match (&result.verified, settings.verify) {
+                (Some(verified), Verify::All) => {
+                    if let Some((field, value, problem)) = check(verified) {
+                        return invalid(&format!("verified {field}"), value, problem);
+                    }
+                }
+                (None, Verify::None | Verify::Best(_)) => {}
+                (Some(_), _) => {
+                    let problem =
+                        "a part verifies only under verify all (the merge verifies the best K)"
+                            .to_owned();
+                    return invalid("verified", "present".to_owned(), problem);
+                }
+                (None, Verify::All) => {
+                    let problem = "a part ranked under verify all verifies every result".to_owned();
+                    return invalid("verified", "absent".to_owned(), problem);
+                }
             }
         }
     }
@@ -642,7 +997,8 @@ fn check_results(catalog: &Catalog, parts: &[ShardRanking]) -> Result<()> {
 
 /// Checks that `parts` are each shard of one count exactly once, for a pool
 /// of `configurations`, and that together they cover every configuration.
-fn check_parts(parts: &[ShardRanking], configurations: u64) -> Result<()> {
+fn check_parts(parts: &[(String, ShardRanking)], configurations: u64) -> Result<()> {
+    let parts: Vec<&ShardRanking> = parts.iter().map(|(_, part)| part).collect();
     let count = parts.first().map_or(1, |p| p.shard.count);
     let mut seen = vec![
         false;
@@ -651,7 +1007,7 @@ fn check_parts(parts: &[ShardRanking], configurations: u64) -> Result<()> {
             .min(parts.len() + 1)
     ];
     let mut problem = None;
-    for part in parts {
+    for part in &parts {
         let index = usize::try_from(part.shard.index).ok();
         if part.shard.count != count {
             problem = Some(format!(

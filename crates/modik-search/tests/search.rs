@@ -20,6 +20,7 @@ use modik_search::{
 use modik_testkit::tol;
 
 mod common;
+mod merge;
 
 fn curved(dt: f64) -> Path {
     Path::from_curve(&CurvedSinusoid::paper(), &Sampling::Step { dt }).unwrap()
