@@ -134,23 +134,33 @@ impl AtomicFile {
     /// # Errors
     /// When the disk is full or the rename fails; the message names the
     /// target, which is left as it was.
-    pub fn commit(mut self) -> Result<()> {
-        let written = match (self.file.take(), &self.temporary) {
-            (Some(buffered), Some(temporary)) => {
+    pub fn commit(self) -> Result<()> {
+        commit_all(vec![self])
+    }
+
+    /// Flushes the bytes to disk (the temporary file gets the target's
+    /// permissions), or, written in place, to the file.
+    fn sync(&mut self) -> io::Result<()> {
+        match (self.file.take(), &self.temporary) {
+            (Some(buffered), Some(_)) => {
                 let permissions = fs::metadata(&self.target).ok().map(|m| m.permissions());
-                buffered
+                let file = buffered
                     .into_inner()
-                    .map_err(io::IntoInnerError::into_error)
-                    .and_then(|file| {
-                        file.sync_all()?;
-                        permissions.map_or(Ok(()), |p| file.set_permissions(p))
-                    })
-                    .and_then(|()| fs::rename(temporary, &self.target))
+                    .map_err(io::IntoInnerError::into_error)?;
+                file.sync_all()?;
+                permissions.map_or(Ok(()), |p| file.set_permissions(p))
             }
             (Some(mut in_place), None) => in_place.flush(),
             (None, _) => Ok(()),
-        };
-        written.with_context(|| format!("cannot write {}", self.target.display()))
+        }
+    }
+
+    /// Renames the temporary file, once synced, over the target.
+    fn rename(&self) -> io::Result<()> {
+        match &self.temporary {
+            Some(temporary) => fs::rename(temporary, &self.target),
+            None => Ok(()),
+        }
     }
 
     /// The file being replaced (a link's target).
@@ -163,6 +173,27 @@ impl AtomicFile {
             .as_mut()
             .ok_or_else(|| io::Error::other("the file was already committed"))
     }
+}
+
+/// Commits the outputs of one command together: every file is flushed to
+/// disk first, and only then are they renamed over their targets, so a
+/// write that fails (a full disk) leaves every target as it was. What can
+/// still fail after the first rename is a later rename, which only a
+/// directory changed under the running program makes fail.
+///
+/// # Errors
+/// As [`AtomicFile::commit`], naming the file that failed; the targets not
+/// yet renamed are left as they were.
+pub fn commit_all(mut files: Vec<AtomicFile>) -> Result<()> {
+    for file in &mut files {
+        file.sync()
+            .with_context(|| format!("cannot write {}", file.target.display()))?;
+    }
+    for file in &files {
+        file.rename()
+            .with_context(|| format!("cannot write {}", file.target.display()))?;
+    }
+    Ok(())
 }
 
 impl io::Write for AtomicFile {

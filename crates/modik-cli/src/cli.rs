@@ -91,14 +91,17 @@ pub struct ExportArgs {
     #[arg(value_name = "CATALOG")]
     pub catalog: Option<PathBuf>,
     /// The configuration, by its modules' labels in order, e.g. `1234` or
-    /// `1-2-3`.
+    /// `1-2-3` (without dashes: the one module of that label, if there is
+    /// one, else one module per character).
     #[arg(long, value_name = "LABEL")]
     pub configuration: String,
     /// Where to write the URDF.
     #[arg(long, value_name = "FILE")]
     pub urdf: PathBuf,
     /// Also write the configuration's joint trajectory along the path (the
-    /// exact tracker, ranges enforced) as CSV, one column per URDF joint.
+    /// exact tracker, ranges enforced) as CSV, one column per URDF joint
+    /// (the path options are read only with it). Written together with
+    /// the URDF: both files or neither.
     #[arg(long, value_name = "FILE")]
     pub trajectory: Option<PathBuf>,
     #[command(flatten)]
@@ -126,6 +129,20 @@ pub struct PathArgs {
     /// Sample the curve at N evenly spaced parameters, both ends included.
     #[arg(long, value_name = "N", conflicts_with = "path")]
     pub points: Option<usize>,
+}
+
+impl PathArgs {
+    /// The first path option given, as the command line spells it.
+    pub fn given(&self) -> Option<&'static str> {
+        [
+            ("--path", self.path.is_some()),
+            ("--curve", self.curve.is_some()),
+            ("--dt", self.dt.is_some()),
+            ("--points", self.points.is_some()),
+        ]
+        .into_iter()
+        .find_map(|(option, given)| given.then_some(option))
+    }
 }
 
 /// The built-in curves.

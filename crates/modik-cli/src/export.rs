@@ -1,28 +1,44 @@
 //! `modik export`: a configuration as URDF, and its joint trajectory.
 
+use std::io::Write as _;
+
 use anyhow::{Context as _, Result};
 use modik_geometry::JointKind;
 use modik_modular::Configuration;
 use modik_search::{EvaluationSettings, Evaluator, Method};
 
-use crate::atomic::{AtomicFile, check_outputs, present, write_atomically};
+use crate::atomic::{AtomicFile, check_outputs, commit_all, present};
 use crate::cli::{CurveName, ExportArgs};
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 
-/// Runs `modik export`.
+/// Runs `modik export`. The URDF and the trajectory are committed
+/// together ([`commit_all`]): a failure leaves both files as they were.
 ///
 /// # Errors
-/// Bad input files or options, an unknown configuration, and tracking
-/// failures, each as one line.
+/// Bad input files or options (a path option without `--trajectory`, which
+/// alone reads a path), an unknown configuration, tracking failures and
+/// outputs that cannot be written, each as one line.
 pub fn run(args: &ExportArgs) -> Result<()> {
     let inputs = [("catalog", &args.catalog), ("--path", &args.path.path)];
     let urdf = Some(args.urdf.clone());
     let outputs = [("--urdf", &urdf), ("--trajectory", &args.trajectory)];
     check_outputs(&present(&inputs), &present(&outputs))?;
+    if args.trajectory.is_none()
+        && let Some(option) = args.path.given()
+    {
+        anyhow::bail!(
+            "{option} is only read with --trajectory (the URDF needs no path): give --trajectory FILE, or leave {option} out"
+        );
+    }
     let CatalogInput { catalog, source } = load_catalog(args.catalog.as_deref())?;
     let configuration = Configuration::parse(&catalog, &args.configuration)
         .with_context(|| format!("--configuration {}: {source}", args.configuration))?;
     let text = modik_urdf::export_string(&catalog, &configuration)?;
+    let mut urdf = AtomicFile::create(&args.urdf)?;
+    urdf.write_all(text.as_bytes())
+        .with_context(|| format!("cannot write {}", args.urdf.display()))?;
+    let mut files = vec![urdf];
+    let mut said = None;
     if let Some(file) = &args.trajectory {
         let PathInput {
             path,
@@ -61,17 +77,31 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             row.extend(run.trajectory.sample(k).iter().map(|v| format!("{v:?}")));
             writer.write_record(&row)?;
         }
-        writer
-            .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", file.display(), e.error()))?
-            .commit()?;
-        eprintln!(
-            "tracked {path_source} with {}: max error {:.3e} m, {} samples in {}",
+        files.push(
+            writer
+                .into_inner()
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {}", file.display(), e.error()))?,
+        );
+        let samples = run.trajectory.sample_count();
+        let tolerance_m = settings.reach_tol_m;
+        let off = &run.error.per_sample_m;
+        let off_path = match off.iter().position(|&e| e > tolerance_m) {
+            Some(first) => format!(
+                "; {} of the {samples} samples are off the path (beyond the {tolerance_m:e} m tolerance), the first at sample {first}",
+                off.iter().filter(|&&e| e > tolerance_m).count()
+            ),
+            None => String::new(),
+        };
+        said = Some(format!(
+            "tracked {path_source} with {}: max error {:.3e} m, {samples} samples in {}{off_path}",
             args.configuration,
             run.error.max_m,
-            run.trajectory.sample_count(),
             file.display()
-        );
+        ));
     }
-    write_atomically(&args.urdf, text.as_bytes())
+    commit_all(files)?;
+    if let Some(said) = said {
+        eprintln!("{said}");
+    }
+    Ok(())
 }

@@ -161,3 +161,210 @@ fn an_empty_shard_is_ranked_and_its_json_alone_reaches_stdout() {
     assert!(stderr.contains("shard 0/100"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A catalog of one revolute module per label (TOML basic strings, so
+/// `\u001b` is an escape), on slots off the identity, each with an
+/// end-effector offset.
+fn labelled_pool(dir: &std::path::Path, labels: &[&str]) -> PathBuf {
+    let mut text = String::from("name = \"labels\"\n");
+    for k in 0..labels.len() {
+        text += &format!(
+            "[[slots]]\ntranslation_m = [0.0, {}, 0.1]\nrotation_vector_rad = [0.1, 0.0, 0.0]\n",
+            0.05 * k as f64
+        );
+    }
+    for label in labels {
+        text += &format!(
+            "[[modules]]\nlabel = \"{label}\"\nkind = \"revolute\"\naxes = [[0.0, 0.0, 1.0]]\nmass_kg = 1.0\ninertia_kg_m2 = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]]\ncentre_of_mass_m = [0.0, 0.0, 0.1]\nend_effector_m = [0.1, 0.0, 0.2]\n"
+        );
+    }
+    let file = dir.join("labels.toml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn an_export_of_labels_that_are_its_own_names_or_control_characters_reads_back() {
+    // `base`, `tool`, `slot1` and `1.end_effector` were links of the
+    // export's own, written twice; ESC and NUL are not XML 1.0: modik's
+    // reader refused every one of these exports, which exited 0.
+    let dir = scratch("export-labels");
+    let labels = [
+        "base",
+        "tool",
+        "slot1",
+        "1",
+        "1.end_effector",
+        "a\\u001bb",
+        "nul\\u0000",
+    ];
+    let pool = labelled_pool(&dir, &labels);
+    let pool = pool.to_str().unwrap();
+    let configuration = "base-tool-slot1-1-1.end_effector-a\u{1b}b-nul\u{0}";
+    // A NUL cannot be an argument: the configuration names it by the
+    // other modules only, and each module alone by its own label.
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "export",
+            pool,
+            "--configuration",
+            &configuration.replace("-nul\u{0}", ""),
+            "--urdf",
+            "all.urdf",
+        ],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    let text = std::fs::read_to_string(dir.join("all.urdf")).unwrap();
+    let chain = modik_urdf::chain_from_urdf(&text, None, None).unwrap();
+    assert_eq!(chain.dof(), labels.len() - 1);
+    for label in ["base", "tool", "slot1", "1", "1.end_effector", "a\u{1b}b"] {
+        let (code, _, stderr) = run(
+            &dir,
+            &[
+                "export",
+                pool,
+                "--configuration",
+                label,
+                "--urdf",
+                "one.urdf",
+            ],
+        );
+        assert_eq!(code, Some(0), "{label}: {stderr}");
+        let text = std::fs::read_to_string(dir.join("one.urdf")).unwrap();
+        let chain = modik_urdf::chain_from_urdf(&text, None, None)
+            .unwrap_or_else(|e| panic!("{label}: {e}\n{text}"));
+        assert_eq!(chain.dof(), 1, "{label}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_rank_plot_of_labels_with_control_characters_is_well_formed_svg() {
+    // ESC and NUL went into the SVG's text as they were: not XML 1.0.
+    let dir = scratch("plot-labels");
+    let pool = labelled_pool(&dir, &["a\\u001bb", "nul\\u0000", "<&>"]);
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "rank",
+            pool.to_str().unwrap(),
+            "--points",
+            "10",
+            "--plot",
+            "p.svg",
+        ],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+    let forbidden = |c: char| matches!(c, '\u{0}'..='\u{8}' | '\u{b}' | '\u{c}' | '\u{e}'..='\u{1f}' | '\u{fffe}' | '\u{ffff}');
+    assert!(!svg.contains(forbidden), "{svg}");
+    assert!(svg.contains("a\u{fffd}b"), "{svg}");
+    assert!(svg.contains("&lt;&amp;&gt;"), "{svg}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_export_off_the_path_says_so() {
+    // Exited 0 with a trajectory metres off the path, saying only its
+    // largest error.
+    let dir = scratch("export-off-path");
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "export",
+            "--configuration",
+            "4",
+            "--urdf",
+            "r.urdf",
+            "--trajectory",
+            "q.csv",
+            "--points",
+            "20",
+        ],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(
+        stderr.contains("samples are off the path (beyond the")
+            && stderr.contains("m tolerance), the first at sample"),
+        "{stderr}"
+    );
+    // A run that follows it says nothing of the kind.
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "export",
+            "--configuration",
+            "1234",
+            "--urdf",
+            "r.urdf",
+            "--trajectory",
+            "q.csv",
+            "--points",
+            "20",
+        ],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(!stderr.contains("off the path"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_export_refuses_path_options_it_does_not_read() {
+    // `--path missing.csv` without `--trajectory` exited 0: the path was
+    // never read, and nothing said so.
+    let dir = scratch("export-unread-path");
+    for (option, args) in [
+        ("--path", &["--path", "missing.csv"][..]),
+        ("--curve", &["--curve", "circle"][..]),
+        ("--dt", &["--dt", "0.1"][..]),
+        ("--points", &["--points", "10"][..]),
+    ] {
+        let mut all = vec!["export", "--configuration", "1234", "--urdf", "r.urdf"];
+        all.extend(args);
+        let (code, _, stderr) = run(&dir, &all);
+        assert_eq!(code, Some(1), "{option}: {stderr}");
+        assert_eq!(
+            stderr,
+            format!(
+                "error: {option} is only read with --trajectory (the URDF needs no path): give --trajectory FILE, or leave {option} out\n"
+            )
+        );
+        assert!(!dir.join("r.urdf").exists(), "{option}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_export_whose_urdf_cannot_be_written_writes_no_trajectory() {
+    // The trajectory was committed before the URDF failed: one output of
+    // two, with exit 1.
+    let dir = scratch("export-together");
+    std::fs::write(dir.join("q.csv"), "old").unwrap();
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "export",
+            "--configuration",
+            "1234",
+            "--urdf",
+            "no/such/dir/r.urdf",
+            "--trajectory",
+            "q.csv",
+            "--points",
+            "10",
+        ],
+    );
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot write no/such/dir/r.urdf"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(dir.join("q.csv")).unwrap(), "old");
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["q.csv"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -52,8 +52,12 @@ impl Configuration {
     }
 
     /// Parses a label as the paper writes it: `(1234)`, `1234`, `(3-1-2)` or
-    /// `3-1-2` (parentheses optional). Without dashes every character is one
-    /// module label.
+    /// `3-1-2` (parentheses optional). With dashes, the labels between them
+    /// in order. Without dashes, the one module of that label when the
+    /// catalog has it, else every character one module label: so with
+    /// modules `a`, `b` and `ab`, `ab` is module `ab` alone and `a-b` the
+    /// two (each text has one reading, and every configuration can be
+    /// named).
     ///
     /// # Errors
     /// [`Error::UnknownModule`] for a label the catalog does not have, and
@@ -75,6 +79,8 @@ impl Configuration {
                 .split('-')
                 .map(|l| lookup(l.trim()))
                 .collect::<Result<Vec<_>>>()?
+        } else if let Some(index) = catalog.index_of(inner) {
+            vec![index]
         } else {
             inner
                 .chars()

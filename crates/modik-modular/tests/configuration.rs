@@ -2,7 +2,8 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use modik_modular::{
-    Catalog, Configuration, Configurations, Error, LabelStyle, configuration_count,
+    Catalog, CatalogDescription, Configuration, Configurations, Error, LabelStyle,
+    ModuleDescription, configuration_count,
 };
 
 #[test]
@@ -66,6 +67,73 @@ fn labels_follow_the_paper() {
     assert_eq!(
         Configuration::parse(&simple, "41").unwrap().indices(),
         [3, 0]
+    );
+}
+
+/// A pool of massless revolute modules labelled `labels`.
+fn pool(labels: &[&str]) -> Catalog {
+    let modules = labels
+        .iter()
+        .map(|label| ModuleDescription {
+            label: (*label).to_owned(),
+            kind: "revolute".to_owned(),
+            axes: Some(vec![[0.0, 0.0, 1.0]]),
+            ranges: None,
+            mass_kg: 0.0,
+            inertia_kg_m2: [[0.0; 3]; 3],
+            centre_of_mass_m: [0.0; 3],
+            end_effector_m: [0.0; 3],
+        })
+        .collect();
+    Catalog::from_description(CatalogDescription {
+        name: "labels".to_owned(),
+        slots: Vec::new(),
+        modules,
+    })
+    .unwrap()
+}
+
+/// A label without dashes has one reading: the module of that label when
+/// the catalog has one, else one module per character. So a one-module
+/// configuration of a multi-character label can be named, and `a-b` is
+/// always the two modules.
+#[test]
+fn a_label_without_dashes_is_one_module_when_the_catalog_has_it() {
+    let catalog = pool(&["a", "b", "ab"]);
+    for text in ["ab", "(ab)", " ab "] {
+        assert_eq!(
+            Configuration::parse(&catalog, text).unwrap().indices(),
+            [2],
+            "{text}"
+        );
+    }
+    assert_eq!(
+        Configuration::parse(&catalog, "a-b").unwrap().indices(),
+        [0, 1]
+    );
+    assert_eq!(
+        Configuration::parse(&catalog, "ba").unwrap().indices(),
+        [1, 0]
+    );
+    let alone = pool(&["left", "right"]);
+    assert_eq!(
+        Configuration::parse(&alone, "right").unwrap().indices(),
+        [1]
+    );
+    assert_eq!(
+        Configuration::parse(&alone, "(left-right)")
+            .unwrap()
+            .indices(),
+        [0, 1]
+    );
+    // Neither reading: the first character not a label is named.
+    let err = Configuration::parse(&alone, "rightleft").unwrap_err();
+    assert_eq!(
+        err,
+        Error::UnknownModule {
+            text: "rightleft".into(),
+            label: "r".into()
+        }
     );
 }
 

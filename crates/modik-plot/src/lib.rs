@@ -146,7 +146,7 @@ pub fn svg(plot: &Plot) -> Result<String> {
         draw(plot, &root)?;
         root.present()?;
     }
-    Ok(text)
+    Ok(xml_chars(text))
 }
 
 /// `plots` side by side, `columns` to a row, under one `title`, as SVG
@@ -169,7 +169,27 @@ pub fn svg_grid(title: &str, plots: &[Plot], columns: usize) -> Result<String> {
         }
         root.present()?;
     }
-    Ok(text)
+    Ok(xml_chars(text))
+}
+
+/// `svg` with every character XML 1.0 cannot hold (the control characters
+/// other than tab, line feed and carriage return; U+FFFE and U+FFFF)
+/// replaced by U+FFFD, the replacement character. Such characters come
+/// only from the caller's text (titles, axis and legend labels, which may
+/// be any module label): plotters writes text as it is, escaping only
+/// markup.
+fn xml_chars(svg: String) -> String {
+    let forbidden = |c: char| {
+        matches!(
+            c,
+            '\u{0}'..='\u{8}' | '\u{b}' | '\u{c}' | '\u{e}'..='\u{1f}' | '\u{fffe}' | '\u{ffff}'
+        )
+    };
+    if svg.contains(forbidden) {
+        svg.replace(forbidden, "\u{fffd}")
+    } else {
+        svg
+    }
 }
 
 fn draw(plot: &Plot, root: &DrawingArea<SVGBackend<'_>, Shift>) -> Result<()> {
@@ -519,6 +539,35 @@ mod tests {
             "<polyline",
         ] {
             assert!(text.contains(needle), "svg lacks {needle}");
+        }
+    }
+
+    #[test]
+    fn text_xml_cannot_hold_is_replaced_and_markup_is_escaped() {
+        // ESC and NUL in a label went into the SVG as they were, which no
+        // XML 1.0 reader accepts.
+        let plot = Plot {
+            name: "labels".to_owned(),
+            title: "a\u{1b}b".to_owned(),
+            x: Axis::linear("x\u{0}"),
+            y: Axis::linear("y\u{ffff}"),
+            series: vec![Series::new(
+                "<&>\u{7}",
+                Shape::Line(vec![(0.0, 0.0), (1.0, 1.0)]),
+            )],
+            equal_aspect: false,
+            legend: LegendPosition::UpperLeft,
+        };
+        for text in [
+            svg(&plot).unwrap(),
+            svg_grid("t\u{1f}", &[plot], 1).unwrap(),
+        ] {
+            let held = |c: char| {
+                matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{d7ff}' | '\u{e000}'..='\u{fffd}')
+                    || c >= '\u{10000}'
+            };
+            assert!(text.chars().all(held), "{text}");
+            assert!(text.contains("&lt;&amp;&gt;\u{fffd}"), "{text}");
         }
     }
 

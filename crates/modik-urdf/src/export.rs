@@ -1,5 +1,7 @@
 //! A configuration of modules as a URDF robot.
 
+use std::borrow::Cow;
+
 use modik_geometry::{JointKind, Pose};
 use modik_modular::{Catalog, Configuration, ModularRobot};
 use nalgebra::Vector3;
@@ -14,23 +16,73 @@ use crate::error::{Error, Result};
 /// [`modik_geometry::MAX_TRANSLATION_M`].
 pub const PRISMATIC_UNLIMITED_M: f64 = modik_geometry::MAX_TRANSLATION_M;
 
+/// The name an export writes for a modik name (a module label, a joint's
+/// name): `%`, control characters (Unicode `Cc`, which XML 1.0 cannot hold
+/// or discourages) and the noncharacters U+FFFE and U+FFFF percent-encoded
+/// as RFC 3986 encodes their UTF-8 bytes (`%25`, ESC as `%1B`, U+0085 as
+/// `%C2%85`), every other character as it is. Distinct names stay
+/// distinct, and a name without those characters is unchanged, so an
+/// exported joint's name is modik's.
+pub fn urdf_name(name: &str) -> Cow<'_, str> {
+    let encoded = |c: char| c == '%' || c.is_control() || matches!(c, '\u{fffe}' | '\u{ffff}');
+    if !name.contains(encoded) {
+        return Cow::Borrowed(name);
+    }
+    let mut out = String::with_capacity(name.len() + 8);
+    for c in name.chars() {
+        if encoded(c) {
+            for byte in c.encode_utf8(&mut [0; 4]).bytes() {
+                out.push_str(&format!("%{byte:02X}"));
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// The root link of every export.
+const BASE_LINK: &str = "base";
+
+/// The last link (and the fixed joint into it) of every export. The links
+/// after the slots are `slot` and the position.
+const TOOL: &str = "tool";
+
+/// The name of the link of the module labelled `label` ([`urdf_name`]
+/// already applied): the label, or `LABEL.link` when the label has a `.`
+/// (the export's own names of a module, `LABEL.ROLE`, split at their last
+/// `.`) or is the name of a link of the export's own (`base`, `tool`,
+/// `slot` and digits).
+fn module_link(label: &str) -> String {
+    let own = label == BASE_LINK
+        || label == TOOL
+        || label
+            .strip_prefix("slot")
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+    if own || label.contains('.') {
+        format!("{label}.link")
+    } else {
+        label.to_owned()
+    }
+}
+
 /// `configuration` of `catalog` as a URDF robot at q = 0 (see the crate
-/// documentation for its links and joints).
+/// documentation for its links and joints, and how they are named).
 ///
 /// # Errors
 /// [`Error::Modular`] if the configuration cannot be compiled.
 pub fn export(catalog: &Catalog, configuration: &Configuration) -> Result<Robot> {
     let robot = ModularRobot::new(catalog, configuration)?;
     let chain = robot.chain();
-    let mut links = vec![link("base", None)];
+    let mut links = vec![link(BASE_LINK, None)];
     let mut joints = Vec::new();
-    let mut parent = "base".to_owned();
+    let mut parent = BASE_LINK.to_owned();
     let attach = |joints: &mut Vec<Joint>, links: &mut Vec<Link>, joint: Joint, child: Link| {
         joints.push(joint);
         links.push(child);
     };
     for (position, module) in robot.modules().iter().enumerate() {
-        let label = module.label();
+        let label = urdf_name(module.label());
         let slot = catalog.slot(position);
         if slot != Pose::identity() {
             let name = format!("slot{position}");
@@ -48,10 +100,11 @@ pub fn export(catalog: &Catalog, configuration: &Configuration) -> Result<Robot>
             let joint = &chain.joints()[i];
             // The module's own link, with its mass, is the last joint's
             // child; the links between a module's joints are massless.
+            let name = urdf_name(&joint.name).into_owned();
             let child = if i == last {
-                label.to_owned()
+                module_link(&label)
             } else {
-                joint.name.clone()
+                name.clone()
             };
             let inertial = (i == last).then(|| inertial(module));
             let (joint_type, limit) = match (joint.kind, joint.limits) {
@@ -68,7 +121,7 @@ pub fn export(catalog: &Catalog, configuration: &Configuration) -> Result<Robot>
                 &mut joints,
                 &mut links,
                 Joint {
-                    name: joint.name.clone(),
+                    name,
                     joint_type,
                     origin: origin(&Pose::identity()),
                     parent: LinkName { link: parent },
@@ -92,7 +145,7 @@ pub fn export(catalog: &Catalog, configuration: &Configuration) -> Result<Robot>
         let is_last = position + 1 == robot.modules().len();
         if is_last || offset != Vector3::zeros() {
             let name = if is_last {
-                "tool".to_owned()
+                TOOL.to_owned()
             } else {
                 format!("{label}.end_effector")
             };
@@ -102,7 +155,7 @@ pub fn export(catalog: &Catalog, configuration: &Configuration) -> Result<Robot>
         }
     }
     Ok(Robot {
-        name: robot.label(modik_modular::LabelStyle::Compact),
+        name: urdf_name(&robot.label(modik_modular::LabelStyle::Compact)).into_owned(),
         version: None,
         links,
         joints,

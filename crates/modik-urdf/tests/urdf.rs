@@ -8,7 +8,7 @@ use modik_modular::{
     Catalog, CatalogDescription, Configuration, ModularRobot, ModuleDescription, SlotDescription,
 };
 use modik_testkit::tol;
-use modik_urdf::{Error, PRISMATIC_UNLIMITED_M, chain_from_urdf, export_string};
+use modik_urdf::{Error, PRISMATIC_UNLIMITED_M, chain_from_urdf, export_string, urdf_name};
 use proptest::prelude::*;
 
 /// The largest difference between the FK of two chains at `q`.
@@ -87,6 +87,126 @@ fn mass_properties_and_ranges_are_written() {
     }
 }
 
+/// Labels the catalog reader accepts that an export's own names or XML
+/// could collide with: the reserved link names, a label that is another
+/// module's end-effector or intermediate link, the escape character, XML's
+/// markup characters, control characters XML 1.0 cannot hold, and
+/// noncharacters.
+const HOSTILE_LABELS: [&str; 14] = [
+    "base",
+    "tool",
+    "slot1",
+    "1",
+    "1.end_effector",
+    "4",
+    "4.theta_z",
+    "a\u{1b}b",
+    "nul\0",
+    "100%",
+    "%1B",
+    "<&\"'>",
+    "\u{7f}\u{9f}",
+    "\u{fffe}\u{ffff}",
+];
+
+/// A module of `kind` labelled `label`, its joints limited or not, with an
+/// end-effector offset (so that it gets an end-effector link).
+fn labelled(label: &str, kind: &str, limited: bool) -> ModuleDescription {
+    let (axes, dof) = match kind {
+        "rotary_zx" => (None, 2),
+        _ => (Some(vec![[0.0, 0.0, 1.0]]), 1),
+    };
+    ModuleDescription {
+        label: label.to_owned(),
+        kind: kind.to_owned(),
+        axes,
+        ranges: limited.then(|| vec![[-1.0, 1.0]; dof]),
+        mass_kg: 1.0,
+        inertia_kg_m2: [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]],
+        centre_of_mass_m: [0.0, 0.0, 0.1],
+        end_effector_m: [0.1, 0.0, 0.2],
+    }
+}
+
+/// Every hostile label in one configuration, on slots that are not the
+/// identity (so that the export writes its `slotN` links).
+fn hostile_pool() -> Catalog {
+    let kinds = ["prismatic", "revolute", "rotary_zx"];
+    let modules = HOSTILE_LABELS
+        .iter()
+        .enumerate()
+        .map(|(i, label)| {
+            let kind = if *label == "4" {
+                "rotary_zx"
+            } else {
+                kinds[i % 3]
+            };
+            labelled(label, kind, i % 2 == 0)
+        })
+        .collect();
+    let slots = (0..HOSTILE_LABELS.len())
+        .map(|i| SlotDescription {
+            translation_m: [0.0, 0.05 * i as f64, 0.1],
+            rotation_vector_rad: [0.1, 0.0, 0.0],
+        })
+        .collect();
+    Catalog::from_description(CatalogDescription {
+        name: "hostile".into(),
+        slots,
+        modules,
+    })
+    .unwrap()
+}
+
+/// Every label the catalog reader accepts is exported under names that
+/// are unique and XML 1.0 can hold: modik's own reader reads the robot
+/// back with the configuration's forward kinematics, its joints named by
+/// `urdf_name` of modik's names.
+#[test]
+fn every_label_the_catalog_accepts_reads_back_after_export() {
+    let catalog = hostile_pool();
+    let configuration = Configuration::new(&catalog, (0..catalog.len()).collect()).unwrap();
+    let original = ModularRobot::new(&catalog, &configuration).unwrap();
+    let text = export_string(&catalog, &configuration).unwrap();
+    let imported = chain_from_urdf(&text, None, None).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let names: Vec<&str> = imported.joints().iter().map(|j| j.name.as_str()).collect();
+    let expected: Vec<String> = original
+        .chain()
+        .joints()
+        .iter()
+        .map(|j| urdf_name(&j.name).into_owned())
+        .collect();
+    assert_eq!(names, expected);
+    let mut rng = modik_testkit::SeededRng::new(7);
+    for _ in 0..8 {
+        let q: Vec<f64> = (0..imported.dof()).map(|_| rng.uniform()).collect();
+        let gap = fk_gap(&imported, original.chain(), &q);
+        assert!(gap < tol::FK_ROUND_TRIP, "{gap:e}");
+    }
+    // Each one alone, as the last module: its link and the tool's.
+    for index in 0..catalog.len() {
+        let configuration = Configuration::new(&catalog, vec![index]).unwrap();
+        let text = export_string(&catalog, &configuration).unwrap();
+        chain_from_urdf(&text, None, Some("tool")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    }
+}
+
+/// The names an export writes: XML 1.0's forbidden characters and `%`
+/// percent-encoded (RFC 3986, of their UTF-8 bytes), everything else as
+/// it is, so that distinct names stay distinct.
+#[test]
+fn urdf_names_percent_encode_what_xml_cannot_hold_and_the_percent_sign() {
+    assert_eq!(urdf_name("4.theta_z"), "4.theta_z");
+    assert_eq!(urdf_name("<&\"'>"), "<&\"'>");
+    assert_eq!(urdf_name("a\u{1b}b"), "a%1Bb");
+    assert_eq!(urdf_name("nul\0"), "nul%00");
+    assert_eq!(urdf_name("100%"), "100%25");
+    assert_eq!(urdf_name("%1B"), "%251B");
+    assert_eq!(urdf_name("\u{85}"), "%C2%85");
+    assert_eq!(urdf_name("\u{fffe}"), "%EF%BF%BE");
+    assert_ne!(urdf_name("a\u{1b}b"), urdf_name("a%1Bb"));
+}
+
 fn module() -> impl Strategy<Value = ModuleDescription> {
     let axis = prop::array::uniform3(-1.0..1.0f64)
         .prop_filter("a direction", |a| Vector3::from(*a).norm() > 0.2);
@@ -112,8 +232,8 @@ fn module() -> impl Strategy<Value = ModuleDescription> {
         })
 }
 
-/// A random pool of 1–4 modules with random slots, and a random ordering of
-/// a random subset of it.
+/// A random pool of 1–4 modules with random slots, labelled `m0`, `m1`, …
+/// or by hostile labels, and a random ordering of a random subset of it.
 fn configured_pool() -> impl Strategy<Value = (Catalog, Vec<usize>)> {
     let slot = (
         prop::array::uniform3(-0.5..0.5f64),
@@ -130,14 +250,20 @@ fn configured_pool() -> impl Strategy<Value = (Catalog, Vec<usize>)> {
                 prop::collection::vec(slot.clone(), 0..=n),
                 Just((0..n).collect::<Vec<usize>>()).prop_shuffle(),
                 1..=n,
+                Just(HOSTILE_LABELS.to_vec()).prop_shuffle(),
+                any::<bool>(),
             )
         })
-        .prop_map(|(modules, slots, order, length)| {
+        .prop_map(|(modules, slots, order, length, labels, hostile)| {
             let modules = modules
                 .into_iter()
                 .enumerate()
                 .map(|(i, m)| ModuleDescription {
-                    label: format!("m{i}"),
+                    label: if hostile {
+                        labels[i].to_owned()
+                    } else {
+                        format!("m{i}")
+                    },
                     ..m
                 })
                 .collect();
@@ -170,7 +296,7 @@ proptest! {
         let imported = chain_from_urdf(&text, None, None).unwrap();
         prop_assert_eq!(imported.dof(), original.chain().dof());
         for (a, b) in imported.joints().iter().zip(original.chain().joints()) {
-            prop_assert_eq!(&a.name, &b.name);
+            prop_assert_eq!(&a.name, &urdf_name(&b.name));
             prop_assert_eq!(a.kind, b.kind);
         }
         let mut rng = modik_testkit::SeededRng::new(seed);
