@@ -245,3 +245,467 @@ pub fn from_bytes<T: TypeGenerator>(data: &[u8]) -> Option<T> {
     let mut driver = bolero_generator::driver::ByteSliceDriver::new(data, &options);
     produce::<T>().generate(&mut driver)
 }
+
+/// A module label: one of [`NAMED_LABELS`] (`Named(n % len)`), or any
+/// 1–4 characters.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub enum LabelInput {
+    /// A label an export's own names could collide with.
+    Named(u8),
+    /// Any characters (the catalog reader refuses white space, `-`, `(`,
+    /// `)` and `,`).
+    Chars(#[generator(produce::<Vec<char>>().with().len(1usize..=4))] Vec<char>),
+}
+
+/// Labels that are, or look like, the names an export writes for itself
+/// or escapes: the reserved links, another module's end effector,
+/// intermediate and own links, the escape character and what it makes,
+/// XML's markup and characters XML 1.0 cannot hold.
+pub const NAMED_LABELS: [&str; 16] = [
+    "base",
+    "tool",
+    "slot0",
+    "slot1",
+    "1",
+    "1.end_effector",
+    "1.theta_z",
+    "1.theta_x",
+    "1.link",
+    "%",
+    "%1B",
+    "\u{1b}",
+    "\u{0}",
+    "<&\"'>",
+    "\u{fffe}",
+    "a.b.c",
+];
+
+impl LabelInput {
+    /// The label.
+    pub fn text(&self) -> String {
+        match self {
+            LabelInput::Named(n) => NAMED_LABELS[usize::from(*n) % NAMED_LABELS.len()].to_owned(),
+            LabelInput::Chars(chars) => chars.iter().collect(),
+        }
+    }
+}
+
+/// A number as a URDF file spells it: a [`Num`] (Rust's shortest
+/// round-trip form, `NaN` and `inf` included), or one of [`ODD_NUMBERS`].
+#[derive(Debug, Clone, Copy, PartialEq, TypeGenerator)]
+pub enum UrdfNumber {
+    /// The number's own text.
+    Num(Num),
+    /// `ODD_NUMBERS[n % len]`.
+    Odd(u8),
+}
+
+/// Spellings a strict reader must refuse or read exactly: empty, overflow
+/// and underflow, hexadecimal, separators, signs, bounds and their
+/// neighbours, other digits.
+pub const ODD_NUMBERS: [&str; 24] = [
+    "",
+    "1e999",
+    "-1e999",
+    "nan",
+    "-inf",
+    "0x10",
+    "1_0",
+    "+1",
+    "1e-400",
+    "4.9e-324",
+    "1.7976931348623157e308",
+    "1,5",
+    "\u{663}",
+    "1e6",
+    "1000000.0000000001",
+    "1e3",
+    "-1000.0000000001",
+    "-0",
+    "0.1e",
+    ".5",
+    "5.",
+    "1 2",
+    "1 2 3 4",
+    "&#49;",
+];
+
+impl UrdfNumber {
+    fn text(self) -> String {
+        match self {
+            UrdfNumber::Num(n) => format!("{}", n.value()),
+            UrdfNumber::Odd(n) => ODD_NUMBERS[usize::from(n) % ODD_NUMBERS.len()].to_owned(),
+        }
+    }
+}
+
+/// Three numbers as one attribute value.
+fn triple(v: &[UrdfNumber; 3]) -> String {
+    v.map(UrdfNumber::text).join(" ")
+}
+
+/// A URDF joint's `type`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, TypeGenerator)]
+pub enum UrdfJointType {
+    /// `fixed`.
+    Fixed,
+    /// `revolute`.
+    Revolute,
+    /// `continuous`.
+    Continuous,
+    /// `prismatic`.
+    Prismatic,
+    /// `floating`.
+    Floating,
+    /// `planar`.
+    Planar,
+    /// `spherical`.
+    Spherical,
+    /// `screw`, which URDF does not have.
+    Unknown,
+}
+
+impl UrdfJointType {
+    fn name(self) -> &'static str {
+        match self {
+            UrdfJointType::Fixed => "fixed",
+            UrdfJointType::Revolute => "revolute",
+            UrdfJointType::Continuous => "continuous",
+            UrdfJointType::Prismatic => "prismatic",
+            UrdfJointType::Floating => "floating",
+            UrdfJointType::Planar => "planar",
+            UrdfJointType::Spherical => "spherical",
+            UrdfJointType::Unknown => "screw",
+        }
+    }
+}
+
+/// One `<joint>`: between links by index (one past the last names a link
+/// the robot does not have), so that chains, branches, cycles, two parents
+/// and missing links all occur.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct UrdfJointInput {
+    /// The name is `j` and `name % 8`, so names sometimes repeat.
+    pub name: u8,
+    /// The type.
+    pub kind: UrdfJointType,
+    /// The parent link (`parent % (links + 1)`).
+    pub parent: u8,
+    /// The child link.
+    pub child: u8,
+    /// `<origin xyz>`.
+    pub xyz: Option<[UrdfNumber; 3]>,
+    /// `<origin rpy>`.
+    pub rpy: Option<[UrdfNumber; 3]>,
+    /// `<origin quat_xyzw>` (read from URDF 1.1 on).
+    pub quat_xyzw: Option<[UrdfNumber; 4]>,
+    /// `<axis xyz>`.
+    pub axis: Option<[UrdfNumber; 3]>,
+    /// `<limit>`, with `lower` and `upper` each present or not.
+    pub limit: Option<(Option<UrdfNumber>, Option<UrdfNumber>)>,
+    /// A `<mimic>` of the first joint.
+    pub mimic: bool,
+}
+
+/// A generated URDF robot: up to 8 links and 8 joints between them, the
+/// first link's contents nested `nesting` levels deep, a `version`, and
+/// the base and tip asked for.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct UrdfInput {
+    /// Links `l0` … (`links % 9` of them).
+    pub links: u8,
+    /// The joints.
+    #[generator(produce::<Vec<UrdfJointInput>>().with().len(0usize..=8))]
+    pub joints: Vec<UrdfJointInput>,
+    /// Elements nested inside the first link (up to 255: beyond
+    /// `MAX_URDF_DEPTH`).
+    pub nesting: u8,
+    /// `<robot version>`: none, `1.0`, `1.1`, `1.2` or `x` (`v % 5`).
+    pub version: Option<u8>,
+    /// The base asked for, by link index (one past the last: a link the
+    /// robot does not have).
+    pub base: Option<u8>,
+    /// The tip asked for.
+    pub tip: Option<u8>,
+    /// Joint values: the first `dof` are used.
+    pub q: [Num; 8],
+}
+
+impl UrdfInput {
+    /// The number of links.
+    fn link_count(&self) -> usize {
+        usize::from(self.links % 9)
+    }
+
+    /// Link `index % (links + 1)`'s name.
+    pub fn link(&self, index: u8) -> String {
+        format!("l{}", usize::from(index) % (self.link_count() + 1))
+    }
+
+    /// The robot as URDF text.
+    pub fn text(&self) -> String {
+        let version = match self.version.map(|v| v % 5) {
+            None => String::new(),
+            Some(0) => " version=\"1.0\"".to_owned(),
+            Some(1) => " version=\"1.1\"".to_owned(),
+            Some(2) => " version=\"1.2\"".to_owned(),
+            Some(_) => " version=\"x\"".to_owned(),
+        };
+        let mut text = format!("<robot name=\"fuzzed\"{version}>\n");
+        for i in 0..self.link_count() {
+            if i == 0 && self.nesting > 0 {
+                let depth = usize::from(self.nesting);
+                text += &format!(
+                    "<link name=\"l0\">{}<origin xyz=\"0 0 0\"/>{}</link>\n",
+                    "<gazebo>".repeat(depth),
+                    "</gazebo>".repeat(depth)
+                );
+            } else {
+                text += &format!("<link name=\"l{i}\"/>\n");
+            }
+        }
+        for joint in &self.joints {
+            text += &format!(
+                "<joint name=\"j{}\" type=\"{}\">",
+                joint.name % 8,
+                joint.kind.name()
+            );
+            text += &format!(
+                "<parent link=\"{}\"/><child link=\"{}\"/>",
+                self.link(joint.parent),
+                self.link(joint.child)
+            );
+            if joint.xyz.is_some() || joint.rpy.is_some() || joint.quat_xyzw.is_some() {
+                text += "<origin";
+                if let Some(xyz) = &joint.xyz {
+                    text += &format!(" xyz=\"{}\"", triple(xyz));
+                }
+                if let Some(rpy) = &joint.rpy {
+                    text += &format!(" rpy=\"{}\"", triple(rpy));
+                }
+                if let Some(quat) = &joint.quat_xyzw {
+                    text += &format!(" quat_xyzw=\"{}\"", quat.map(UrdfNumber::text).join(" "));
+                }
+                text += "/>";
+            }
+            if let Some(axis) = &joint.axis {
+                text += &format!("<axis xyz=\"{}\"/>", triple(axis));
+            }
+            if let Some((lower, upper)) = &joint.limit {
+                text += "<limit effort=\"0\" velocity=\"0\"";
+                if let Some(lower) = lower {
+                    text += &format!(" lower=\"{}\"", lower.text());
+                }
+                if let Some(upper) = upper {
+                    text += &format!(" upper=\"{}\"", upper.text());
+                }
+                text += "/>";
+            }
+            if joint.mimic {
+                text += "<mimic joint=\"j0\"/>";
+            }
+            text += "</joint>\n";
+        }
+        text += "</robot>\n";
+        text
+    }
+
+    /// The first `dof` joint values.
+    pub fn joint_values(&self, dof: usize) -> Vec<f64> {
+        self.q.iter().take(dof).map(|n| n.value()).collect()
+    }
+}
+
+/// One module of an [`ExportInput`]: its numbers are eighths (−16 to
+/// 15.875), so that the catalog reader accepts most of them and the
+/// target gets to the export.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct ExportModuleInput {
+    /// The label.
+    pub label: LabelInput,
+    /// Prismatic, revolute or the 2-DOF rotary module (`kind % 3`).
+    pub kind: u8,
+    /// The axes (prismatic and revolute), eighths.
+    #[generator(produce::<Vec<[i8; 3]>>().with().len(1usize..=2))]
+    pub axes: Vec<[i8; 3]>,
+    /// Every joint's range `±range / 8`, or unlimited.
+    pub range: Option<u8>,
+    /// The centre of mass, eighths of a metre.
+    pub centre_of_mass_m: [i8; 3],
+    /// The end-effector offset, eighths of a metre.
+    pub end_effector_m: [i8; 3],
+}
+
+/// A slot of an [`ExportInput`]: its translation any numbers (so lengths
+/// near the readers' bounds occur), its rotation vector eighths of a
+/// radian.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct ExportSlotInput {
+    /// `translation_m`.
+    pub translation_m: [Num; 3],
+    /// `rotation_vector_rad`, eighths.
+    pub rotation_vector_rad: [i8; 3],
+}
+
+/// A generated pool of at most 3 modules labelled by [`LabelInput`]s, on
+/// at most 3 slots, and a configuration of it by module indices
+/// (`order[k] % modules`, repeats dropped), with joint values.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct ExportInput {
+    /// The slots.
+    #[generator(produce::<Vec<ExportSlotInput>>().with().len(0usize..=3))]
+    pub slots: Vec<ExportSlotInput>,
+    /// The modules.
+    #[generator(produce::<Vec<ExportModuleInput>>().with().len(1usize..=3))]
+    pub modules: Vec<ExportModuleInput>,
+    /// The configuration.
+    #[generator(produce::<Vec<u8>>().with().len(1usize..=3))]
+    pub order: Vec<u8>,
+    /// Joint values (each within ±8, non-finite ones 0): the first `dof`
+    /// are used.
+    pub q: [Num; 6],
+}
+
+/// Eighths.
+fn eighths(v: &[i8; 3]) -> [f64; 3] {
+    v.map(|n| f64::from(n) / 8.0)
+}
+
+impl ExportInput {
+    /// The catalog's file form.
+    pub fn description(&self) -> CatalogDescription {
+        let kinds = ["prismatic", "revolute", "rotary_zx"];
+        CatalogDescription {
+            name: "exported".to_owned(),
+            slots: self
+                .slots
+                .iter()
+                .map(|s| SlotDescription {
+                    translation_m: vector(&s.translation_m),
+                    rotation_vector_rad: eighths(&s.rotation_vector_rad),
+                })
+                .collect(),
+            modules: self
+                .modules
+                .iter()
+                .map(|m| {
+                    let kind = kinds[usize::from(m.kind % 3)];
+                    let axes: Vec<[f64; 3]> = m.axes.iter().map(eighths).collect();
+                    let dof = if kind == "rotary_zx" { 2 } else { axes.len() };
+                    ModuleDescription {
+                        label: m.label.text(),
+                        kind: kind.to_owned(),
+                        axes: (kind != "rotary_zx").then_some(axes),
+                        ranges: m.range.map(|r| {
+                            let r = f64::from(r) / 8.0;
+                            vec![[-r, r]; dof]
+                        }),
+                        mass_kg: 1.0,
+                        inertia_kg_m2: [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]],
+                        centre_of_mass_m: eighths(&m.centre_of_mass_m),
+                        end_effector_m: eighths(&m.end_effector_m),
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The configuration's module indices in a pool of `n` modules.
+    pub fn indices(&self, n: usize) -> Vec<usize> {
+        let mut indices: Vec<usize> = Vec::new();
+        if n == 0 {
+            return indices;
+        }
+        for &o in &self.order {
+            let index = usize::from(o) % n;
+            if !indices.contains(&index) {
+                indices.push(index);
+            }
+        }
+        indices
+    }
+
+    /// The first `dof` joint values, each within ±8 (non-finite: 0).
+    pub fn joint_values(&self, dof: usize) -> Vec<f64> {
+        self.q
+            .iter()
+            .take(dof)
+            .map(|n| {
+                let v = n.value();
+                if v.is_finite() {
+                    v.clamp(-8.0, 8.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+}
+
+/// One change to honest parts of a split ranking, as JSON.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub enum PartMutation {
+    /// The `at`-th number of the part's JSON (counted over every part)
+    /// becomes `value` (a non-finite one: `null`, as JSON writes it).
+    Number {
+        /// Which number.
+        at: u16,
+        /// Its new value.
+        value: Num,
+    },
+    /// The `at`-th number becomes a whole number: 0, 1, `u32::MAX`,
+    /// `i64::MAX`, `u64::MAX`, −1 (`value % 6`).
+    Integer {
+        /// Which number.
+        at: u16,
+        /// Which value.
+        value: u8,
+    },
+    /// The `at`-th string becomes `""`, `"x"` or another part's schema.
+    Text {
+        /// Which string.
+        at: u16,
+        /// Which value (`value % 3`).
+        value: u8,
+    },
+    /// A result removed from a part.
+    DropResult {
+        /// Which part.
+        part: u8,
+        /// Which result.
+        at: u8,
+    },
+    /// A part given twice.
+    Repeat {
+        /// Which part.
+        part: u8,
+    },
+    /// A part left out.
+    Drop {
+        /// Which part.
+        part: u8,
+    },
+}
+
+/// Honest parts of a split ranking of a generated pool on a generated path,
+/// then changed by up to 4 mutations, and the `top` asked of the merge.
+#[derive(Debug, Clone, PartialEq, TypeGenerator)]
+pub struct MergeInput {
+    /// The pool (at most 3 modules).
+    pub catalog: CatalogInput,
+    /// The path (at most 6 points).
+    pub path: PointsInput,
+    /// Parts: `shards % 3 + 1`.
+    pub shards: u8,
+    /// Verify none, the best `n % 4`, or all (`verify % 6`: 0 none, 5 all).
+    pub verify: u8,
+    /// Sort by cost, max error or operations (`sort % 3`).
+    pub sort: u8,
+    /// The parts' `top` (`top % 4`; default when absent).
+    pub top: Option<u8>,
+    /// The `top` asked of the merge.
+    pub merge_top: Option<u8>,
+    /// The changes.
+    #[generator(produce::<Vec<PartMutation>>().with().len(0usize..=4))]
+    pub mutations: Vec<PartMutation>,
+}

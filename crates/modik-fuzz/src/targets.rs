@@ -14,13 +14,19 @@ use modik_mapping::{
     ClosestSettings, LimitPolicy, MappingSettings, Task, TrackingMode, chain_from_json,
     chain_from_toml, track_closest,
 };
-use modik_modular::{Catalog, JointStart, Placement};
+use modik_modular::{Catalog, Configuration, JointStart, ModularRobot, Placement};
 use modik_path::{MapSettings, Path, Samples, map_path};
-use modik_search::{SearchSettings, SortKey, Verify};
+use modik_search::{
+    PartDocument, RankingInputs, SearchSettings, Shard, SortKey, Verify, merge_parts, search_shard,
+};
+use modik_urdf::chain_from_urdf;
 use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
 use crate::finite::first_non_finite;
-use crate::input::{CatalogInput, ChainInput, Num, PointsInput, vector};
+use crate::input::{
+    CatalogInput, ChainInput, ExportInput, MergeInput, Num, PartMutation, PointsInput, UrdfInput,
+    vector,
+};
 
 /// Fields that may be `+inf` in an `Ok` result, as documented where they
 /// are defined: a step's condition number is infinite at a singularity
@@ -380,4 +386,312 @@ pub fn track(input: &TrackInput) {
     ) {
         assert_finite("modik_mapping::track_closest", &closest);
     }
+}
+
+// ---------------------------------------------------------------------------
+// URDF.
+// ---------------------------------------------------------------------------
+
+/// `urdf`: the URDF reader (`chain_from_urdf`) on arbitrary bytes as text,
+/// and on the same bytes decoded as a generated robot ([`UrdfInput`]: up to
+/// 8 links and joints between any two of them, so chains, branches,
+/// cycles, two parents and missing links; any numbers and odd spellings
+/// of them; nesting up to 255 levels; base and tip asked for or not).
+/// Property: no panic (and no stack overflow); an `Ok` chain is finite,
+/// and so are its kinematics ([`chain`]'s check) at the generated joint
+/// values.
+pub fn urdf(data: &[u8]) {
+    let text = text(data);
+    if let Ok(chain) = chain_from_urdf(&text, None, None) {
+        assert_finite("chain_from_urdf", &chain);
+        check_kinematics(&chain, &vec![0.0; chain.dof()]);
+    }
+    if let Some(input) = crate::input::from_bytes::<UrdfInput>(data) {
+        urdf_generated(&input);
+    }
+}
+
+/// [`urdf`] on a generated robot.
+fn urdf_generated(input: &UrdfInput) {
+    let text = input.text();
+    let base = input.base.map(|b| input.link(b));
+    let tip = input.tip.map(|t| input.link(t));
+    if let Ok(chain) = chain_from_urdf(&text, base.as_deref(), tip.as_deref()) {
+        assert_finite("chain_from_urdf", &chain);
+        check_kinematics(&chain, &input.joint_values(chain.dof()));
+    }
+}
+
+/// How far an exported chain read back may be from the configuration's:
+/// forward kinematics' rotation entries within this, and its translation
+/// within this times `1 + ` the lengths it adds up (m). URDF writes
+/// decimal text, which Rust writes and reads exactly, and roll–pitch–yaw
+/// angles, a few ulp off each; a chain of at most 3 modules composes at
+/// most a dozen transforms, so a few hundred ulp. (The round trip's
+/// property test in modik-urdf uses the same bound, `FK_ROUND_TRIP`.)
+pub const EXPORT_ROUND_TRIP: f64 = 1e-12;
+
+/// `export_roundtrip`: a generated pool of at most 3 modules labelled by
+/// any label ([`ExportInput`]: the names an export writes for itself,
+/// characters XML 1.0 cannot hold, any characters), and a configuration
+/// of it, exported (`modik_urdf::export_string`) and read back
+/// (`chain_from_urdf`). Property: for every pool the catalog reader
+/// accepts, the export succeeds and reads back as the configuration's
+/// chain: its joints in order, of the same kinds, named `urdf_name` of
+/// modik's names, with the same limits (an unlimited slide reads back
+/// limited to ±`PRISMATIC_UNLIMITED_M`) and axes (to the rounding of a
+/// renormalisation), and forward kinematics within
+/// [`EXPORT_ROUND_TRIP`] at the generated joint values.
+pub fn export_roundtrip(input: &ExportInput) {
+    let Ok(catalog) = Catalog::from_description(input.description()) else {
+        return;
+    };
+    let Ok(configuration) = Configuration::new(&catalog, input.indices(catalog.len())) else {
+        return;
+    };
+    let Ok(robot) = ModularRobot::new(&catalog, &configuration) else {
+        return;
+    };
+    let text = match modik_urdf::export_string(&catalog, &configuration) {
+        Ok(text) => text,
+        Err(error) => panic!("export_string failed on a valid configuration: {error}"),
+    };
+    let read = match chain_from_urdf(&text, None, None) {
+        Ok(chain) => chain,
+        Err(error) => panic!("an export does not read back: {error}\n{text}"),
+    };
+    let original = robot.chain();
+    let names =
+        |chain: &Chain| -> Vec<String> { chain.joints().iter().map(|j| j.name.clone()).collect() };
+    let expected: Vec<String> = names(original)
+        .iter()
+        .map(|n| modik_urdf::urdf_name(n).into_owned())
+        .collect();
+    assert_eq!(names(&read), expected, "joint names\n{text}");
+    for (a, b) in read.joints().iter().zip(original.joints()) {
+        assert_eq!(a.kind, b.kind, "joint {}", a.name);
+        let limits = match (b.kind, b.limits) {
+            (JointKind::Prismatic, None) => Some(JointLimits {
+                lower: -modik_urdf::PRISMATIC_UNLIMITED_M,
+                upper: modik_urdf::PRISMATIC_UNLIMITED_M,
+            }),
+            (_, limits) => limits,
+        };
+        assert_eq!(a.limits, limits, "joint {}", a.name);
+        let axis_gap = (a.axis.into_inner() - b.axis.into_inner()).amax();
+        assert!(
+            axis_gap <= 4.0 * f64::EPSILON,
+            "joint {}: axis {axis_gap:e} off",
+            a.name
+        );
+    }
+    let q = input.joint_values(original.dof());
+    let (ta, tb) = (read.forward_kinematics(&q), original.forward_kinematics(&q));
+    let rotation_gap = (ta.rotation.to_rotation_matrix().matrix()
+        - tb.rotation.to_rotation_matrix().matrix())
+    .amax();
+    let translation_gap = (ta.translation.vector - tb.translation.vector).amax();
+    let reach = reach_sum(original.joints(), original.last_from_tool(), &q);
+    assert!(
+        rotation_gap <= EXPORT_ROUND_TRIP && translation_gap <= EXPORT_ROUND_TRIP * (1.0 + reach),
+        "read back, the tool is {translation_gap:e} m and {rotation_gap:e} (rotation) off, at q = {q:?} (reach {reach:e} m)\n{text}"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Merging parts.
+// ---------------------------------------------------------------------------
+
+/// `merge`: the part-document reader (`PartDocument::from_json`) on
+/// arbitrary bytes as text, each part read merged alone and with itself
+/// (`merge_parts`); and the same bytes decoded as a [`MergeInput`]: the
+/// honest parts of a split ranking (`search_shard` of a generated pool of
+/// at most 3 modules on a path of at most 6 points, in 1–3 shards), as
+/// JSON, changed by up to 4 mutations (a number, a whole number or a
+/// string replaced, a result removed, a part repeated or left out), read
+/// back and merged. Property: no panic, no hang, and an `Ok` merge is
+/// finite. (What a merge refuses is the merge's own contract; this target
+/// holds it to no more than not failing badly.)
+pub fn merge(data: &[u8]) {
+    let text = text(data);
+    if let Ok(part) = PartDocument::from_json(&text) {
+        let one = vec![("a".to_owned(), part.clone())];
+        check_merge(one, None);
+        check_merge(
+            vec![("a".to_owned(), part.clone()), ("b".to_owned(), part)],
+            None,
+        );
+    }
+    if let Some(input) = crate::input::from_bytes::<MergeInput>(data) {
+        merge_generated(&input);
+    }
+}
+
+/// `merge_parts` on one worker thread; an `Ok` is finite.
+fn check_merge(parts: Vec<(String, PartDocument)>, top: Option<usize>) {
+    if let Ok(merged) = pool().install(|| merge_parts(parts, top)) {
+        assert_finite("merge_parts", &merged.ranking);
+    }
+}
+
+/// [`merge`] on generated parts.
+fn merge_generated(input: &MergeInput) {
+    let Ok(catalog) = Catalog::from_description(input.catalog.description()) else {
+        return;
+    };
+    let Ok(path) = Path::new(input.path.points()) else {
+        return;
+    };
+    let mut settings = SearchSettings::for_catalog(&catalog);
+    settings.verify = match input.verify % 6 {
+        0 => Verify::None,
+        5 => Verify::All,
+        n => Verify::Best(usize::from(n - 1)),
+    };
+    settings.sort_by = match input.sort % 3 {
+        0 => SortKey::Cost,
+        1 => SortKey::MaxError,
+        _ => SortKey::Operations,
+    };
+    if let Some(top) = input.top {
+        settings.top = usize::from(top % 4);
+    }
+    let count = u64::from(input.shards % 3 + 1);
+    let inputs = RankingInputs {
+        catalog: &catalog,
+        catalog_source: "fuzzed",
+        path: &path,
+        path_source: "fuzzed",
+        settings: &settings,
+    };
+    let mut parts: Vec<serde_json::Value> = Vec::new();
+    for index in 0..count {
+        let shard = Shard { index, count };
+        let Ok(part) =
+            pool().install(|| search_shard(&catalog, &path, &settings, shard, &mut |_| {}))
+        else {
+            return;
+        };
+        let Ok(json) = PartDocument::new(&inputs, part).to_json() else {
+            return;
+        };
+        match serde_json::from_str(&json) {
+            Ok(value) => parts.push(value),
+            Err(error) => panic!("a part's own JSON does not parse: {error}"),
+        }
+    }
+    for mutation in &input.mutations {
+        mutate(&mut parts, mutation);
+    }
+    let read: Vec<(String, PartDocument)> = parts
+        .iter()
+        .enumerate()
+        .filter_map(|(k, value)| {
+            let part = PartDocument::from_json(&value.to_string()).ok()?;
+            Some((format!("part {k}"), part))
+        })
+        .collect();
+    check_merge(read, input.merge_top.map(usize::from));
+}
+
+/// Applies `mutation` to the parts' JSON.
+fn mutate(parts: &mut Vec<serde_json::Value>, mutation: &PartMutation) {
+    use serde_json::Value;
+    let pick = |n: u8, len: usize| usize::from(n) % len.max(1);
+    match *mutation {
+        PartMutation::Number { at, value } => {
+            let value =
+                serde_json::Number::from_f64(value.value()).map_or(Value::Null, Value::Number);
+            if let Some(slot) = nth_leaf(parts, usize::from(at), &|v| v.is_number()) {
+                *slot = value;
+            }
+        }
+        PartMutation::Integer { at, value } => {
+            let value = match value % 6 {
+                0 => Value::from(0),
+                1 => Value::from(1),
+                2 => Value::from(u32::MAX),
+                3 => Value::from(i64::MAX),
+                4 => Value::from(u64::MAX),
+                _ => Value::from(-1),
+            };
+            if let Some(slot) = nth_leaf(parts, usize::from(at), &|v| v.is_number()) {
+                *slot = value;
+            }
+        }
+        PartMutation::Text { at, value } => {
+            let value = match value % 3 {
+                0 => "",
+                1 => "x",
+                _ => modik_search::RANKING_SCHEMA,
+            };
+            if let Some(slot) = nth_leaf(parts, usize::from(at), &|v| v.is_string()) {
+                *slot = Value::from(value);
+            }
+        }
+        PartMutation::DropResult { part, at } => {
+            let len = parts.len();
+            if let Some(results) = parts
+                .get_mut(pick(part, len))
+                .and_then(|p| p.pointer_mut("/part/results"))
+                .and_then(Value::as_array_mut)
+                && !results.is_empty()
+            {
+                let at = pick(at, results.len());
+                results.remove(at);
+            }
+        }
+        PartMutation::Repeat { part } => {
+            if let Some(copy) = parts.get(pick(part, parts.len())).cloned() {
+                parts.push(copy);
+            }
+        }
+        PartMutation::Drop { part } => {
+            if !parts.is_empty() {
+                let at = pick(part, parts.len());
+                parts.remove(at);
+            }
+        }
+    }
+}
+
+/// The `n`-th leaf (depth first over every part, counted modulo the number
+/// of leaves) that `is` accepts.
+fn nth_leaf<'a>(
+    parts: &'a mut [serde_json::Value],
+    n: usize,
+    is: &dyn Fn(&serde_json::Value) -> bool,
+) -> Option<&'a mut serde_json::Value> {
+    fn collect<'a>(
+        value: &'a mut serde_json::Value,
+        is: &dyn Fn(&serde_json::Value) -> bool,
+        out: &mut Vec<&'a mut serde_json::Value>,
+    ) {
+        match value {
+            serde_json::Value::Array(items) => {
+                for item in items {
+                    collect(item, is, out);
+                }
+            }
+            serde_json::Value::Object(fields) => {
+                for (_, item) in fields.iter_mut() {
+                    collect(item, is, out);
+                }
+            }
+            leaf => {
+                if is(leaf) {
+                    out.push(leaf);
+                }
+            }
+        }
+    }
+    let mut leaves = Vec::new();
+    for part in parts.iter_mut() {
+        collect(part, is, &mut leaves);
+    }
+    if leaves.is_empty() {
+        return None;
+    }
+    let at = n % leaves.len();
+    leaves.into_iter().nth(at)
 }

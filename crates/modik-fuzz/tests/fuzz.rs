@@ -8,7 +8,7 @@
 //! profile on one core.
 
 use bolero::check;
-use modik_fuzz::{CatalogInput, ChainInput, SearchInput, SubproblemInput, TrackInput};
+use modik_fuzz::{CatalogInput, ChainInput, ExportInput, SearchInput, SubproblemInput, TrackInput};
 
 #[test]
 fn text_readers() {
@@ -62,4 +62,26 @@ fn track() {
         .with_type::<TrackInput>()
         .with_iterations(500)
         .for_each(modik_fuzz::track);
+}
+
+#[test]
+fn urdf() {
+    check!(name = "urdf")
+        .with_iterations(2_000)
+        .for_each(modik_fuzz::urdf);
+}
+
+#[test]
+fn export_roundtrip() {
+    check!(name = "export_roundtrip")
+        .with_type::<ExportInput>()
+        .with_iterations(1_000)
+        .for_each(modik_fuzz::export_roundtrip);
+}
+
+#[test]
+fn merge() {
+    check!(name = "merge")
+        .with_iterations(300)
+        .for_each(modik_fuzz::merge);
 }
