@@ -98,6 +98,8 @@ class Track:
     def error(self) -> npt.NDArray[np.float64]: ...
     @property
     def diagnostics(self) -> Dict[str, npt.NDArray[Any]]: ...
+    @property
+    def configuration_error(self) -> Optional[npt.NDArray[np.float64]]: ...
     def __len__(self) -> int: ...
 
 def rank(
@@ -128,10 +130,11 @@ def track(
     arm: Arm,
     path: Union[Path, ArrayLike],
     *,
-    mode: Mode = "newton",
+    mode: Optional[Mode] = None,
     start: Optional[ArrayLike] = None,
     limits: Limits = "enforce",
-    solver: Literal["svd", "normal-equations"] = "svd",
+    solver: Optional[Literal["svd", "normal-equations"]] = None,
+    increments_from: Optional[Tuple[Catalog, str]] = None,
 ) -> Track: ...
 def view(
     catalog: Catalog,

@@ -5,8 +5,11 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use modik_search::{ArmMapping, map_configuration};
+
 use crate::TrackingError;
 use crate::arm::Arm;
+use crate::catalog::Catalog;
 use crate::path::PathArg;
 use crate::values::{Vector, value_error};
 
@@ -31,6 +34,10 @@ pub struct Track {
     /// the CSV has an empty cell: no step taken, or none by SVD).
     #[pyo3(get)]
     diagnostics: Py<PyDict>,
+    /// With `increments_from`: the configuration's own error against the
+    /// path per sample, `(n,)` (m); else `None`.
+    #[pyo3(get)]
+    configuration_error: Option<Py<PyArray1<f64>>>,
     /// Number of samples.
     samples: usize,
     /// Number of joints.
@@ -62,8 +69,14 @@ fn column<'py, T: numpy::Element>(
 }
 
 impl Track {
-    /// The Python view of `trajectory`, which tracked `task`.
-    fn new(py: Python<'_>, trajectory: &Trajectory, task: &Task) -> PyResult<Self> {
+    /// The Python view of `trajectory`, which tracked `task`; with the
+    /// errors of the configuration its motion was mapped from.
+    fn new(
+        py: Python<'_>,
+        trajectory: &Trajectory,
+        task: &Task,
+        configuration_error_m: Option<Vec<f64>>,
+    ) -> PyResult<Self> {
         let steps = trajectory.steps();
         let n = steps.len();
         let point = |p: &modik_path::nalgebra::Point3<f64>| [p.x, p.y, p.z];
@@ -124,6 +137,8 @@ impl Track {
             targets: rows(py, targets, 3)?,
             error: column(py, steps, |s| s.position_error_m).unbind(),
             diagnostics: d.unbind(),
+            configuration_error: configuration_error_m
+                .map(|e| PyArray1::from_vec(py, e.into_iter().take(n).collect()).unbind()),
             samples: n,
             dof: trajectory.dof(),
         })
@@ -131,28 +146,39 @@ impl Track {
 }
 
 /// Tracks `path` (a `Path` or an `(n, 3)` array) with `arm`, as
-/// `modik track` does: `mode` `newton` (to 1e-9 m at every sample, the
-/// reference), `closed-loop` or `open-loop` (one damped step per sample);
-/// from `start` (default: the arm's `q_start`); joint limits `enforce`d,
-/// `report`ed or `reject`ed; each step solved by the `svd` (the reference,
-/// with singular values in the diagnostics) or the `normal-equations`
-/// (about ten times faster, the same step; NaN singular values). The GIL is
-/// released while tracking.
+/// `modik track` does: `mode` `newton` (the default: to 1e-9 m at every
+/// sample, the reference), `closed-loop` or `open-loop` (one damped step
+/// per sample); from `start` (default: the arm's `q_start`); joint limits
+/// `enforce`d, `report`ed or `reject`ed; each step solved by the `svd`
+/// (the default and the reference, with singular values in the
+/// diagnostics) or the `normal-equations` (about ten times faster, the
+/// same step; NaN singular values). With `increments_from=(catalog,
+/// label)`, the paper's pipeline instead (`--increments-from`): the
+/// configuration follows the path by the simple-IK step and its motion is
+/// mapped onto the arm (one damped closed-loop step per sample; `mode` and
+/// `solver` do not apply); the track's `error` is then against the
+/// configuration's tool path moved to the arm's start, and
+/// `configuration_error` is the configuration's own error against `path`.
+/// The GIL is released while tracking.
 ///
 /// Raises `ValueError` for bad input and `TrackingError` (with the samples
-/// before it as `completed`) when a sample fails.
+/// before it as `completed`; `None` with `increments_from`) when a sample
+/// fails.
 #[pyfunction]
 #[pyo3(signature = (
-    arm, path, *, mode = "newton", start = None, limits = "enforce", solver = "svd"
+    arm, path, *, mode = None, start = None, limits = "enforce", solver = None,
+    increments_from = None
 ))]
+#[allow(clippy::too_many_arguments)]
 pub fn track(
     py: Python<'_>,
     arm: PyRef<'_, Arm>,
     path: PathArg<'_>,
-    mode: &str,
+    mode: Option<&str>,
     start: Option<Vector<'_>>,
     limits: &str,
-    solver: &str,
+    solver: Option<&str>,
+    increments_from: Option<(PyRef<'_, Catalog>, String)>,
 ) -> PyResult<Track> {
     let (path, _) = path.resolve()?;
     // The whole run is kept (and copied into arrays): one run in memory.
@@ -172,7 +198,32 @@ pub fn track(
             )));
         }
     };
-    let settings = match mode {
+    let chain = &arm.chain;
+    if let Some((catalog, label)) = increments_from {
+        for (name, given) in [("mode", mode), ("solver", solver)] {
+            if let Some(given) = given {
+                return Err(value_error(format!(
+                    "{name}='{given}' does not apply with increments_from (the mapping takes one damped closed-loop step per sample): leave {name} out"
+                )));
+            }
+        }
+        let mapping = ArmMapping {
+            limits,
+            ..ArmMapping::paper(start)
+        };
+        let pool = &catalog.pool;
+        let mapped = py.detach(|| map_configuration(pool, &label, &path, chain, &mapping));
+        return match mapped {
+            Ok(run) => Track::new(py, &run.trajectory, &run.task, Some(run.configuration_error_m)),
+            // The arm's task is not in the error, so `completed` is None.
+            Err(modik_search::Error::Mapping(error)) => Err(tracking_error(py, *error, None)?),
+            Err(error) => Err(value_error(format!(
+                "mapping {label} of {} onto the arm: {error}",
+                catalog.source
+            ))),
+        };
+    }
+    let settings = match mode.unwrap_or("newton") {
         "newton" => MappingSettings::reference(),
         "closed-loop" => MappingSettings::reference_closed_loop(),
         "open-loop" => MappingSettings::reference_open_loop(),
@@ -183,7 +234,7 @@ pub fn track(
         }
     }
     .with_limits(limits);
-    let settings = settings.with_solver(match solver {
+    let settings = settings.with_solver(match solver.unwrap_or("svd") {
         "svd" => StepSolver::Svd,
         "normal-equations" => StepSolver::NormalEquations,
         other => {
@@ -193,31 +244,42 @@ pub fn track(
         }
     });
     let task = Task::from_path(&path);
-    let chain = &arm.chain;
     let tracked = py.detach(|| modik_mapping::track(chain, &task, &start, &settings));
     match tracked {
-        Ok(trajectory) => Track::new(py, &trajectory, &task),
-        Err(modik_mapping::Error::SampleFailed {
-            sample,
-            error,
-            completed,
-        }) => {
-            let message = modik_mapping::Error::SampleFailed {
-                sample,
-                error,
-                completed: None,
-            }
-            .to_string();
-            let exception = TrackingError::new_err(message);
-            let value = exception.value(py);
-            value.setattr("sample", sample)?;
-            let completed = match completed {
-                Some(trajectory) => Some(Track::new(py, &trajectory, &task)?),
-                None => None,
-            };
-            value.setattr("completed", completed)?;
-            Err(exception)
-        }
-        Err(error) => Err(value_error(error)),
+        Ok(trajectory) => Track::new(py, &trajectory, &task, None),
+        Err(error) => Err(tracking_error(py, error, Some(&|t| Track::new(py, t, &task, None)))?),
     }
+}
+
+/// The Python exception of a tracking failure: `TrackingError` (with the
+/// `sample` and the samples before it as `completed`, made by `view`;
+/// without `view`, `None`) for a failed sample, else `ValueError`.
+fn tracking_error(
+    py: Python<'_>,
+    error: modik_mapping::Error,
+    view: Option<&dyn Fn(&Trajectory) -> PyResult<Track>>,
+) -> PyResult<PyErr> {
+    let modik_mapping::Error::SampleFailed {
+        sample,
+        error,
+        completed,
+    } = error
+    else {
+        return Ok(value_error(error));
+    };
+    let message = modik_mapping::Error::SampleFailed {
+        sample,
+        error,
+        completed: None,
+    }
+    .to_string();
+    let exception = TrackingError::new_err(message);
+    let value = exception.value(py);
+    value.setattr("sample", sample)?;
+    let completed = match (completed, view) {
+        (Some(trajectory), Some(view)) => Some(view(&trajectory)?),
+        _ => None,
+    };
+    value.setattr("completed", completed)?;
+    Ok(exception)
 }

@@ -7,10 +7,8 @@ use anyhow::{Context as _, Result};
 use modik_mapping::{
     Chain, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, track_each,
 };
-use modik_modular::{Catalog, Configuration, LabelStyle};
-use modik_path::Path;
 use modik_path::nalgebra::Point3;
-use modik_search::{ArmMapping, ArmRun, EvaluationSettings, Evaluator, Method, map_onto_arm};
+use modik_search::{ArmMapping, map_configuration};
 
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
@@ -67,6 +65,7 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         &chain,
         Sink::open(args.out.as_deref())?,
         args.plot.is_some(),
+        args.increments_from.is_some(),
     );
     let mut progress = Progress::new(path.point_count() as u64, "tracking", args.quiet);
     let (against, outcome) = match &args.increments_from {
@@ -79,18 +78,31 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                 limits,
                 ..ArmMapping::paper(start)
             };
-            let run = pipeline(&catalog, label, &path, &chain, &mapping).with_context(|| {
-                format!("mapping {label} of {catalog_source} on {path_source} onto {arm_source}")
-            })?;
+            let run =
+                map_configuration(&catalog, label, &path, &chain, &mapping).with_context(|| {
+                    format!(
+                        "mapping {label} of {catalog_source} on {path_source} onto {arm_source}"
+                    )
+                })?;
             for (k, step) in run.trajectory.steps().iter().enumerate() {
                 let sample = TrackedSample {
                     q: run.trajectory.joints(k),
                     achieved_m: run.trajectory.achieved_m()[k],
                     diagnostics: *step,
                 };
-                rows.write(&run.task, path.times(), sample)?;
+                rows.write_mapped(
+                    &run.task,
+                    path.times(),
+                    sample,
+                    run.configuration_error_m[k],
+                )?;
             }
-            let against = format!(" (against {label}'s tool path moved to the arm's start)");
+            let own = &rows.configuration;
+            let against = format!(
+                " (against {label}'s tool path moved to the arm's start; {label} itself follows {path_source} to mean {:.3e} m, max {:.3e} m)",
+                own.mean_error_m(),
+                own.max_error_m
+            );
             (against, Ok(()))
         }
         None => {
@@ -176,26 +188,6 @@ pub fn run(args: &TrackArgs) -> Result<()> {
     Ok(())
 }
 
-/// The paper's pipeline: `label` of `catalog` follows `path` by the
-/// simple-IK step (the path point as its tool, Table 4's placement), and its
-/// motion is mapped onto `arm` by `mapping`.
-fn pipeline(
-    catalog: &Catalog,
-    label: &str,
-    path: &Path,
-    arm: &Chain,
-    mapping: &ArmMapping,
-) -> Result<ArmRun> {
-    let configuration = Configuration::parse(catalog, label)?;
-    let settings = EvaluationSettings {
-        label_style: LabelStyle::Compact,
-        ..EvaluationSettings::simple_robot()
-    };
-    let evaluator = Evaluator::new(catalog, path, &settings)?;
-    let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
-    Ok(map_onto_arm(&followed, arm, mapping)?)
-}
-
 /// The CSV of `modik track`, written as the samples come: one row per
 /// sample with the diagnostics (from `sample` on), the sample's time, target
 /// and reached position, and the joint values.
@@ -204,6 +196,9 @@ struct Rows {
     /// The names after the diagnostics' own, written before the first row.
     header: Option<Vec<String>>,
     summary: Summary,
+    /// The configuration's own errors against the path, in a pipeline run
+    /// ([`Rows::write_mapped`]).
+    configuration: Summary,
     /// The samples kept for `--plot`.
     collected: Option<Collected>,
 }
@@ -228,6 +223,14 @@ struct Summary {
 }
 
 impl Summary {
+    /// Counts one sample of error `error_m`.
+    fn add(&mut self, error_m: f64, flagged: bool) {
+        self.samples += 1;
+        self.error_sum_m += error_m;
+        self.max_error_m = self.max_error_m.max(error_m);
+        self.flagged += usize::from(flagged);
+    }
+
     fn mean_error_m(&self) -> f64 {
         if self.samples == 0 {
             0.0
@@ -238,7 +241,10 @@ impl Summary {
 }
 
 impl Rows {
-    fn new(chain: &Chain, sink: Sink, collect: bool) -> Self {
+    /// Rows of `chain`'s samples; with `mapped`, each also carries the
+    /// error of the configuration the arm's motion comes from
+    /// (`configuration_error_m`).
+    fn new(chain: &Chain, sink: Sink, collect: bool, mapped: bool) -> Self {
         let mut header: Vec<String> = [
             "t",
             "target_x_m",
@@ -253,12 +259,16 @@ impl Rows {
         for joint in chain.joints() {
             header.push(format!("{}_{}", joint.name, joint.kind.unit()));
         }
+        if mapped {
+            header.push("configuration_error_m".to_owned());
+        }
         Self {
             writer: csv::WriterBuilder::new()
                 .has_headers(false)
                 .from_writer(sink),
             header: Some(header),
             summary: Summary::default(),
+            configuration: Summary::default(),
             collected: collect.then(Collected::default),
         }
     }
@@ -269,6 +279,29 @@ impl Rows {
         task: &Task,
         times: Option<&[f64]>,
         sample: TrackedSample<'_>,
+    ) -> Result<()> {
+        self.write_row(task, times, sample, None)
+    }
+
+    /// Writes one sample of a pipeline run, as [`Rows::write`], with the
+    /// configuration's own error against the path there.
+    fn write_mapped(
+        &mut self,
+        task: &Task,
+        times: Option<&[f64]>,
+        sample: TrackedSample<'_>,
+        configuration_error_m: f64,
+    ) -> Result<()> {
+        self.configuration.add(configuration_error_m, false);
+        self.write_row(task, times, sample, Some(configuration_error_m))
+    }
+
+    fn write_row(
+        &mut self,
+        task: &Task,
+        times: Option<&[f64]>,
+        sample: TrackedSample<'_>,
+        configuration_error_m: Option<f64>,
     ) -> Result<()> {
         let step = sample.diagnostics;
         let k = step.sample;
@@ -281,26 +314,25 @@ impl Rows {
         }
         let target = task.targets()[k].position_m;
         let achieved = sample.achieved_m;
-        self.writer
-            .serialize((
-                step,
-                times.map(|t| t[k]),
-                [target.x, target.y, target.z],
-                [achieved.x, achieved.y, achieved.z],
-                sample.q,
-            ))
-            .map_err(|e| self.error(e))?;
+        let row = (
+            step,
+            times.map(|t| t[k]),
+            [target.x, target.y, target.z],
+            [achieved.x, achieved.y, achieved.z],
+            sample.q,
+        );
+        match configuration_error_m {
+            Some(error_m) => self.writer.serialize((row, error_m)),
+            None => self.writer.serialize(row),
+        }
+        .map_err(|e| self.error(e))?;
         if let Some(collected) = &mut self.collected {
             collected.targets.push(target);
             collected.achieved.push(achieved);
             collected.errors.push(step.position_error_m);
             collected.q.extend_from_slice(sample.q);
         }
-        let summary = &mut self.summary;
-        summary.samples += 1;
-        summary.error_sum_m += step.position_error_m;
-        summary.max_error_m = summary.max_error_m.max(step.position_error_m);
-        summary.flagged += usize::from(step.is_flagged());
+        self.summary.add(step.position_error_m, step.is_flagged());
         Ok(())
     }
 

@@ -555,6 +555,46 @@ fn track_maps_a_configuration_s_increments_onto_the_arm() {
         "{}",
         stderr(&output)
     );
+    // Both errors are reported: the arm's against the configuration's tool
+    // path, and the configuration's own against the path, in the CSV's
+    // last column and the summary line. (1234) follows the arm sinusoid to
+    // round-off; (14) has no joint for the path's third dimension and
+    // misses it by about 25 cm, which the arm's error does not show.
+    for (label, own_max_m) in [("(1234)", 0.0..1e-9), ("(14)", 0.2..0.3)] {
+        let output = modik(
+            &dir,
+            &[
+                "track",
+                "--increments-from",
+                label,
+                "--dt",
+                "0.01",
+                "-o",
+                "own.csv",
+            ],
+        );
+        assert_success(&output);
+        let text = std::fs::read_to_string(dir.join("own.csv")).unwrap();
+        let header = text.lines().next().unwrap();
+        assert!(header.ends_with(",configuration_error_m"), "{header}");
+        let own: Vec<f64> = text
+            .lines()
+            .skip(1)
+            .map(|line| line.rsplit(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(own.len(), 105);
+        let max = own.iter().copied().fold(0.0, f64::max);
+        let mean = own.iter().sum::<f64>() / own.len() as f64;
+        assert!(own_max_m.contains(&max), "{label}: own max error {max} m");
+        let summary = format!(
+            "{label} itself follows arm-sinusoid at dt = 0.01 to mean {mean:.3e} m, max {max:.3e} m"
+        );
+        assert!(
+            stderr(&output).contains(&summary),
+            "{summary}\n{}",
+            stderr(&output)
+        );
+    }
     // A configuration without the rotary module has no turns to map.
     let output = modik(
         &dir,

@@ -26,7 +26,7 @@ pub use evaluate::{
     Evaluation, EvaluationSettings, Evaluator, FOLLOW_TOL_M, FollowMethod, Followed, Method,
     Metrics, START_RUNS, evaluate,
 };
-pub use pipeline::{ArmMapping, ArmRun, arm_task, map_onto_arm};
+pub use pipeline::{ArmMapping, ArmRun, arm_task, map_configuration, map_onto_arm};
 pub use search::{
     DEFAULT_TOP, KEEP_ALL_UP_TO, MAX_CONFIGURATIONS, Ranked, Ranking, SearchProgress,
     SearchSettings, Shard, ShardRanking, Verify, default_top, merge, search, search_shard,

@@ -6,12 +6,13 @@ use modik_geometry::{Chain, JointKind};
 use modik_mapping::{
     LimitPolicy, MappingSettings, SecondaryObjective, StepSettings, Task, Trajectory, track,
 };
-use modik_modular::ModuleKind;
+use modik_modular::{Catalog, Configuration, ModuleKind};
+use modik_path::Path;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::evaluate::Followed;
+use crate::evaluate::{EvaluationSettings, Evaluator, Followed, Method};
 
 /// How a configuration's motion is mapped onto an arm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -133,6 +134,11 @@ pub struct ArmRun {
     pub task: Task,
     /// The arm's joint trajectory with its per-sample diagnostics.
     pub trajectory: Trajectory,
+    /// The configuration's own error against its path at each sample, m:
+    /// how far the motion the arm copies is from the path (the arm's
+    /// errors in [`ArmRun::trajectory`] are against the configuration's
+    /// tool path, moved to the arm's start).
+    pub configuration_error_m: Vec<f64>,
 }
 
 /// The configuration's motion mapped onto `arm` ([`arm_task`]), tracked by
@@ -145,5 +151,36 @@ pub fn map_onto_arm(followed: &Followed, arm: &Chain, mapping: &ArmMapping) -> R
     let task = arm_task(followed, arm, mapping)?;
     let trajectory = track(arm, &task, &mapping.q_start, &mapping.config())
         .map_err(|error| Error::Mapping(Box::new(error)))?;
-    Ok(ArmRun { task, trajectory })
+    Ok(ArmRun {
+        task,
+        trajectory,
+        configuration_error_m: followed.run.error.per_sample_m.clone(),
+    })
+}
+
+/// The paper's pipeline from a label (`modik track --increments-from`,
+/// Python's `track(..., increments_from=...)`): `label` of `catalog`
+/// follows `path` by the simple-IK step with the path point as its tool
+/// (Table 4's settings, [`EvaluationSettings::simple_robot`]), and its
+/// motion is mapped onto `arm` ([`map_onto_arm`]).
+///
+/// # Errors
+/// [`Error::Configuration`] for a label the catalog does not spell, those of
+/// [`Evaluator::new`] and [`Evaluator::follow`] (a configuration the
+/// simple-IK step does not apply to), and those of [`map_onto_arm`].
+pub fn map_configuration(
+    catalog: &Catalog,
+    label: &str,
+    path: &Path,
+    arm: &Chain,
+    mapping: &ArmMapping,
+) -> Result<ArmRun> {
+    let configuration =
+        Configuration::parse(catalog, label).map_err(|error| Error::Configuration {
+            label: label.to_owned(),
+            error: Box::new(error),
+        })?;
+    let evaluator = Evaluator::new(catalog, path, &EvaluationSettings::simple_robot())?;
+    let followed = evaluator.follow(&configuration, Some(Method::SimpleIk))?;
+    map_onto_arm(&followed, arm, mapping)
 }
