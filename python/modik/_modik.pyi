@@ -131,7 +131,7 @@ def track(
     path: Union[Path, ArrayLike],
     *,
     mode: Optional[Mode] = None,
-    start: Optional[ArrayLike] = None,
+    start: Union[ArrayLike, Literal["free"], None] = None,
     limits: Limits = "enforce",
     solver: Optional[Literal["svd", "normal-equations"]] = None,
     increments_from: Optional[Tuple[Catalog, str]] = None,

@@ -1,11 +1,12 @@
 //! `modik.track`: an arm's joint trajectory along a path.
 
-use modik_mapping::{LimitPolicy, MappingSettings, StepDiagnostics, StepSolver, Task, Trajectory};
+use modik_mapping::{
+    LimitPolicy, MappingSettings, StepDiagnostics, StepSolver, Task, Trajectory, track_free,
+};
+use modik_search::{ArmMapping, FOLLOW_TOL_M, map_configuration};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-use modik_search::{ArmMapping, map_configuration};
 
 use crate::TrackingError;
 use crate::arm::Arm;
@@ -145,10 +146,22 @@ impl Track {
     }
 }
 
+/// `start` of `track`: a name (`"free"`) or joint values.
+#[derive(FromPyObject)]
+pub enum StartArg<'py> {
+    /// `"free"`.
+    Named(String),
+    /// Joint values (rad or m).
+    Values(Vector<'py>),
+}
+
 /// Tracks `path` (a `Path` or an `(n, 3)` array) with `arm`, as
 /// `modik track` does: `mode` `newton` (the default: to 1e-9 m at every
 /// sample, the reference), `closed-loop` or `open-loop` (one damped step
-/// per sample); from `start` (default: the arm's `q_start`); joint limits
+/// per sample); from `start` (default: the arm's `q_start`), or from a free
+/// start (`start="free"`: the first sample solved from seeds over the joint
+/// box, the path tracked from each distinct solution until a run follows it
+/// within 1e-6 m, `--start free`, SPEC §6.1); joint limits
 /// `enforce`d, `report`ed or `reject`ed; each step solved by the `svd`
 /// (the default and the reference, with singular values in the
 /// diagnostics) or the `normal-equations` (about ten times faster, the
@@ -175,7 +188,7 @@ pub fn track(
     arm: PyRef<'_, Arm>,
     path: PathArg<'_>,
     mode: Option<&str>,
-    start: Option<Vector<'_>>,
+    start: Option<StartArg<'_>>,
     limits: &str,
     solver: Option<&str>,
     increments_from: Option<(PyRef<'_, Catalog>, String)>,
@@ -184,9 +197,16 @@ pub fn track(
     // The whole run is kept (and copied into arrays): one run in memory.
     modik_path::check_points_fit(path.point_count(), 1, arm.chain.dof())
         .map_err(|e| value_error(format!("path: {e}")))?;
+    // `None`: a free start.
     let start = match start {
-        Some(q) => arm.joint_values(&q, "start")?,
-        None => arm.q_start.clone(),
+        None => Some(arm.q_start.clone()),
+        Some(StartArg::Named(name)) if name == "free" => None,
+        Some(StartArg::Named(other)) => {
+            return Err(value_error(format!(
+                "start: unknown '{other}' (expected 'free' or joint values)"
+            )));
+        }
+        Some(StartArg::Values(q)) => Some(arm.joint_values(&q, "start")?),
     };
     let limits = match limits {
         "enforce" => LimitPolicy::Enforce,
@@ -207,6 +227,11 @@ pub fn track(
                 )));
             }
         }
+        let Some(start) = start else {
+            return Err(value_error(
+                "start='free' does not apply with increments_from (the configuration's tool path is moved to the arm's start): give joint values",
+            ));
+        };
         let mapping = ArmMapping {
             limits,
             ..ArmMapping::paper(start)
@@ -214,7 +239,12 @@ pub fn track(
         let pool = &catalog.pool;
         let mapped = py.detach(|| map_configuration(pool, &label, &path, chain, &mapping));
         return match mapped {
-            Ok(run) => Track::new(py, &run.trajectory, &run.task, Some(run.configuration_error_m)),
+            Ok(run) => Track::new(
+                py,
+                &run.trajectory,
+                &run.task,
+                Some(run.configuration_error_m),
+            ),
             // The arm's task is not in the error, so `completed` is None.
             Err(modik_search::Error::Mapping(error)) => Err(tracking_error(py, *error, None)?),
             Err(error) => Err(value_error(format!(
@@ -244,12 +274,22 @@ pub fn track(
         }
     });
     let task = Task::from_path(&path);
-    let tracked = py.detach(|| modik_mapping::track(chain, &task, &start, &settings));
+    let tracked = py.detach(|| match &start {
+        Some(q) => modik_mapping::track(chain, &task, q, &settings),
+        None => track_free(chain, &task, &settings, FOLLOW_TOL_M).map(|run| run.trajectory),
+    });
     match tracked {
         Ok(trajectory) => Track::new(py, &trajectory, &task, None),
-        Err(error) => Err(tracking_error(py, error, Some(&|t| Track::new(py, t, &task, None)))?),
+        Err(error) => Err(tracking_error(
+            py,
+            error,
+            Some(&|t| Track::new(py, t, &task, None)),
+        )?),
     }
 }
+
+/// The Python view of a completed part of a run.
+type TrackView<'a> = &'a dyn Fn(&Trajectory) -> PyResult<Track>;
 
 /// The Python exception of a tracking failure: `TrackingError` (with the
 /// `sample` and the samples before it as `completed`, made by `view`;
@@ -257,7 +297,7 @@ pub fn track(
 fn tracking_error(
     py: Python<'_>,
     error: modik_mapping::Error,
-    view: Option<&dyn Fn(&Trajectory) -> PyResult<Track>>,
+    view: Option<TrackView<'_>>,
 ) -> PyResult<PyErr> {
     let modik_mapping::Error::SampleFailed {
         sample,

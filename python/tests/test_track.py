@@ -117,3 +117,51 @@ def test_a_timor_assembly_tracks_the_path_it_draws(cli, tmp_path):
         modik.Arm.from_timor(database, "1-21-9-101")
     with pytest.raises(ValueError, match="pool-10.toml"):
         modik.Arm.from_timor(REPO / "catalogs" / "pool-10.toml", "1-21")
+
+
+def test_a_free_start_follows_where_the_default_start_cannot(cli, tmp_path):
+    from conftest import REPO
+
+    database = REPO / "crates" / "modik-timor" / "tests" / "data" / "timor" / "IMPROV" / "modules.json"
+    committed = REPO / "crates" / "modik-cli" / "tests" / "data" / "improv-path.csv"
+    arm = modik.Arm.from_timor(database, "1-21-4-21-5-23-101")
+    path = modik.Path(np.loadtxt(committed, delimiter=",", skiprows=3))
+    # All joints at zero stretch the arm straight up: Newton's first step
+    # is rank-deficient there.
+    with pytest.raises(modik.TrackingError):
+        modik.track(arm, path)
+    tracked = modik.track(arm, path, start="free")
+    assert tracked.error.max() < 1e-9
+    run_cli(cli, "track", str(database), "--assembly", "1-21-4-21-5-23-101", "--path",
+            str(committed), "--start", "free", "-o", "q.csv", "-q", cwd=tmp_path)
+    with open(tmp_path / "q.csv") as file:
+        rows = list(csv.DictReader(file))
+    names = [name for name in rows[0] if name.endswith("_rad")]
+    assert np.array_equal(tracked.q, [[float(row[name]) for name in names] for row in rows])
+    with pytest.raises(ValueError, match="start: unknown 'lower'"):
+        modik.track(arm, path, start="lower")
+
+
+def test_increments_from_reports_the_configuration_s_own_error(cli, tmp_path):
+    arm = modik.Arm.builtin("arm")
+    path = modik.Path.curve("arm-sinusoid", dt=0.01)
+    catalog = modik.Catalog.builtin("simple-robot")
+    tracked = modik.track(arm, path, increments_from=(catalog, "(14)"))
+    assert tracked.configuration_error.shape == (len(path),)
+    run_cli(cli, "track", "--increments-from", "(14)", "--dt", "0.01", "-o", "q.csv", "-q",
+            cwd=tmp_path)
+    with open(tmp_path / "q.csv") as file:
+        rows = list(csv.DictReader(file))
+    own = np.array([float(row["configuration_error_m"]) for row in rows])
+    assert np.array_equal(tracked.configuration_error, own)
+    assert np.array_equal(tracked.error, [float(row["position_error_m"]) for row in rows])
+    # (14) has no joint for the path's third dimension: it misses the path
+    # by about 25 cm, while the arm follows (14)'s own tool path closely.
+    assert 0.2 < own.max() < 0.3 and tracked.error.max() < 0.02
+    assert modik.track(arm, path).configuration_error is None
+    with pytest.raises(ValueError, match="mode='newton' does not apply with increments_from"):
+        modik.track(arm, path, mode="newton", increments_from=(catalog, "(14)"))
+    with pytest.raises(ValueError, match="start='free' does not apply"):
+        modik.track(arm, path, start="free", increments_from=(catalog, "(14)"))
+    with pytest.raises(ValueError, match="no rotary_zx module"):
+        modik.track(arm, path, increments_from=(catalog, "(123)"))

@@ -49,6 +49,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 14] = [
             "modik-path",
             "modik-plot",
             "modik-search",
+            "modik-timor",
             "modik-urdf",
             "modik-view",
         ],
@@ -61,6 +62,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 14] = [
             "modik-modular",
             "modik-path",
             "modik-search",
+            "modik-urdf",
         ],
     ),
     (

@@ -73,7 +73,7 @@ pub struct ViewArgs {
     pub placement: PlacementName,
     /// Where joints start: `free`, `lower` or `middle` of their ranges (a
     /// configuration; default free, as `rank`), or values, comma-separated
-    /// (rad or m; an arm's default is `track`'s).
+    /// (rad or m); an arm takes `free` or values, by default `track`'s.
     #[arg(long, value_name = "START", allow_hyphen_values = true)]
     pub start: Option<String>,
     /// The URDF link an arm's chain starts at (default: the root link).
@@ -386,15 +386,13 @@ pub struct TrackArgs {
     /// How each sample is reached (default: newton).
     #[arg(long, value_enum)]
     pub mode: Option<ModeName>,
-    /// Start joint values, comma-separated (rad or m; default: the paper's
-    /// start for the built-in arm on its task path, else all zero).
-    #[arg(
-        long,
-        value_name = "Q",
-        value_delimiter = ',',
-        allow_hyphen_values = true
-    )]
-    pub start: Option<Vec<f64>>,
+    /// Where joints start: values, comma-separated (rad or m; default: the
+    /// paper's start for the built-in arm on its task path, else all zero),
+    /// or `free`: the first sample solved from seeds over the joint box and
+    /// the path tracked from each distinct solution until a run follows it
+    /// (SPEC §6.1).
+    #[arg(long, value_name = "START", allow_hyphen_values = true)]
+    pub start: Option<String>,
     /// Write the CSV here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,

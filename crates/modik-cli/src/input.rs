@@ -64,16 +64,48 @@ pub struct ArmInput {
     pub source: String,
 }
 
+/// Where an arm's run starts (`--start` of `track` and `view`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArmStart {
+    /// Solved from seeds over the joint box (`modik_mapping::track_free`,
+    /// SPEC §6.1).
+    Free,
+    /// These joint values.
+    Values(Vec<f64>),
+}
+
 impl ArmInput {
-    /// The joint values a run starts from: those `given`, else the paper's
-    /// start for the built-in arm, else all zero.
-    pub fn start(&self, given: Option<&[f64]>) -> Vec<f64> {
-        match given {
-            Some(values) => values.to_vec(),
-            None if self.built_in => PAPER_ARM_Q_START.to_vec(),
-            None => vec![0.0; self.chain.dof()],
-        }
+    /// Where a run starts: `free` or the joint values `given`
+    /// (comma-separated), else the paper's start for the built-in arm,
+    /// else all zero.
+    ///
+    /// # Errors
+    /// A value that is not a number, naming it.
+    pub fn start(&self, given: Option<&str>) -> Result<ArmStart> {
+        Ok(match given {
+            Some("free") => ArmStart::Free,
+            Some(values) => ArmStart::Values(parse_values(values, "free")?),
+            None if self.built_in => ArmStart::Values(PAPER_ARM_Q_START.to_vec()),
+            None => ArmStart::Values(vec![0.0; self.chain.dof()]),
+        })
     }
+}
+
+/// Comma-separated joint values of `--start`, whose other choices are
+/// `names`.
+///
+/// # Errors
+/// A value that is not a number, naming it and the choices.
+pub fn parse_values(text: &str, names: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|value| {
+            value.trim().parse::<f64>().map_err(|_| {
+                anyhow::anyhow!(
+                    "--start: '{value}' is not a number (expected {names} or comma-separated joint values)"
+                )
+            })
+        })
+        .collect()
 }
 
 /// A path and where it comes from.

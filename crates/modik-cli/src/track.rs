@@ -5,15 +5,17 @@ use std::ops::ControlFlow;
 
 use anyhow::{Context as _, Result};
 use modik_mapping::{
-    Chain, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, track_each,
+    Chain, FreeRun, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, Trajectory,
+    track_each, track_free,
 };
 use modik_path::nalgebra::Point3;
-use modik_search::{ArmMapping, map_configuration};
+use modik_search::{ArmMapping, FOLLOW_TOL_M, map_configuration};
 
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
 use crate::input::{
-    ArmChoice, ArmInput, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
+    ArmChoice, ArmInput, ArmStart, CatalogInput, PathInput, PointLimit, load_arm, load_catalog,
+    load_path,
 };
 use crate::output::Sink;
 use crate::progress::Progress;
@@ -38,7 +40,7 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         assembly: args.assembly.as_deref(),
     };
     let arm = load_arm(args.arm.as_deref(), choice)?;
-    let start = arm.start(args.start.as_deref());
+    let start = arm.start(args.start.as_deref())?;
     let ArmInput {
         chain,
         source: arm_source,
@@ -74,6 +76,11 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                 catalog,
                 source: catalog_source,
             } = load_catalog(args.catalog.as_deref())?;
+            let ArmStart::Values(start) = start else {
+                anyhow::bail!(
+                    "--start free does not apply with --increments-from (the configuration's tool path is moved to the arm's start): give the start's joint values, or leave --start out"
+                );
+            };
             let mapping = ArmMapping {
                 limits,
                 ..ArmMapping::paper(start)
@@ -117,28 +124,62 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                 SolverName::NormalEquations => StepSolver::NormalEquations,
             });
             let task = Task::from_path(&path);
-            let mut written = Ok(());
-            let tracked = track_each(&chain, &task, &start, &settings, &mut |sample| {
-                progress.set(sample.diagnostics.sample as u64 + 1);
-                written = rows.write(&task, path.times(), sample);
-                if written.is_ok() {
-                    ControlFlow::Continue(())
-                } else {
-                    ControlFlow::Break(())
-                }
-            });
-            written?;
             let context = format!("tracking {path_source} with {arm_source}");
+            let (tracked, free) = match start {
+                ArmStart::Values(q) => {
+                    let mut written = Ok(());
+                    let tracked = track_each(&chain, &task, &q, &settings, &mut |sample| {
+                        progress.set(sample.diagnostics.sample as u64 + 1);
+                        written = rows.write(&task, path.times(), sample);
+                        if written.is_ok() {
+                            ControlFlow::Continue(())
+                        } else {
+                            ControlFlow::Break(())
+                        }
+                    });
+                    written?;
+                    (tracked.map(|_| ()), String::new())
+                }
+                // The runs from each start are kept whole, and the one
+                // that stands is written.
+                ArmStart::Free => match track_free(&chain, &task, &settings, FOLLOW_TOL_M) {
+                    Ok(run) => {
+                        rows.write_all(&task, path.times(), &run.trajectory)?;
+                        (Ok(()), free_start_note(&run))
+                    }
+                    Err(modik_mapping::Error::SampleFailed {
+                        sample,
+                        error,
+                        completed,
+                    }) => {
+                        if let Some(completed) = &completed {
+                            rows.write_all(&task, path.times(), completed)?;
+                        }
+                        let failed = modik_mapping::Error::SampleFailed {
+                            sample,
+                            error,
+                            completed: None,
+                        };
+                        (
+                            Err(failed),
+                            format!(
+                                " (free start: no start solution tried follows the path within {FOLLOW_TOL_M:e} m; the run from the middle of the ranges)"
+                            ),
+                        )
+                    }
+                    Err(error) => (Err(error), String::new()),
+                },
+            };
             let outcome = match tracked {
-                Ok(_) => Ok(()),
+                Ok(()) => Ok(()),
                 // The samples before a failed one are written below.
                 Err(error @ modik_mapping::Error::SampleFailed { .. }) => {
-                    Err(anyhow::Error::new(error).context(context))
+                    Err(anyhow::Error::new(error).context(format!("{context}{free}")))
                 }
                 // A setup error: nothing was tracked, and nothing is written.
                 Err(error) => return Err(anyhow::Error::new(error).context(context)),
             };
-            (String::new(), outcome)
+            (free, outcome)
         }
     };
     progress.finish();
@@ -186,6 +227,23 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         summary.flagged
     );
     Ok(())
+}
+
+/// What the summary line says of a free start's run.
+fn free_start_note(run: &FreeRun) -> String {
+    let q: Vec<String> = run.start.iter().map(|v| format!("{v:.6}")).collect();
+    if run.follows {
+        format!(
+            " (free start: start {} of those tried follows the path, from q = [{}])",
+            run.runs,
+            q.join(", ")
+        )
+    } else {
+        format!(
+            " (free start: none of the {} starts tried follows the path within {FOLLOW_TOL_M:e} m; the run from the middle of the ranges)",
+            run.runs
+        )
+    }
 }
 
 /// The CSV of `modik track`, written as the samples come: one row per
@@ -281,6 +339,24 @@ impl Rows {
         sample: TrackedSample<'_>,
     ) -> Result<()> {
         self.write_row(task, times, sample, None)
+    }
+
+    /// Writes every sample of `trajectory`, which tracked `task`.
+    fn write_all(
+        &mut self,
+        task: &Task,
+        times: Option<&[f64]>,
+        trajectory: &Trajectory,
+    ) -> Result<()> {
+        for (k, step) in trajectory.steps().iter().enumerate() {
+            let sample = TrackedSample {
+                q: trajectory.joints(k),
+                achieved_m: trajectory.achieved_m()[k],
+                diagnostics: *step,
+            };
+            self.write(task, times, sample)?;
+        }
+        Ok(())
     }
 
     /// Writes one sample of a pipeline run, as [`Rows::write`], with the

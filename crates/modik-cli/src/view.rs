@@ -2,18 +2,19 @@
 //! self-contained HTML page (the modik-view crate writes it).
 
 use anyhow::{Context as _, Result};
-use modik_mapping::{LimitPolicy, MappingSettings, Task, track};
+use modik_mapping::{LimitPolicy, MappingSettings, Task, track, track_free};
 use modik_modular::{Configuration, JointStart};
 use modik_path::nalgebra::Point3;
 use std::path::Path as FsPath;
 
-use modik_search::{EvaluationSettings, Evaluator, Ranking, RankingInputs};
+use modik_search::{EvaluationSettings, Evaluator, FOLLOW_TOL_M, Ranking, RankingInputs};
 use modik_view::{PanelRow, Run, Sources, configuration_page, page};
 
 use crate::atomic::{check_outputs, present, write_atomically};
 use crate::cli::{CurveName, ViewArgs};
 use crate::input::{
-    ArmChoice, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
+    ArmChoice, ArmStart, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
+    parse_values,
 };
 
 /// Runs `modik view`.
@@ -59,7 +60,7 @@ fn configuration(args: &ViewArgs, label: &str) -> Result<(String, String)> {
         None | Some("free") => JointStart::Free,
         Some("lower") => JointStart::Lower,
         Some("middle") => JointStart::Middle,
-        Some(values) => JointStart::Values(parse_values(values)?),
+        Some(values) => JointStart::Values(parse_values(values, "free, lower, middle")?),
     };
     let settings = EvaluationSettings {
         method: args.method.follow_method(),
@@ -88,8 +89,7 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
         assembly: args.assembly.as_deref(),
     };
     let arm = load_arm(args.file.as_deref(), choice)?;
-    let given = args.start.as_deref().map(parse_values).transpose()?;
-    let start = arm.start(given.as_deref());
+    let start = arm.start(args.start.as_deref())?;
     let (chain, arm_source) = (&arm.chain, &arm.source);
     let PathInput {
         path,
@@ -105,7 +105,13 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
     let settings = MappingSettings::reference().with_limits(LimitPolicy::Enforce);
     let task = Task::from_path(&path);
     let context = || format!("tracking {path_source} with {arm_source}");
-    let trajectory = track(chain, &task, &start, &settings).with_context(context)?;
+    let trajectory = match start {
+        ArmStart::Values(q) => track(chain, &task, &q, &settings),
+        ArmStart::Free => {
+            track_free(chain, &task, &settings, FOLLOW_TOL_M).map(|run| run.trajectory)
+        }
+    }
+    .with_context(context)?;
     let summary = trajectory.summary();
     let targets: Vec<Point3<f64>> = task.targets().iter().map(|t| t.position_m).collect();
     let joint_values: Vec<f64> = trajectory.joint_rows().flatten().copied().collect();
@@ -172,17 +178,4 @@ pub fn write_best(ranking: &Ranking, inputs: &RankingInputs<'_>, file: &FsPath) 
     let html = configuration_page(&evaluator, &best.evaluation.configuration, sources)
         .with_context(|| format!("--view: {}", best.evaluation.label))?;
     write_atomically(file, html.as_bytes())
-}
-
-/// Comma-separated joint values of `--start`.
-fn parse_values(text: &str) -> Result<Vec<f64>> {
-    text.split(',')
-        .map(|value| {
-            value.trim().parse::<f64>().map_err(|_| {
-                anyhow::anyhow!(
-                    "--start: '{value}' is not a number (expected lower, middle or comma-separated joint values)"
-                )
-            })
-        })
-        .collect()
 }

@@ -202,6 +202,42 @@ fn a_timor_assembly_is_an_arm_that_tracks_its_own_path() {
             .unwrap();
         assert!(max <= 1e-9, "{summary}");
     }
+    // From its default start (every joint at zero, stretched straight up)
+    // the arm cannot take Newton's first step; from a free start it
+    // follows the path, from a start solution of its own.
+    let arm = ["track", improv, "--assembly", "1-21-4-21-5-23-101"];
+    let output = modik(&dir, &[&arm[..], &["--path", "path.csv"]].concat());
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert!(stderr(&output).contains("sample 0:"), "{}", stderr(&output));
+    let output = modik(
+        &dir,
+        &[
+            &arm[..],
+            &["--path", "path.csv", "--start", "free", "-o", "q.csv"],
+        ]
+        .concat(),
+    );
+    assert_success(&output);
+    let summary = stderr(&output);
+    assert!(summary.contains("(free start: start "), "{summary}");
+    let max: f64 = summary
+        .split("max ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(max <= 1e-9, "{summary}");
+    assert_bad_input(
+        &dir,
+        &[&arm[..], &["--path", "path.csv", "--start", "lower"]].concat(),
+        &["--start: 'lower' is not a number (expected free or comma-separated"],
+    );
+    assert_bad_input(
+        &dir,
+        &["track", "--increments-from", "(1234)", "--start", "free"],
+        &["--start free does not apply with --increments-from"],
+    );
     let toml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../catalogs/pool-10.toml");
     let toml = toml.to_str().unwrap();
     assert_bad_input(

@@ -135,6 +135,12 @@ pub enum Error {
         /// The length given.
         found: usize,
     },
+    /// A free start was asked of a task with angle-sum rows: the seeds
+    /// solve the first target's position only.
+    #[error(
+        "a free start solves the first target's position only, and this task has angle-sum rows: give the start joint values"
+    )]
+    FreeStartWithAngleSums,
     /// A setting is out of its valid range.
     #[error("invalid setting {what} = {value}")]
     InvalidSetting {

@@ -4,6 +4,7 @@ mod arm;
 mod closest;
 mod curves;
 mod error;
+mod free_start;
 mod objective;
 mod settings;
 mod solve;
@@ -24,6 +25,9 @@ pub use closest::{
 };
 pub use curves::{NamedCurve, UnknownCurve};
 pub use error::{Error, Result};
+pub use free_start::{
+    FreeRun, SAME_START, START_RUNS, StartSolutions, follows, same_start, track_free,
+};
 pub use objective::SecondaryObjective;
 pub use settings::{LimitPolicy, MappingSettings, NewtonSettings, StepSolver, TrackingMode};
 pub use solve::{Solution, StepReport, solve};

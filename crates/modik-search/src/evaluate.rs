@@ -4,7 +4,7 @@
 use std::ops::ControlFlow;
 
 use modik_mapping::{
-    ClosestSettings, ClosestTrack, start_seeds, track_closest, track_closest_while,
+    ClosestSettings, ClosestTrack, StartSolutions, start_seeds, track_closest_while,
 };
 use modik_modular::{
     Aim, BranchRule, Catalog, Configuration, ConfigurationRun, JointStart, JointTrajectory,
@@ -818,7 +818,8 @@ impl<'a> Evaluator<'a> {
     /// follows the path, the first sample is solved again from the next
     /// seed of [`start_seeds`] and, where that gives joint values none of
     /// the runs so far started from, the path is tracked from them, up to
-    /// [`START_RUNS`] runs. The first run that follows the path stands;
+    /// [`modik_mapping::START_RUNS`] runs ([`StartSolutions`]). The first
+    /// run that follows the path stands;
     /// where none does, the run from the middle. Under a limit the choice
     /// is the same: a run the limit rules out while every sample so far is
     /// within the tolerance goes on until one is not (so that whether it
@@ -847,23 +848,13 @@ impl<'a> Evaluator<'a> {
             return Ok(first);
         };
         let dimensions = seed_dimensions(robot, &self.identities);
-        let mut started = vec![first.0.joints(0).to_vec()];
-        for seed in start_seeds(&placed.chain, &dimensions).into_iter().skip(1) {
-            if started.len() == START_RUNS {
-                break;
-            }
-            let solved =
-                track_closest(&placed.chain, &[*target], &seed, &self.tracker).map_err(wrap)?;
-            let q = solved.joints(0);
-            if started
-                .iter()
-                .any(|other| same_start(&placed.chain, other, q))
-            {
-                continue;
-            }
-            started.push(q.to_vec());
+        let seeds = start_seeds(&placed.chain, &dimensions).into_iter().skip(1);
+        let mut starts =
+            StartSolutions::new(&placed.chain, *target, seeds.collect(), &self.tracker);
+        starts.exclude(first.0.joints(0));
+        for q in starts {
             let run = self
-                .track_from(robot, placed, q, limit, free)
+                .track_from(robot, placed, &q.map_err(wrap)?, limit, free)
                 .map_err(wrap)?;
             if self.follows(&run.0, placed) {
                 return Ok(run);
@@ -1040,31 +1031,6 @@ pub fn evaluate(
     settings: &EvaluationSettings,
 ) -> Result<Evaluation> {
     Evaluator::new(catalog, path, settings)?.evaluate(configuration)
-}
-
-/// Most runs of the exact tracker from a free start (SPEC §6.1): the run
-/// from the middle of the ranges and those from the first seeds that solve
-/// the first sample at joint values of their own.
-pub const START_RUNS: usize = 6;
-
-/// Largest difference of two start solutions, relative to each joint's
-/// scale (its half-range, 1 m or 1 rad without one), at which they count as
-/// one: the tracker converges a first sample to 1 nm, so solutions of one
-/// branch agree far closer than this.
-const SAME_START: f64 = 1e-6;
-
-/// Whether two start solutions of `chain` count as one ([`SAME_START`]).
-fn same_start(chain: &modik_mapping::Chain, a: &[f64], b: &[f64]) -> bool {
-    chain
-        .joints()
-        .iter()
-        .zip(a.iter().zip(b))
-        .all(|(joint, (x, y))| {
-            let scale = joint
-                .limits
-                .map_or(1.0, |l| (0.5 * l.span()).max(f64::MIN_POSITIVE));
-            (x - y).abs() <= SAME_START * scale
-        })
 }
 
 /// The sequence dimension of each of `robot`'s joints for [`start_seeds`]:

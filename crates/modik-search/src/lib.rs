@@ -24,7 +24,7 @@ pub use document::{
 pub use error::{Error, Result};
 pub use evaluate::{
     Evaluation, EvaluationSettings, Evaluator, FOLLOW_TOL_M, FollowMethod, Followed, Method,
-    Metrics, START_RUNS, evaluate,
+    Metrics, evaluate,
 };
 pub use pipeline::{ArmMapping, ArmRun, arm_task, map_configuration, map_onto_arm};
 pub use search::{

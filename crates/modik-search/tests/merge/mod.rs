@@ -177,18 +177,21 @@ fn results_beyond_the_pool_or_repeated_are_refused() {
     assert_refused(parts, None, &["part-1.json", &index, "twice"]);
 }
 
+/// A forged field of a part: its name, and how it is forged.
+type Forgery<T> = (&'static str, fn(&mut T));
+
 /// Numbers outside what they can be (a negative cost or error, a fraction
 /// above 1) are refused naming the field and the value.
 #[test]
 fn numbers_outside_their_domain_are_refused() {
-    let forgeries: [(&str, &str, fn(&mut Metrics)); 5] = [
-        ("cost", "-1", |m| m.cost = -1.0),
-        ("actuation", "-1", |m| m.cost_terms.actuation = -1.0),
-        ("mean error", "-5", |m| m.mean_error_m = -5.0),
-        ("max error", "-5", |m| m.max_error_m = -5.0),
-        ("fraction followed", "1.5", |m| m.fraction_followed = 1.5),
+    let forgeries: [(&str, Forgery<Metrics>); 5] = [
+        ("-1", ("cost", |m| m.cost = -1.0)),
+        ("-1", ("actuation", |m| m.cost_terms.actuation = -1.0)),
+        ("-5", ("mean error", |m| m.mean_error_m = -5.0)),
+        ("-5", ("max error", |m| m.max_error_m = -5.0)),
+        ("1.5", ("fraction followed", |m| m.fraction_followed = 1.5)),
     ];
-    for (field, value, forge) in forgeries {
+    for (value, (field, forge)) in forgeries {
         let mut parts = simple_parts(&SearchSettings::simple_robot());
         let result = &mut parts[1].1.part.results[3];
         forge(&mut result.screen);
@@ -205,7 +208,7 @@ fn numbers_outside_their_domain_are_refused() {
 /// give is refused.
 #[test]
 fn labels_come_from_the_configurations() {
-    let forgeries: [(&str, fn(&mut modik_search::Evaluation)); 3] = [
+    let forgeries: [Forgery<modik_search::Evaluation>; 3] = [
         ("label", |e| e.label = "(9)".to_owned()),
         ("evaluated_as", |e| e.evaluated_as = "(9)".to_owned()),
         ("modules", |e| e.modules += 1),
