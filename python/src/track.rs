@@ -214,7 +214,12 @@ pub fn track(
         let pool = &catalog.pool;
         let mapped = py.detach(|| map_configuration(pool, &label, &path, chain, &mapping));
         return match mapped {
-            Ok(run) => Track::new(py, &run.trajectory, &run.task, Some(run.configuration_error_m)),
+            Ok(run) => Track::new(
+                py,
+                &run.trajectory,
+                &run.task,
+                Some(run.configuration_error_m),
+            ),
             // The arm's task is not in the error, so `completed` is None.
             Err(modik_search::Error::Mapping(error)) => Err(tracking_error(py, *error, None)?),
             Err(error) => Err(value_error(format!(
@@ -247,9 +252,16 @@ pub fn track(
     let tracked = py.detach(|| modik_mapping::track(chain, &task, &start, &settings));
     match tracked {
         Ok(trajectory) => Track::new(py, &trajectory, &task, None),
-        Err(error) => Err(tracking_error(py, error, Some(&|t| Track::new(py, t, &task, None)))?),
+        Err(error) => Err(tracking_error(
+            py,
+            error,
+            Some(&|t| Track::new(py, t, &task, None)),
+        )?),
     }
 }
+
+/// How the samples completed before a failure become a Python `Track`.
+type CompletedView<'a> = &'a dyn Fn(&Trajectory) -> PyResult<Track>;
 
 /// The Python exception of a tracking failure: `TrackingError` (with the
 /// `sample` and the samples before it as `completed`, made by `view`;
@@ -257,7 +269,7 @@ pub fn track(
 fn tracking_error(
     py: Python<'_>,
     error: modik_mapping::Error,
-    view: Option<&dyn Fn(&Trajectory) -> PyResult<Track>>,
+    view: Option<CompletedView<'_>>,
 ) -> PyResult<PyErr> {
     let modik_mapping::Error::SampleFailed {
         sample,

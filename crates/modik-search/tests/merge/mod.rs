@@ -177,11 +177,17 @@ fn results_beyond_the_pool_or_repeated_are_refused() {
     assert_refused(parts, None, &["part-1.json", &index, "twice"]);
 }
 
+/// A forged field: its name, the value written, and how it is written.
+type MetricsForgery = (&'static str, &'static str, fn(&mut Metrics));
+
+/// A forged field of an evaluation: its name and how it is written.
+type EvaluationForgery = (&'static str, fn(&mut modik_search::Evaluation));
+
 /// Numbers outside what they can be (a negative cost or error, a fraction
 /// above 1) are refused naming the field and the value.
 #[test]
 fn numbers_outside_their_domain_are_refused() {
-    let forgeries: [(&str, &str, fn(&mut Metrics)); 5] = [
+    let forgeries: [MetricsForgery; 5] = [
         ("cost", "-1", |m| m.cost = -1.0),
         ("actuation", "-1", |m| m.cost_terms.actuation = -1.0),
         ("mean error", "-5", |m| m.mean_error_m = -5.0),
@@ -205,7 +211,7 @@ fn numbers_outside_their_domain_are_refused() {
 /// give is refused.
 #[test]
 fn labels_come_from_the_configurations() {
-    let forgeries: [(&str, fn(&mut modik_search::Evaluation)); 3] = [
+    let forgeries: [EvaluationForgery; 3] = [
         ("label", |e| e.label = "(9)".to_owned()),
         ("evaluated_as", |e| e.evaluated_as = "(9)".to_owned()),
         ("modules", |e| e.modules += 1),
