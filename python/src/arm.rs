@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use modik_geometry::{ChainDescription, JointKind};
+use modik_geometry::ChainDescription;
 use modik_mapping::{Chain, PAPER_ARM_Q_START, chain_from_json, chain_from_toml, load_chain};
 use numpy::{PyArray2, ToPyArray};
 use pyo3::prelude::*;
@@ -133,14 +133,7 @@ impl Arm {
     /// The joints' kinds, `revolute` or `prismatic`, from the base.
     #[getter]
     fn joint_kinds(&self) -> Vec<&'static str> {
-        self.chain
-            .joints()
-            .iter()
-            .map(|j| match j.kind {
-                JointKind::Revolute => "revolute",
-                JointKind::Prismatic => "prismatic",
-            })
-            .collect()
+        self.chain.joints().iter().map(|j| j.kind.name()).collect()
     }
 
     /// Where tracking starts unless told: the built-in arm's start of

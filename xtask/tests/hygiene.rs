@@ -1,7 +1,8 @@
 //! Repository hygiene, checked from a test: the crates depend on each other
-//! only as docs/architecture.md draws it, faer stays private to the mapping crate, and
+//! only as docs/architecture.md draws it, faer stays private to the mapping crate,
 //! every citation of the specification (`SPEC §n`) and of the paper's
-//! equations (`Paper: Eq. (n)`) resolves in docs/spec.md.
+//! equations (`Paper: Eq. (n)`) resolves in docs/spec.md, and no code outside
+//! modik-geometry compares joint kinds (it asks the joint instead).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -49,6 +50,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 14] = [
             "modik-path",
             "modik-plot",
             "modik-search",
+            "modik-timor",
             "modik-urdf",
             "modik-view",
         ],
@@ -61,6 +63,7 @@ const ALLOWED_DEPENDENCIES: [(&str, &[&str]); 14] = [
             "modik-modular",
             "modik-path",
             "modik-search",
+            "modik-urdf",
         ],
     ),
     (
@@ -470,6 +473,111 @@ fn citations_are_spelled_one_way() {
         .flat_map(|(name, text)| misspelled_citations(name, text, name == SPEC_FILE))
         .collect();
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+// ---------------------------------------------------------------------------
+// A joint owns its behaviour: no comparisons of joint kinds outside geometry.
+// ---------------------------------------------------------------------------
+
+/// The crate that owns what a joint does; only its files may compare kinds.
+const JOINT_KIND_OWNER: &str = "crates/modik-geometry/";
+
+/// How a joint kind is named in code.
+const JOINT_KIND_PATH: &str = "JointKind::";
+
+/// How a `matches!` test opens (`\u{21}` is `!`: the literal itself opens
+/// no parenthesis the scan would follow).
+const MATCHES_OPEN: &str = "matches\u{21}(";
+
+/// The comparisons of joint kinds in `text` (the file `name`): a
+/// `JointKind::` variant on either side of `==` or `!=`, or inside a
+/// `matches!(…)` (which may span lines), each reported with file and line.
+/// A new joint kind would silently take the wrong side of such a test; an
+/// exhaustive `match` makes the compiler list it instead.
+fn joint_kind_comparisons(name: &str, text: &str) -> Vec<String> {
+    let report = |at: usize, what: &str| {
+        let line = text[..at].matches('\n').count() + 1;
+        let message = format!(
+            "{name}:{line}: {what}: ask the joint through \
+             modik-geometry's methods instead (`JointKind::rotates`, `translates`, \
+             `period`, `unit`, `motion_directions`, `Joint::reach_m`, …, or add one there)"
+        );
+        (line, message)
+    };
+    let mut problems = Vec::new();
+    for (at, _) in text.match_indices(JOINT_KIND_PATH) {
+        let before = text[..at].trim_end();
+        let variant_end = text[at + JOINT_KIND_PATH.len()..]
+            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .map_or(text.len(), |n| at + JOINT_KIND_PATH.len() + n);
+        let after = text[variant_end..].trim_start();
+        if ["==", "!="]
+            .iter()
+            .any(|op| before.ends_with(op) || after.starts_with(op))
+        {
+            problems.push(report(at, "`==`/`!=` on a `JointKind`"));
+        }
+    }
+    for (at, _) in text.match_indices(MATCHES_OPEN) {
+        let mut depth = 0usize;
+        let mut end = text.len();
+        for (i, c) in text[at + MATCHES_OPEN.len() - 1..].char_indices() {
+            match c {
+                '(' => depth += 1,
+                ')' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = at + MATCHES_OPEN.len() - 1 + i;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        if text[at..end].contains(JOINT_KIND_PATH) {
+            problems.push(report(at, "`matches!` on a `JointKind`"));
+        }
+    }
+    problems.sort();
+    problems.into_iter().map(|(_, message)| message).collect()
+}
+
+#[test]
+fn no_code_outside_geometry_compares_joint_kinds() {
+    let problems: Vec<String> = repository_texts()
+        .iter()
+        .filter(|(name, _)| name.ends_with(".rs") && !name.starts_with(JOINT_KIND_OWNER))
+        .flat_map(|(name, text)| joint_kind_comparisons(name, text))
+        .collect();
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+#[test]
+fn comparisons_of_joint_kinds_are_reported_with_file_and_line() {
+    // Written with `\u{3d}` for `=` and `\u{21}` for `!`, so that the
+    // repository scan does not read this file's own examples.
+    let text = "if kind \u{3d}= JointKind::Revolute {}\n\
+        let slide = joint.kind \u{21}= JointKind::Prismatic;\n\
+        let turns = matches\u{21}(\n    kind,\n    JointKind::Revolute\n);\n\
+        if JointKind::Prismatic \u{3d}= kind {}\n\
+        match kind { JointKind::Revolute => 1, JointKind::Prismatic => 2 };\n\
+        let fine = kind.rotates() && matches\u{21}(x, Some(_));\n";
+    let problems = joint_kind_comparisons("x.rs", text);
+    let lines: Vec<&str> = problems
+        .iter()
+        .map(|p| p.split(": ").next().unwrap())
+        .collect();
+    assert_eq!(
+        lines,
+        ["x.rs:1", "x.rs:2", "x.rs:3", "x.rs:7"],
+        "{problems:#?}"
+    );
+    assert!(
+        problems
+            .iter()
+            .all(|p| p.contains("modik-geometry's methods")),
+        "{problems:#?}"
+    );
 }
 
 /// A small specification for the scanner's own tests. (The citations in

@@ -7,8 +7,8 @@ use std::sync::OnceLock;
 
 use bolero_generator::TypeGenerator;
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits, Pose, subproblem1,
-    subproblem2, unit_axis,
+    Chain, ChainBuilder, ChainDescription, ChainElement, Joint, JointKind, JointLimits, Pose,
+    subproblem1, subproblem2, unit_axis,
 };
 use modik_mapping::{
     ClosestSettings, LimitPolicy, MappingSettings, Task, TrackingMode, chain_from_json,
@@ -170,8 +170,7 @@ fn reach_sum(joints: &[Joint], tool: &Pose, q: &[f64]) -> f64 {
     let slides: f64 = joints
         .iter()
         .zip(q)
-        .filter(|(j, _)| j.kind == JointKind::Prismatic)
-        .map(|(_, v)| v.abs())
+        .map(|(j, &v)| j.kind.origin_displacement_m(v))
         .sum();
     offsets + slides + tool.translation.vector.abs().sum()
 }
@@ -226,18 +225,17 @@ pub fn chain(input: &ChainInput) {
 /// nalgebra (NaN for a zero or overflowing axis, which `Chain::new` must
 /// refuse).
 fn raw_joints(description: &ChainDescription) -> (Vec<Joint>, Pose) {
-    let mut joints = Vec::new();
-    let mut pending = Pose::identity();
+    let mut builder = ChainBuilder::new();
     for element in &description.elements {
         let (name, kind, axis, limits) = match element {
             ChainElement::Fixed {
                 translation_m,
                 rotation_vector_rad,
             } => {
-                pending *= Isometry3::from_parts(
+                builder.fixed(&Isometry3::from_parts(
                     Translation3::from(Vector3::from(*translation_m)),
                     UnitQuaternion::from_scaled_axis(Vector3::from(*rotation_vector_rad)),
-                );
+                ));
                 continue;
             }
             ChainElement::Revolute {
@@ -251,15 +249,14 @@ fn raw_joints(description: &ChainDescription) -> (Vec<Joint>, Pose) {
                 limits_m,
             } => (name, JointKind::Prismatic, axis, limits_m),
         };
-        joints.push(Joint {
-            name: name.clone(),
+        builder.joint(
+            name.clone(),
             kind,
-            axis: nalgebra::Unit::new_normalize(Vector3::from(*axis)),
-            parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-            limits: limits.map(|[lower, upper]| JointLimits { lower, upper }),
-        });
+            nalgebra::Unit::new_normalize(Vector3::from(*axis)),
+            limits.map(|[lower, upper]| JointLimits { lower, upper }),
+        );
     }
-    (joints, pending)
+    builder.into_parts()
 }
 
 // ---------------------------------------------------------------------------
@@ -470,12 +467,12 @@ pub fn export_roundtrip(input: &ExportInput) {
     assert_eq!(names(&read), expected, "joint names\n{text}");
     for (a, b) in read.joints().iter().zip(original.joints()) {
         assert_eq!(a.kind, b.kind, "joint {}", a.name);
-        let limits = match (b.kind, b.limits) {
-            (JointKind::Prismatic, None) => Some(JointLimits {
+        let limits = match b.limits {
+            None if b.kind.translates() => Some(JointLimits {
                 lower: -modik_urdf::PRISMATIC_UNLIMITED_M,
                 upper: modik_urdf::PRISMATIC_UNLIMITED_M,
             }),
-            (_, limits) => limits,
+            limits => limits,
         };
         assert_eq!(a.limits, limits, "joint {}", a.name);
         let axis_gap = (a.axis.into_inner() - b.axis.into_inner()).amax();

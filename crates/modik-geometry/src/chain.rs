@@ -3,7 +3,9 @@
 //! configuration of modules, the 6-DOF arm, anything the search verifies) is
 //! one of these.
 
-use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
+use std::f64::consts::TAU;
+
+use nalgebra::{Isometry3, Matrix3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::axis::Axis;
@@ -29,6 +31,66 @@ pub enum JointKind {
 }
 
 impl JointKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [Self; 2] = [Self::Revolute, Self::Prismatic];
+
+    /// The kind's name as chain files and modik's outputs write it:
+    /// `"revolute"` or `"prismatic"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Revolute => "revolute",
+            Self::Prismatic => "prismatic",
+        }
+    }
+
+    /// Whether the joint's motion turns its frame (about the axis).
+    pub fn rotates(self) -> bool {
+        match self {
+            Self::Revolute => true,
+            Self::Prismatic => false,
+        }
+    }
+
+    /// Whether the joint's motion moves its frame's origin (along the axis).
+    pub fn translates(self) -> bool {
+        match self {
+            Self::Revolute => false,
+            Self::Prismatic => true,
+        }
+    }
+
+    /// The period of the joint's motion in its value, in
+    /// [`JointKind::unit`]: `2π` for a rotation (values a turn apart place
+    /// the frame alike), `None` for a translation.
+    pub fn period(self) -> Option<f64> {
+        match self {
+            Self::Revolute => Some(TAU),
+            Self::Prismatic => None,
+        }
+    }
+
+    /// How far the joint's motion at `value` moves its frame's origin, m:
+    /// `|value|` for a translation, 0 for a rotation (which keeps the
+    /// origin on its axis).
+    pub fn origin_displacement_m(self, value: f64) -> f64 {
+        match self {
+            Self::Revolute => 0.0,
+            Self::Prismatic => value.abs(),
+        }
+    }
+
+    /// The projector onto the directions in which the joint's motion moves
+    /// a point, given the joint's unit axis `w` in the frame the result is
+    /// wanted in: `w wᵀ` for a translation (along the axis), `I − w wᵀ` for
+    /// a rotation (across it: the linear part `w × (p − o)` of its Jacobian
+    /// column is perpendicular to `w`, SPEC §6).
+    pub fn motion_directions(self, w: &Vector3<f64>) -> Matrix3<f64> {
+        match self {
+            Self::Revolute => Matrix3::identity() - w * w.transpose(),
+            Self::Prismatic => w * w.transpose(),
+        }
+    }
+
     /// The unit of the joint value: `"rad"` for a revolute joint, `"m"` for
     /// a prismatic one.
     pub fn unit(self) -> &'static str {
@@ -102,6 +164,17 @@ impl Joint {
                 upper: max,
             }
         })
+    }
+
+    /// The farthest the joint's own motion moves its frame's origin over
+    /// the joint's range, m: 0 for a rotation, `max(|lower|, |upper|)` for a
+    /// translation; `None` for a translation without limits (unbounded).
+    /// Its term in the reach bound ([`reach_bound_m`](crate::reach_bound_m)).
+    pub fn reach_m(&self) -> Option<f64> {
+        match self.kind {
+            JointKind::Revolute => Some(0.0),
+            JointKind::Prismatic => self.limits.map(|l| l.lower.abs().max(l.upper.abs())),
+        }
     }
 
     /// The joint's own motion `J(q)`: rotation by `q` about the axis, or
@@ -202,8 +275,7 @@ impl Chain {
             .iter()
             .map(|j| {
                 let offset = Offset::of(&j.parent_from_joint);
-                unrotated &=
-                    j.kind == JointKind::Prismatic && !matches!(offset, Offset::General(_));
+                unrotated &= j.kind.translates() && !matches!(offset, Offset::General(_));
                 CompiledJoint {
                     kind: j.kind,
                     offset,
@@ -385,6 +457,95 @@ impl Chain {
     }
 }
 
+/// Builds a chain from the base to the tool, element by element: the fixed
+/// transforms given since the previous joint are composed, in order, into
+/// the next joint's `parent_from_joint`, and those after the last joint into
+/// `last_from_tool` (the fold of SPEC §3:
+/// `T(q) = Π_i (parent_from_joint_i · J_i(q_i)) · last_from_tool`).
+///
+/// Every reader of a robot (a chain file, a configuration of modules, a URDF
+/// robot, a Timor assembly) folds its transforms with it.
+///
+/// ```rust
+/// use modik_geometry::{ChainBuilder, JointKind, trans_x, nalgebra::Vector3};
+///
+/// let mut builder = ChainBuilder::new();
+/// builder.fixed(&trans_x(0.5));
+/// builder.joint("q1", JointKind::Revolute, Vector3::z_axis(), None);
+/// builder.fixed(&trans_x(0.25));
+/// builder.fixed(&trans_x(0.25));
+/// let chain = builder.build().unwrap();
+/// assert_eq!(chain.joints()[0].parent_from_joint, trans_x(0.5));
+/// assert_eq!(*chain.last_from_tool(), trans_x(0.25) * trans_x(0.25));
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainBuilder {
+    joints: Vec<Joint>,
+    /// The fixed transforms since the last joint, composed.
+    pending: Pose,
+}
+
+impl Default for ChainBuilder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl ChainBuilder {
+    /// A builder with no joints and nothing pending.
+    pub fn new() -> Self {
+        Self {
+            joints: Vec::new(),
+            pending: Pose::identity(),
+        }
+    }
+
+    /// Appends a fixed transform: `pending ← pending · parent_from_child`.
+    pub fn fixed(&mut self, parent_from_child: &Pose) -> &mut Self {
+        self.pending *= parent_from_child;
+        self
+    }
+
+    /// Appends a joint placed by the fixed transforms given since the
+    /// previous joint (the identity if none).
+    pub fn joint(
+        &mut self,
+        name: impl Into<String>,
+        kind: JointKind,
+        axis: Unit<Vector3<f64>>,
+        limits: Option<JointLimits>,
+    ) -> &mut Self {
+        self.joints.push(Joint {
+            name: name.into(),
+            kind,
+            axis,
+            parent_from_joint: std::mem::replace(&mut self.pending, Pose::identity()),
+            limits,
+        });
+        self
+    }
+
+    /// The number of joints appended so far.
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints and the tool transform (the fixed transforms after the
+    /// last joint), unchecked, as [`Chain::new`] takes them.
+    pub fn into_parts(self) -> (Vec<Joint>, Pose) {
+        (self.joints, self.pending)
+    }
+
+    /// The chain: [`Chain::new`] of [`ChainBuilder::into_parts`].
+    ///
+    /// # Errors
+    /// Those of [`Chain::new`].
+    pub fn build(self) -> Result<Chain> {
+        let (joints, last_from_tool) = self.into_parts();
+        Chain::new(joints, last_from_tool)
+    }
+}
+
 fn check_vector(at: ChainPart, what: &'static str, v: &Vector3<f64>) -> Result<()> {
     match v.iter().find(|x| !x.is_finite()) {
         Some(&value) => Err(Error::NonFinite { at, what, value }),
@@ -482,8 +643,7 @@ impl TryFrom<ChainDescription> for Chain {
     type Error = Error;
 
     fn try_from(description: ChainDescription) -> Result<Self> {
-        let mut joints = Vec::new();
-        let mut pending = Pose::identity();
+        let mut builder = ChainBuilder::new();
         for (index, element) in description.elements.into_iter().enumerate() {
             let at = ChainPart::Element(index);
             let (name, kind, axis, limits) = match element {
@@ -509,7 +669,7 @@ impl TryFrom<ChainDescription> for Chain {
                             angle_rad,
                         });
                     }
-                    pending *= Isometry3::from_parts(Translation3::from(t), exp_so3(&r));
+                    builder.fixed(&Isometry3::from_parts(Translation3::from(t), exp_so3(&r)));
                     continue;
                 }
                 ChainElement::Revolute {
@@ -529,17 +689,11 @@ impl TryFrom<ChainDescription> for Chain {
                 crate::axis::unit_axis(&axis_vector).ok_or(Error::ZeroAxis { at, value: axis })?;
             let limits = limits.map(|[lower, upper]| JointLimits { lower, upper });
             check_limits(at, &name, limits)?;
-            joints.push(Joint {
-                name,
-                kind,
-                axis,
-                parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-                limits,
-            });
+            builder.joint(name, kind, axis, limits);
         }
         // Every value was checked above, numbered by element as the file
         // numbers them, so `Chain::new` (which numbers by joint) accepts it.
-        Chain::new(joints, pending)
+        builder.build()
     }
 }
 

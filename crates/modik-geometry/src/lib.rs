@@ -4,6 +4,7 @@ mod angle;
 mod axis;
 mod chain;
 mod error;
+mod reach;
 mod se3;
 mod so3;
 mod subproblem;
@@ -11,9 +12,11 @@ mod subproblem;
 pub use angle::{angle_between, signed_angle};
 pub use axis::unit_axis;
 pub use chain::{
-    Chain, ChainDescription, ChainElement, Joint, JointKind, JointLimits, MAX_TRANSLATION_M,
+    Chain, ChainBuilder, ChainDescription, ChainElement, Joint, JointKind, JointLimits,
+    MAX_TRANSLATION_M,
 };
 pub use error::{ChainPart, Error, Result};
+pub use reach::{ReachBound, reach_bound_after_m, reach_bound_m};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,
     translation, vee_se3,

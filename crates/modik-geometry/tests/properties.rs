@@ -3,8 +3,9 @@
 
 use modik_geometry::nalgebra::{Isometry3, Point3, Translation3, Unit, Vector3};
 use modik_geometry::{
-    Chain, ChainDescription, ChainElement, Subproblem2Kind, Twist, act, adjoint, compose, exp,
-    exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2, vee_se3,
+    Chain, ChainBuilder, ChainDescription, ChainElement, JointKind, Subproblem2Kind, Twist, act,
+    adjoint, compose, exp, exp_so3, hat_se3, inverse, log, log_so3, subproblem1, subproblem2,
+    vee_se3,
 };
 use modik_testkit::{ALL_REGIMES, AngleRegime, assert_pose_eq, pose, rotation, tol, twist, vector};
 use proptest::prelude::*;
@@ -327,4 +328,76 @@ proptest! {
         assert_pose_eq(&chain.forward_kinematics(&q), &product, tol::COMPOSE);
     }
 
+    /// A chain built element by element is the product of its elements in
+    /// order: two fixed transforms before each joint, its motion, and two
+    /// after the last joint (SPEC §3).
+    #[test]
+    fn a_built_chain_is_the_product_of_its_elements(
+        q in proptest::collection::vec(joint_value(), 4),
+        fixed in proptest::collection::vec((regime().prop_flat_map(rotation), vector(0.5)), 10),
+        axes in proptest::collection::vec(joint_axis(), 4),
+        revolute in proptest::collection::vec(proptest::bool::ANY, 4),
+    ) {
+        let fixed: Vec<Isometry3<f64>> = fixed
+            .into_iter()
+            .map(|(r, t)| Isometry3::from_parts(Translation3::from(t), r))
+            .collect();
+        let mut builder = ChainBuilder::new();
+        let mut product = Isometry3::identity();
+        for (i, axis) in axes.iter().enumerate() {
+            let kind = if revolute[i] { JointKind::Revolute } else { JointKind::Prismatic };
+            builder.fixed(&fixed[2 * i]).fixed(&fixed[2 * i + 1]);
+            builder.joint(format!("j{i}"), kind, *axis, None);
+            prop_assert_eq!(builder.joint_count(), i + 1);
+            let motion = builder.clone().build().unwrap().joints()[i].motion(q[i]);
+            product = product * fixed[2 * i] * fixed[2 * i + 1] * motion;
+        }
+        builder.fixed(&fixed[8]).fixed(&fixed[9]);
+        product = product * fixed[8] * fixed[9];
+        let chain = builder.build().unwrap();
+        assert_pose_eq(&chain.forward_kinematics(&q), &product, tol::COMPOSE);
+    }
+
+    /// Each Jacobian column's linear part lies in the directions its
+    /// joint's motion moves a point: `P_i v_i = v_i` with
+    /// `P_i = motion_directions(w_i)` (SPEC §6).
+    #[test]
+    fn jacobian_columns_move_the_tool_in_their_joints_directions(
+        q in proptest::collection::vec(joint_value(), 5),
+        offsets in proptest::collection::vec(vector(0.5), 5),
+        axes in proptest::collection::vec(joint_axis(), 5),
+        revolute in proptest::collection::vec(proptest::bool::ANY, 5),
+        rotating in proptest::collection::vec(proptest::bool::ANY, 5),
+    ) {
+        let chain = random_chain_of_kinds(&offsets, &axes, &revolute, &rotating);
+        let jacobian = chain.jacobian(&q);
+        let mut frames = vec![Isometry3::identity(); chain.dof()];
+        chain.joint_frames_into(&q, &mut frames);
+        for (i, joint) in chain.joints().iter().enumerate() {
+            let linear: Vector3<f64> = jacobian.column(i).fixed_rows::<3>(3).into_owned();
+            let directions = joint.kind.motion_directions(&chain.world_axis(i, &frames[i]));
+            prop_assert!((directions * linear - linear).norm() <= tol::COMPOSE);
+        }
+    }
+}
+
+/// Every kind either turns its frame or moves its origin, never both; its
+/// name is the one chain files write, and its period and displacement say
+/// the same as `rotates()`.
+#[test]
+fn each_joint_kind_rotates_or_translates() {
+    assert_eq!(JointKind::ALL.len(), 2);
+    for kind in JointKind::ALL {
+        assert_ne!(kind.rotates(), kind.translates(), "{kind:?}");
+        assert_eq!(
+            serde_json::to_string(&kind).unwrap(),
+            format!("\"{}\"", kind.name())
+        );
+        assert_eq!(kind.period().is_some(), kind.rotates(), "{kind:?}");
+        assert_eq!(
+            kind.origin_displacement_m(-0.5) == 0.0,
+            kind.rotates(),
+            "{kind:?}"
+        );
+    }
 }

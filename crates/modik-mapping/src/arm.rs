@@ -1,8 +1,8 @@
-//! Arms as data: the built-in arm of SPEC §6, chain files, the reach bound.
+//! Arms as data: the built-in arm of SPEC §6 and chain files.
 
 use std::f64::consts::{FRAC_PI_3, PI};
 
-use modik_geometry::{Chain, ChainDescription, ChainElement, Joint, JointKind, Pose};
+use modik_geometry::{Chain, ChainDescription, ChainElement};
 use modik_path::{CurvedSinusoid, Interval};
 use nalgebra::Point3;
 
@@ -149,78 +149,4 @@ pub fn load_chain(path: &std::path::Path) -> Result<Chain> {
         message: e.to_string(),
     })?;
     parse(&text)
-}
-
-/// A sphere containing every tool position a chain (or the part of it
-/// after a joint) can reach.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReachBound {
-    /// Centre: the origin of the part's first joint frame, in the frame the
-    /// part hangs from (the base, or the frame of the joint before it), m.
-    pub centre_m: Point3<f64>,
-    /// Radius, m.
-    pub radius_m: f64,
-}
-
-impl ReachBound {
-    /// Whether `point` may be reachable (inside the sphere, with a few ulps
-    /// of slack for the rounding of the radius); outside it is certainly
-    /// unreachable.
-    pub fn may_reach(&self, point: &Point3<f64>) -> bool {
-        self.distance_m(point) <= self.radius_m * (1.0 + 16.0 * f64::EPSILON)
-    }
-
-    /// Distance of `point` from the centre, m.
-    pub fn distance_m(&self, point: &Point3<f64>) -> f64 {
-        (point - self.centre_m).norm()
-    }
-}
-
-/// The reach sphere of a chain in its base frame, or `None` when a
-/// prismatic joint has no limits (the reach is then unbounded).
-///
-/// Every tool position lies within `Σ |t_i| + Σ max(|lower_j|, |upper_j|)` of
-/// the first joint's origin: the lengths of the fixed translations after the
-/// first joint plus the largest extension of each prismatic joint (the
-/// triangle inequality; rotations preserve lengths). The bound is necessary,
-/// not sufficient: a target inside it may still be unreachable.
-pub fn reach_bound_m(chain: &Chain) -> Option<ReachBound> {
-    reach_of(chain.joints(), chain.last_from_tool())
-}
-
-/// The reach sphere of the part of `chain` after joint `joint`, in that
-/// joint's frame (after its motion), as [`reach_bound_m`] bounds a whole
-/// chain: every tool position, seen from that frame, lies within it, at
-/// every value of the joints after it. `None` when a prismatic joint after
-/// it has no limits.
-///
-/// # Panics
-/// If `joint ≥ chain.dof()`.
-#[track_caller]
-pub fn reach_bound_after_m(chain: &Chain, joint: usize) -> Option<ReachBound> {
-    reach_of(&chain.joints()[joint + 1..], chain.last_from_tool())
-}
-
-/// The reach sphere of the joints `joints` followed by `last_from_tool`.
-fn reach_of(joints: &[Joint], last_from_tool: &Pose) -> Option<ReachBound> {
-    let Some(first) = joints.first() else {
-        return Some(ReachBound {
-            centre_m: Point3::from(last_from_tool.translation.vector),
-            radius_m: 0.0,
-        });
-    };
-    let mut radius_m = last_from_tool.translation.vector.norm();
-    for (i, joint) in joints.iter().enumerate() {
-        if i > 0 {
-            radius_m += joint.parent_from_joint.translation.vector.norm();
-        }
-        if joint.kind == JointKind::Prismatic {
-            let limits = joint.limits?;
-            radius_m += limits.lower.abs().max(limits.upper.abs());
-        }
-    }
-    Some(ReachBound {
-        centre_m: Point3::from(first.parent_from_joint.translation.vector),
-        radius_m,
-    })
 }

@@ -4,7 +4,7 @@
 
 use std::ops::ControlFlow;
 
-use modik_geometry::{Chain, Joint, JointKind, JointLimits, MAX_TRANSLATION_M};
+use modik_geometry::{Chain, Joint, JointLimits, MAX_TRANSLATION_M};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -215,7 +215,7 @@ const NUDGE_GAIN: f64 = 1e-9;
 /// of reach, and the error is the distance to the closest point reached) or
 /// at the iteration limit. Every reported error is `|x_k − p(q_k)|` of the
 /// reported joint values, every joint value lies within its range (a joint
-/// without one within ±[`JointKind::max_value`]), and no
+/// without one within ±[`JointKind::max_value`](modik_geometry::JointKind::max_value)), and no
 /// sample ends farther from its target than the point it started from (the
 /// previous sample's, `q_start`'s for the first).
 ///
@@ -343,7 +343,7 @@ impl<'a> Solver<'a> {
             free: vec![true; dof],
             free_list: Vec::with_capacity(dof),
             revolute: (0..dof)
-                .filter(|&j| chain.joints()[j].kind == JointKind::Revolute)
+                .filter(|&j| chain.joints()[j].kind.rotates())
                 .collect(),
             from_q: q.to_vec(),
             stall_q: q.to_vec(),

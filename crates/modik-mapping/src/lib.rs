@@ -16,8 +16,8 @@ mod trajectory;
 
 pub use arm::{
     FileFormat, PAPER_ARM_LINK_LENGTHS_M, PAPER_ARM_Q_START, PAPER_ARM_Y_JOINTS,
-    PAPER_ARM_Z_JOINTS, ReachBound, chain_from_json, chain_from_toml, load_chain, paper_arm,
-    paper_arm_description, paper_arm_task_curve, reach_bound_after_m, reach_bound_m,
+    PAPER_ARM_Z_JOINTS, chain_from_json, chain_from_toml, load_chain, paper_arm,
+    paper_arm_description, paper_arm_task_curve,
 };
 pub use closest::{
     ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest, track_closest_while,

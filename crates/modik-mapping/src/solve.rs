@@ -1,10 +1,9 @@
 //! Solving one sample: the linear step on a chain, Newton to a tolerance.
 
-use modik_geometry::{Chain, Pose};
+use modik_geometry::{Chain, Pose, ReachBound, reach_bound_m};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{ReachBound, reach_bound_m};
 use crate::error::{Error, Result};
 use crate::settings::{CheckedSolver, LimitPolicy, MappingSettings, TrackingMode};
 use crate::step::{Gram, gram_step, normal_equations_step, solve_linearised};

@@ -1,7 +1,7 @@
 //! Seeds over a chain's joint box, from which the first sample of a path is
 //! solved globally when the start is not pinned (SPEC §6.1).
 
-use modik_geometry::{Chain, JointKind};
+use modik_geometry::Chain;
 
 /// How many points of the low-discrepancy sequence [`start_seeds`] takes.
 pub const SEQUENCE_SEEDS: usize = 8;
@@ -37,10 +37,10 @@ pub fn start_seeds(chain: &Chain, dimensions: &[usize]) -> Vec<Vec<f64>> {
     );
     let boxes: Vec<Option<(f64, f64)>> = joints
         .iter()
-        .map(|joint| match (joint.limits, joint.kind) {
-            (Some(l), _) => Some((l.lower, l.upper)),
-            (None, JointKind::Revolute) => Some((-std::f64::consts::PI, std::f64::consts::PI)),
-            (None, JointKind::Prismatic) => None,
+        .map(|joint| match joint.limits {
+            Some(l) => Some((l.lower, l.upper)),
+            // One turn holds every placement of a joint whose motion repeats.
+            None => joint.kind.period().map(|turn| (-0.5 * turn, 0.5 * turn)),
         })
         .collect();
     let middle: Vec<f64> = joints
@@ -52,12 +52,12 @@ pub fn start_seeds(chain: &Chain, dimensions: &[usize]) -> Vec<Vec<f64>> {
     let mut by_dimension: Vec<usize> = (0..joints.len()).collect();
     by_dimension.sort_by_key(|&j| dimensions[j]);
     let mut seeds = vec![middle.clone()];
-    let full_turn = 2.0 * std::f64::consts::PI;
     for &j in &by_dimension {
         let joint = &joints[j];
-        let Some(l) = joint
+        let Some((l, full_turn)) = joint
             .limits
-            .filter(|l| joint.kind == JointKind::Revolute && l.span() > full_turn)
+            .zip(joint.kind.period())
+            .filter(|(l, full_turn)| l.span() > *full_turn)
         else {
             continue;
         };
@@ -114,7 +114,7 @@ fn prime(d: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use modik_geometry::{Joint, JointLimits, Pose};
+    use modik_geometry::{Joint, JointKind, JointLimits, Pose};
     use nalgebra::Vector3;
 
     #[test]

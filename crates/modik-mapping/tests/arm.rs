@@ -2,11 +2,11 @@
 
 #![allow(clippy::unwrap_used)]
 
-use modik_geometry::JointKind;
+use modik_geometry::{JointKind, reach_bound_after_m, reach_bound_m};
 use modik_mapping::nalgebra::Vector3;
 use modik_mapping::{
     FileFormat, PAPER_ARM_Y_JOINTS, PAPER_ARM_Z_JOINTS, chain_from_json, chain_from_toml,
-    load_chain, paper_arm, paper_arm_description, reach_bound_after_m, reach_bound_m,
+    load_chain, paper_arm, paper_arm_description,
 };
 use modik_testkit::{SeededRng, tol};
 

@@ -394,7 +394,7 @@ mod tests {
     fn forward_kinematics_counted(chain: &Chain, q: &[f64]) -> Vector3<f64> {
         let mut product: Option<Dense<4>> = None;
         for (joint, &value) in chain.joints().iter().zip(q) {
-            if joint.kind == JointKind::Revolute {
+            if joint.kind.rotates() {
                 // The joint's closed-form transform needs its sine and cosine.
                 let _ = c(value).sin_cos();
             }

@@ -3,7 +3,7 @@
 //! (SPEC §2), the translation that remains from the prismatic modules, in
 //! absolute joint values (SPEC §5, Tables 2–3).
 
-use modik_geometry::{JointKind, Pose};
+use modik_geometry::Pose;
 use modik_path::PathMap;
 use nalgebra::{Point3, Vector3};
 
@@ -30,7 +30,7 @@ pub fn planar_applies(robot: &ModularRobot, q_start: &[f64], normal: &Vector3<f6
     let mut frames = vec![Pose::identity(); chain.dof()];
     chain.joint_frames_into(q_start, &mut frames);
     match chain.joints().iter().enumerate().find(|(j, joint)| {
-        joint.kind == JointKind::Revolute
+        joint.kind.rotates()
             && chain.world_axis(*j, &frames[*j]).cross(normal).norm() > PARALLEL_AXIS_SINE
     }) {
         Some((joint, j)) => Err(Error::MethodDoesNotApply {
@@ -110,7 +110,7 @@ pub fn follow_planar(
             chain.joint_frames_into(&q, &mut frames);
             splitter.clear();
             for (j, joint) in joints.iter().enumerate() {
-                if joint.kind == JointKind::Revolute {
+                if joint.kind.rotates() {
                     splitter.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
                 }
             }

@@ -3,7 +3,7 @@
 
 use std::ops::Range;
 
-use modik_geometry::{Chain, Joint, JointKind, Pose, translation};
+use modik_geometry::{Chain, ChainBuilder, JointKind, Pose, translation};
 use nalgebra::{Point3, Unit, Vector3};
 
 use crate::catalog::Catalog;
@@ -51,13 +51,12 @@ impl ModularRobot {
             .iter()
             .map(|&i| catalog.modules()[i].clone())
             .collect();
-        let mut joints = Vec::new();
+        let mut builder = ChainBuilder::new();
         let mut first_joint = Vec::with_capacity(modules.len());
         let mut joint_position = Vec::new();
-        let mut pending = Pose::identity();
         for (position, module) in modules.iter().enumerate() {
-            pending *= catalog.slot(position);
-            first_joint.push(joints.len());
+            builder.fixed(&catalog.slot(position));
+            first_joint.push(builder.joint_count());
             let suffixes: Vec<String> = module
                 .joints()
                 .iter()
@@ -73,18 +72,12 @@ impl ModularRobot {
                 } else {
                     format!("{}.{suffix}", module.label())
                 };
-                joints.push(Joint {
-                    name,
-                    kind: mj.kind,
-                    axis: mj.axis,
-                    parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-                    limits: mj.range,
-                });
+                builder.joint(name, mj.kind, mj.axis, mj.range);
                 joint_position.push(position);
             }
-            pending = translation(*module.end_effector_m());
+            builder.fixed(&translation(*module.end_effector_m()));
         }
-        let chain = Chain::new(joints, pending)?;
+        let chain = builder.build()?;
         Ok(Self {
             configuration: configuration.clone(),
             modules,

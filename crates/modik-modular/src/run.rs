@@ -1,7 +1,7 @@
 //! What running a configuration along a path produces: joint trajectories,
 //! per-step errors and the generated path.
 
-use modik_geometry::{JointKind, MAX_ROTATION_ANGLE_RAD, MAX_TRANSLATION_M};
+use modik_geometry::JointLimits;
 use modik_path::ErrorStats;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -54,11 +54,7 @@ impl JointStart {
                 for (joint, (&value, j)) in values.iter().zip(joints).enumerate() {
                     // A joint without a range still has the magnitudes any
                     // input may have: ±1e6 m, ±1e3 rad.
-                    let bound = match j.kind {
-                        JointKind::Prismatic => MAX_TRANSLATION_M,
-                        JointKind::Revolute => MAX_ROTATION_ANGLE_RAD,
-                    };
-                    let (lower, upper) = j.limits.map_or((-bound, bound), |l| (l.lower, l.upper));
+                    let JointLimits { lower, upper } = j.admitted_range();
                     if !(value.is_finite() && (lower..=upper).contains(&value)) {
                         return Err(Error::StartOutOfRange {
                             joint,

@@ -2,7 +2,7 @@
 //! (SPEC §4): the path's global increments, and the step that follows a placed
 //! path with any configuration that has the rotary module.
 
-use modik_geometry::{AnglePair, Branch, JointKind, Pose, Solution, Subproblem2Kind, subproblem2};
+use modik_geometry::{AnglePair, Branch, Pose, Solution, Subproblem2Kind, subproblem2};
 use modik_path::Path;
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -274,7 +274,7 @@ pub fn simple_ik_applies(robot: &ModularRobot) -> Result<()> {
     match joints
         .iter()
         .enumerate()
-        .find(|(j, joint)| joint.kind == JointKind::Revolute && !rotary.contains(j))
+        .find(|(j, joint)| joint.kind.rotates() && !rotary.contains(j))
     {
         Some((joint, j)) => Err(Error::MethodDoesNotApply {
             method: "simple-ik",

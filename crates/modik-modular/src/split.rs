@@ -21,7 +21,7 @@
 //! row for orthonormal directions: there `Q = U` to rounding and `c = Uᵀ t`,
 //! whatever the joints' order.
 
-use modik_geometry::{Chain, JointKind, JointLimits, Pose};
+use modik_geometry::{Chain, JointLimits, Pose};
 use nalgebra::{Matrix3, Point3, Vector3};
 
 /// Largest sine of the angle between two joint directions that still counts
@@ -118,7 +118,7 @@ impl Splitter {
         let from = chain.joint_frames_into(q, frames).translation.vector;
         self.clear();
         for (j, joint) in chain.joints().iter().enumerate() {
-            if joint.kind == JointKind::Prismatic {
+            if joint.kind.translates() {
                 self.push(j, chain.world_axis(j, &frames[j]), joint.limits, q[j]);
             }
         }

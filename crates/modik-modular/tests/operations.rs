@@ -36,7 +36,7 @@ fn every_joint_adds_one_dense_product() {
             JointKind::Prismatic,
         ],
     ] {
-        let revolute = kinds.iter().filter(|k| **k == JointKind::Revolute).count() as u64;
+        let revolute = kinds.iter().filter(|k| k.rotates()).count() as u64;
         let later = kinds.len() as u64 - 1;
         let fk = reference.step(kinds).forward_kinematics;
         assert_eq!(fk.multiplications, 64 * later + 16);

@@ -2,8 +2,7 @@
 //! followed, and along a tracked run from what the samples so far cost and
 //! the least the samples still to come can add.
 
-use modik_geometry::{Chain, JointKind, Pose};
-use modik_mapping::{reach_bound_after_m, reach_bound_m};
+use modik_geometry::{Chain, JointKind, Pose, reach_bound_after_m, reach_bound_m};
 use modik_modular::{ModularRobot, Placed};
 use modik_path::Path;
 use nalgebra::{Matrix3, Point3, Vector3};
@@ -337,10 +336,7 @@ impl MotionCost {
         let mut compliance = Matrix3::identity() * self.error_compliance;
         for &(j, c) in &self.joints {
             let axis = chain.world_axis(j, &frames[j]);
-            let directions = match chain.joints()[j].kind {
-                JointKind::Prismatic => axis * axis.transpose(),
-                JointKind::Revolute => Matrix3::identity() - axis * axis.transpose(),
-            };
+            let directions = chain.joints()[j].kind.motion_directions(&axis);
             compliance += directions * c;
         }
         // The form's relative rounding error is a few ε times the condition

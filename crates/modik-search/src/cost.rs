@@ -1,6 +1,6 @@
 //! The cost of a configuration along a path (SPEC §5).
 
-use modik_geometry::{JointKind, Pose};
+use modik_geometry::Pose;
 use modik_modular::{ConfigurationRun, ModularRobot};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -148,14 +148,14 @@ impl<'r> CostSum<'r> {
         let joints = robot.chain().joints();
         let modules = robot.modules();
         let prismatic = (0..joints.len())
-            .filter(|&j| joints[j].kind == JointKind::Prismatic)
+            .filter(|&j| joints[j].kind.translates())
             .map(|j| (j, modules[robot.position_of_joint(j)].mass_kg()))
             .filter(|&(_, mass)| mass != 0.0)
             .collect();
         let revolute: Vec<usize> = (0..joints.len())
             .filter(|&j| {
                 let position = robot.position_of_joint(j);
-                joints[j].kind == JointKind::Revolute
+                joints[j].kind.rotates()
                     && (modules[position].inertia_kg_m2().amax() != 0.0
                         || modules[position + 1..].iter().any(|m| m.mass_kg() != 0.0))
             })

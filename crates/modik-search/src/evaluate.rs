@@ -946,7 +946,7 @@ impl<'a> Evaluator<'a> {
     /// A lower bound on `sort_by`'s key of every evaluation of
     /// `configuration` (screened or verified, by any method), from its reach
     /// alone, without following the path: the tool stays within the sphere
-    /// of [`modik_mapping::reach_bound_m`] (every slide within its range, as every method
+    /// of [`modik_geometry::reach_bound_m`] (every slide within its range, as every method
     /// keeps it), so each sample's error is at least the target's distance
     /// beyond that sphere, `d_k`. Then the error term is at least `½ Σ d_k²`,
     /// the cost at least the weighted error term (the other terms are

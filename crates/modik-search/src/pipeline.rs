@@ -2,7 +2,7 @@
 //! tool increments and the rotary module's turns) mapped onto a physical
 //! arm through the angle-sum rows of Eq. (28) and the null-space step.
 
-use modik_geometry::{Chain, JointKind};
+use modik_geometry::Chain;
 use modik_mapping::{
     LimitPolicy, MappingSettings, SecondaryObjective, StepSettings, Task, Trajectory, track,
 };
@@ -63,9 +63,7 @@ fn angle_sum_joints(arm: &Chain) -> Result<(Vec<usize>, Vec<usize>)> {
         arm.joints()
             .iter()
             .enumerate()
-            .filter(|(_, j)| {
-                j.kind == JointKind::Revolute && j.axis.into_inner().cross(&axis).norm() == 0.0
-            })
+            .filter(|(_, j)| j.kind.rotates() && j.axis.into_inner().cross(&axis).norm() == 0.0)
             .map(|(i, _)| i)
             .collect()
     };

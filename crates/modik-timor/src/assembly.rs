@@ -1,7 +1,7 @@
 //! Serial assemblies of a database's modules, their frames as Timor places
 //! them, and their forward kinematics as a modik chain.
 
-use modik_geometry::{Chain, JointKind, JointLimits, Pose};
+use modik_geometry::{Chain, ChainBuilder, JointKind, JointLimits, Pose};
 use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::database::{ConnectorRef, Database, JointType, Module};
@@ -281,10 +281,9 @@ impl Assembly {
     /// [`Error::Geometry`] if the chain refuses a transform or limit.
     pub fn chain(&self, db: &Database) -> Result<Chain> {
         let all = db.modules();
-        let mut joints = Vec::new();
-        let mut pending = Pose::identity();
+        let mut builder = ChainBuilder::new();
         for frame in self.frames(db) {
-            pending *= frame.previous_from_frame;
+            builder.fixed(&frame.previous_from_frame);
             let FrameKind::Joint { position, joint } = frame.kind else {
                 continue;
             };
@@ -295,20 +294,17 @@ impl Assembly {
                 JointType::Fixed => continue,
             };
             let limits = joint.limits;
-            joints.push(modik_geometry::Joint {
-                name: frame.name,
+            builder.joint(
+                frame.name,
                 kind,
-                axis: Unit::new_unchecked(Vector3::z()),
-                parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-                limits: (limits.lower.is_finite() && limits.upper.is_finite()).then_some(
-                    JointLimits {
-                        lower: limits.lower,
-                        upper: limits.upper,
-                    },
-                ),
-            });
+                Unit::new_unchecked(Vector3::z()),
+                (limits.lower.is_finite() && limits.upper.is_finite()).then_some(JointLimits {
+                    lower: limits.lower,
+                    upper: limits.upper,
+                }),
+            );
         }
-        Ok(Chain::new(joints, pending)?)
+        Ok(builder.build()?)
     }
 }
 

@@ -2,7 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use modik_geometry::{Chain, Joint, JointKind, JointLimits, Pose};
+use modik_geometry::{Chain, ChainBuilder, JointKind, JointLimits, Pose};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use urdf_rs::{JointType, Robot};
 
@@ -153,10 +153,9 @@ pub fn chain_from_robot(robot: &Robot, base: Option<&str>, tip: Option<&str>) ->
         link = &joint.parent.link;
     }
     path.reverse();
-    let mut joints = Vec::new();
-    let mut pending = Pose::identity();
+    let mut builder = ChainBuilder::new();
     for joint in path {
-        pending *= pose(&joint.origin);
+        builder.fixed(&pose(&joint.origin));
         let kind = match joint.joint_type {
             JointType::Fixed => continue,
             JointType::Revolute | JointType::Continuous => JointKind::Revolute,
@@ -199,15 +198,9 @@ pub fn chain_from_robot(robot: &Robot, base: Option<&str>, tip: Option<&str>) ->
             joint: joint.name.clone(),
             axis: joint.axis.xyz.0,
         })?;
-        joints.push(Joint {
-            name: joint.name.clone(),
-            kind,
-            axis,
-            parent_from_joint: std::mem::replace(&mut pending, Pose::identity()),
-            limits,
-        });
+        builder.joint(joint.name.clone(), kind, axis, limits);
     }
-    Ok(Chain::new(joints, pending)?)
+    Ok(builder.build()?)
 }
 
 /// Checks that following parent joints up from any link ends at a root:

@@ -1,7 +1,7 @@
 //! The page's data: the run at the samples the page draws, as the script
 //! reads it (JSON inside the page).
 
-use modik_geometry::{Chain, JointKind, Pose};
+use modik_geometry::{Chain, Pose};
 use nalgebra::Point3;
 use serde::Serialize;
 
@@ -215,17 +215,11 @@ fn joints(chain: &Chain) -> Vec<JointInfo<'_>> {
     chain
         .joints()
         .iter()
-        .map(|joint| {
-            let (kind, unit) = match joint.kind {
-                JointKind::Revolute => ("revolute", "rad"),
-                JointKind::Prismatic => ("prismatic", "m"),
-            };
-            JointInfo {
-                name: &joint.name,
-                kind,
-                unit,
-                limits: joint.limits.map(|l| [l.lower, l.upper]),
-            }
+        .map(|joint| JointInfo {
+            name: &joint.name,
+            kind: joint.kind.name(),
+            unit: joint.kind.unit(),
+            limits: joint.limits.map(|l| [l.lower, l.upper]),
         })
         .collect()
 }
