@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 
 use crate::catalog::Catalog;
 use crate::path::PathArg;
-use crate::values::value_error;
+use crate::values::{detach, value_error};
 
 /// How many configurations the tracker verifies: a number, `"all"` or
 /// `"none"`.
@@ -192,24 +192,24 @@ pub fn rank(
     match shard {
         Some((index, count)) => {
             let shard = Shard::new(index, count).map_err(value_error)?;
-            let part = py
-                .detach(|| {
-                    with_threads(threads, || {
-                        search_shard(pool, &path, &settings, shard, &mut |_| {})
-                    })
+            let part = detach(py, || {
+                with_threads(threads, || {
+                    search_shard(pool, &path, &settings, shard, &mut |_| {})
                 })
-                .map_err(value_error)?
-                .map_err(context)?;
+            })?
+            .map_err(value_error)?
+            .map_err(context)?;
             let text = PartDocument::new(&inputs, part)
                 .to_json()
                 .map_err(value_error)?;
             Ok(text.into_pyobject(py)?.into_any().unbind())
         }
         None => {
-            let ranking = py
-                .detach(|| with_threads(threads, || search(pool, &path, &settings)))
-                .map_err(value_error)?
-                .map_err(context)?;
+            let ranking = detach(py, || {
+                with_threads(threads, || search(pool, &path, &settings))
+            })?
+            .map_err(value_error)?
+            .map_err(context)?;
             results(py, &ranking.results)
         }
     }
@@ -242,8 +242,7 @@ pub fn merge(
                 .map_err(|e| value_error(format!("part {i}: {e}")))
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let merged = py
-        .detach(|| with_threads(threads, || merge_parts(documents, top)))
+    let merged = detach(py, || with_threads(threads, || merge_parts(documents, top)))?
         .map_err(value_error)?
         .map_err(value_error)?;
     results(py, &merged.ranking.results)

@@ -12,7 +12,7 @@ use crate::TrackingError;
 use crate::arm::Arm;
 use crate::catalog::Catalog;
 use crate::path::PathArg;
-use crate::values::{Vector, value_error};
+use crate::values::{Vector, detach, value_error};
 
 /// A tracked path: the joint trajectory and its per-sample diagnostics as
 /// numpy arrays, one row per sample.
@@ -237,7 +237,9 @@ pub fn track(
             ..ArmMapping::paper(start)
         };
         let pool = &catalog.pool;
-        let mapped = py.detach(|| map_configuration(pool, &label, &path, chain, &mapping));
+        let mapped = detach(py, || {
+            map_configuration(pool, &label, &path, chain, &mapping)
+        })?;
         return match mapped {
             Ok(run) => Track::new(
                 py,
@@ -274,10 +276,10 @@ pub fn track(
         }
     });
     let task = Task::from_path(&path);
-    let tracked = py.detach(|| match &start {
+    let tracked = detach(py, || match &start {
         Some(q) => modik_mapping::track(chain, &task, q, &settings),
         None => track_free(chain, &task, &settings, FOLLOW_TOL_M).map(|run| run.trajectory),
-    });
+    })?;
     match tracked {
         Ok(trajectory) => Track::new(py, &trajectory, &task, None),
         Err(error) => Err(tracking_error(

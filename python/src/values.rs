@@ -3,8 +3,26 @@
 use std::fmt::Display;
 
 use numpy::{AllowTypeChange, PyArrayLike1, PyArrayLike2};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+
+/// Runs `work` with the GIL released. A panic in it (a bug in modik: no
+/// input is meant to cause one) is raised as `RuntimeError` with the
+/// panic's message, so that it never reaches Python as pyo3's
+/// `PanicException`, which `except Exception` does not catch.
+pub fn detach<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
+    py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)))
+        .map_err(|payload| {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".to_owned());
+            PyRuntimeError::new_err(format!(
+                "internal error in modik (please report it with the call that caused it): {message}"
+            ))
+        })
+}
 
 /// A `ValueError` carrying `error`'s message.
 pub fn value_error(error: impl Display) -> PyErr {

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use crate::catalog::Catalog;
 use crate::path::PathArg;
 use crate::rank::{Options, VerifyArg};
-use crate::values::value_error;
+use crate::values::{detach, value_error};
 
 /// The self-contained HTML page of configuration `label` of `catalog`
 /// following `path`, as `modik view CATALOG --configuration LABEL` writes
@@ -53,17 +53,16 @@ pub fn view(
         catalog: &catalog.source,
         path: &path_source,
     };
-    let html = py
-        .detach(|| -> Result<String, modik_view::Error> {
-            let evaluator = Evaluator::new(pool, &path, &settings)?;
-            configuration_page(&evaluator, &configuration, sources)
-        })
-        .map_err(|e| {
-            value_error(format!(
-                "{label} of {} on {path_source}: {e}",
-                catalog.source
-            ))
-        })?;
+    let html = detach(py, || -> Result<String, modik_view::Error> {
+        let evaluator = Evaluator::new(pool, &path, &settings)?;
+        configuration_page(&evaluator, &configuration, sources)
+    })?
+    .map_err(|e| {
+        value_error(format!(
+            "{label} of {} on {path_source}: {e}",
+            catalog.source
+        ))
+    })?;
     if let Some(file) = file {
         std::fs::write(&file, &html)
             .map_err(|e| value_error(format!("cannot write {}: {e}", file.display())))?;

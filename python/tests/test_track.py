@@ -110,7 +110,7 @@ def test_a_timor_assembly_tracks_the_path_it_draws(cli, tmp_path):
             str(committed), "--start", ",".join(map(str, start)), "-o", "q.csv", "-q", cwd=tmp_path)
     with open(tmp_path / "q.csv") as file:
         rows = list(csv.DictReader(file))
-    names = [name for name in rows[0] if name.endswith("_rad")]
+    names = [f"{name}_rad" for name in arm.joint_names]
     q = np.array([[float(row[name]) for name in names] for row in rows])
     assert np.array_equal(tracked.q, q)
     with pytest.raises(ValueError, match="no module '9'"):
@@ -136,7 +136,7 @@ def test_a_free_start_follows_where_the_default_start_cannot(cli, tmp_path):
             str(committed), "--start", "free", "-o", "q.csv", "-q", cwd=tmp_path)
     with open(tmp_path / "q.csv") as file:
         rows = list(csv.DictReader(file))
-    names = [name for name in rows[0] if name.endswith("_rad")]
+    names = [f"{name}_rad" for name in arm.joint_names]
     assert np.array_equal(tracked.q, [[float(row[name]) for name in names] for row in rows])
     with pytest.raises(ValueError, match="start: unknown 'lower'"):
         modik.track(arm, path, start="lower")
