@@ -116,6 +116,20 @@ impl IkStep {
         &self.status
     }
 
+    /// Whether subproblem 2 had two distinct solutions to choose from: two
+    /// exact ones, or an approximate step whose circles meet twice
+    /// (`γ² > 0`, `|p − r| ≠ |q − r|`), as almost every step of a path not
+    /// on a sphere about the rotary centre is.
+    pub fn had_two_branches(&self) -> bool {
+        match self.status {
+            StepStatus::Solved(Subproblem2Kind::TwoSolutions) => true,
+            StepStatus::Solved(Subproblem2Kind::Approximate { gamma_squared, .. }) => {
+                gamma_squared > 0.0
+            }
+            StepStatus::Solved(Subproblem2Kind::OneSolution) | StepStatus::Degenerate(_) => false,
+        }
+    }
+
     /// `R = R_z(θ_z) R_x(θ_x)`.
     pub fn rotation(&self) -> UnitQuaternion<f64> {
         rotation_zx(&self.angles)
@@ -211,8 +225,9 @@ impl SimpleIkMap {
         &self.degenerate_steps
     }
 
-    /// Steps that took the other branch than the step before (both with two
-    /// solutions).
+    /// Steps that took the other branch than the step before, both with
+    /// two solutions to choose from ([`IkStep::had_two_branches`], exact or
+    /// approximate).
     pub fn branch_flips(&self) -> &[usize] {
         &self.branch_flips
     }
@@ -235,19 +250,17 @@ pub fn simple_ik(path: &Path, settings: &SimpleIkSettings) -> Result<SimpleIkMap
         (Vec::new(), Vec::new(), Vec::new());
     for (k, w) in points.windows(2).enumerate() {
         let step = ik_step(&w[0], &w[1], steps.last().map(|s| &s.angles), settings);
-        let two = StepStatus::Solved(Subproblem2Kind::TwoSolutions);
         match step.status {
             StepStatus::Solved(Subproblem2Kind::Approximate { .. }) => approximate_steps.push(k),
             StepStatus::Degenerate(_) => degenerate_steps.push(k),
-            StepStatus::Solved(Subproblem2Kind::TwoSolutions) => {
-                if let Some(prev) = steps.last()
-                    && prev.status == two
-                    && prev.branch != step.branch
-                {
-                    branch_flips.push(k);
-                }
-            }
-            StepStatus::Solved(Subproblem2Kind::OneSolution) => {}
+            StepStatus::Solved(_) => {}
+        }
+        if let Some(prev) = steps.last()
+            && prev.had_two_branches()
+            && step.had_two_branches()
+            && prev.branch != step.branch
+        {
+            branch_flips.push(k);
         }
         steps.push(step);
     }

@@ -274,6 +274,29 @@ fn crossing_the_plane_y_0_flips_the_branch_and_reports_it() {
 }
 
 #[test]
+fn approximate_steps_crossing_the_plane_y_0_report_their_branch_flip() {
+    // As above, with a radius that grows: no rotation maps one point onto
+    // the next (|p − r| ≠ |q − r|), yet each step still chooses between two
+    // solutions, and the one crossing of y = 0 is the one flip.
+    let curve = Parametric::new(Interval::new(-0.5, 0.5), |t: f64| {
+        let radius = 1.0 + 0.2 * t;
+        Point3::new(radius * t.cos(), radius * t.sin(), 0.3)
+    });
+    let path = Path::from_curve(&curve, &Sampling::Count { n: 10 }).unwrap();
+    let map = paper_map(&path);
+    assert_eq!(map.approximate_steps().len(), map.steps().len());
+    assert!(map.steps().iter().all(|s| s.had_two_branches()));
+    assert_eq!(map.branch_flips().len(), 1, "{:?}", map.branch_flips());
+    let k = map.branch_flips()[0];
+    assert_ne!(map.steps()[k].branch(), map.steps()[k - 1].branch());
+    let crossing = path
+        .points()
+        .windows(2)
+        .position(|w| w[0].y < 0.0 && w[1].y >= 0.0);
+    assert_eq!(crossing.map(|c| c + 1), Some(k), "{:?}", path.points());
+}
+
+#[test]
 fn the_closest_branch_rule_follows_the_previous_step() {
     let (p, q) = (Point3::new(0.5, 0.8, 0.3), Point3::new(0.49, 0.81, 0.31));
     let closest = SimpleIkSettings {
