@@ -16,7 +16,15 @@ Placement = Literal["absolute", "path-at-tool", "tool-at-path"]
 Start = Literal["free", "lower", "middle"]
 Mode = Literal["newton", "closed-loop", "open-loop"]
 Limits = Literal["enforce", "report", "reject"]
+Solver = Literal["svd", "normal-equations"]
 CurveName = Literal["curved-sinusoid", "circle", "planar-sinusoid", "arm-sinusoid"]
+JointKind = Literal["revolute", "prismatic"]
+
+def _names() -> Dict[str, List[str]]:
+    """The names each choice accepts, read from the library's enums, by the
+    alias above that spells them (``"Placement"`` → ``["absolute",
+    "path-at-tool", "tool-at-path"]``); a test hook (tests/test_names.py
+    checks these aliases against it), not part of the API."""
 
 class TrackingError(RuntimeError):
     sample: int
@@ -66,7 +74,7 @@ class Arm:
     @property
     def joint_names(self) -> List[str]: ...
     @property
-    def joint_kinds(self) -> List[Literal["revolute", "prismatic"]]: ...
+    def joint_kinds(self) -> List[JointKind]: ...
     @property
     def q_start(self) -> List[float]: ...
     def fk(self, q: ArrayLike) -> npt.NDArray[np.float64]: ...
@@ -133,7 +141,7 @@ def track(
     mode: Optional[Mode] = None,
     start: Union[ArrayLike, Literal["free"], None] = None,
     limits: Limits = "enforce",
-    solver: Optional[Literal["svd", "normal-equations"]] = None,
+    solver: Optional[Solver] = None,
     increments_from: Optional[Tuple[Catalog, str]] = None,
 ) -> Track: ...
 def view(

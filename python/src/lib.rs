@@ -15,6 +15,12 @@ mod track;
 mod values;
 mod view;
 
+use std::collections::BTreeMap;
+
+use modik_geometry::JointKind;
+use modik_mapping::{LimitPolicy, NamedCurve, StepSolver, TrackingMode};
+use modik_modular::{JointStart, Placement};
+use modik_search::{FollowMethod, SortKey};
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
@@ -23,6 +29,26 @@ pyo3::create_exception!(
     pyo3::exceptions::PyRuntimeError,
     "A tracking run failed at a sample; `sample` is its index and `completed` the `Track` of the samples before it."
 );
+
+/// The names each choice of the bindings accepts, by the stub's alias of
+/// it (`"Placement"` → `["absolute", "path-at-tool", "tool-at-path"]`),
+/// read from the library's enums: what `python/tests/test_names.py`
+/// checks the stub's `Literal` types against. Private (`_names`): a test
+/// hook, not part of the API.
+#[pyfunction]
+fn _names() -> BTreeMap<&'static str, Vec<&'static str>> {
+    BTreeMap::from([
+        ("SortKey", SortKey::ALL.map(SortKey::name).to_vec()),
+        ("Method", FollowMethod::ALL.iter().map(FollowMethod::name).collect()),
+        ("Placement", Placement::ALL.map(Placement::name).to_vec()),
+        ("Start", JointStart::ALL.iter().filter_map(JointStart::name).collect()),
+        ("Mode", TrackingMode::ALL.map(TrackingMode::name).to_vec()),
+        ("Limits", LimitPolicy::ALL.map(LimitPolicy::name).to_vec()),
+        ("Solver", StepSolver::ALL.map(StepSolver::name).to_vec()),
+        ("CurveName", NamedCurve::ALL.map(NamedCurve::name).to_vec()),
+        ("JointKind", JointKind::ALL.map(JointKind::name).to_vec()),
+    ])
+}
 
 /// The extension module.
 #[pymodule]
@@ -36,6 +62,7 @@ fn _modik(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rank::configuration_count, m)?)?;
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_function(wrap_pyfunction!(view::view, m)?)?;
+    m.add_function(wrap_pyfunction!(_names, m)?)?;
     m.add("TrackingError", m.py().get_type::<TrackingError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -3,17 +3,17 @@
 
 use std::collections::HashMap;
 
-use modik_modular::{BranchRule, JointStart, Placement, configuration_count as count};
+use modik_modular::configuration_count as count;
 use modik_search::{
-    CostWeights, FollowMethod, MAX_CONFIGURATIONS, PartDocument, RankingInputs, SearchSettings,
-    Shard, SortKey, Verify, check_threads, default_top, merge_parts, search, search_shard,
+    CostWeights, MAX_CONFIGURATIONS, PartDocument, RankingInputs, SearchSettings, Shard, Verify,
+    check_threads, default_top, merge_parts, search, search_shard,
     with_threads,
 };
 use pyo3::prelude::*;
 
 use crate::catalog::Catalog;
 use crate::path::PathArg;
-use crate::values::{detach, value_error};
+use crate::values::{detach, parse_choice, value_error};
 
 /// How many configurations the tracker verifies: a number, `"all"` or
 /// `"none"`.
@@ -61,31 +61,9 @@ impl Options<'_> {
     ) -> PyResult<SearchSettings> {
         let mut settings = SearchSettings::for_catalog(catalog);
         let evaluation = &mut settings.evaluation;
-        evaluation.method = match self.method {
-            "auto" => FollowMethod::Auto,
-            "simple-ik" => FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
-            "planar" => FollowMethod::Planar(FollowMethod::planar_map()),
-            "track" => FollowMethod::Track,
-            other => return Err(unknown("method", other, "auto, simple-ik, planar or track")),
-        };
-        evaluation.placement = match self.placement {
-            "absolute" => Placement::Absolute,
-            "path-at-tool" => Placement::PathAtTool,
-            "tool-at-path" => Placement::ToolAtPath,
-            other => {
-                return Err(unknown(
-                    "placement",
-                    other,
-                    "absolute, path-at-tool or tool-at-path",
-                ));
-            }
-        };
-        evaluation.start = match self.start {
-            "free" => JointStart::Free,
-            "lower" => JointStart::Lower,
-            "middle" => JointStart::Middle,
-            other => return Err(unknown("start", other, "free, lower or middle")),
-        };
+        evaluation.method = parse_choice("method", self.method)?;
+        evaluation.placement = parse_choice("placement", self.placement)?;
+        evaluation.start = parse_choice("start", self.start)?;
         evaluation.reach_tol_m = self.tolerance;
         let mut weights = CostWeights::paper();
         for (name, value) in self.weights.unwrap_or_default() {
@@ -97,10 +75,7 @@ impl Options<'_> {
             }
         }
         evaluation.weights = weights;
-        settings.sort_by = self
-            .sort_by
-            .parse::<SortKey>()
-            .map_err(|e| value_error(format!("sort_by: {e}")))?;
+        settings.sort_by = parse_choice("sort_by", self.sort_by)?;
         settings.verify = self.verify.verify()?;
         settings.top = checked_top(self.top)?.unwrap_or_else(|| default_top(total));
         settings.deduplicate = self.dedup;
@@ -128,7 +103,7 @@ fn unknown(what: &str, value: &str, expected: &str) -> PyErr {
 /// followed within `tolerance` (1e-6 m).
 ///
 /// With `shard=(i, n)`, ranks only part i of n of the configurations and
-/// returns the part as a JSON string (the `modik-rank-part/1` document
+/// returns the part as a JSON string (the `modik-rank-part/2` document
 /// `modik rank --shard i/n --json` writes) for `merge`.
 ///
 /// Refuses pools of more than `max_configurations` (default 1e8)

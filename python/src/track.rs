@@ -1,8 +1,9 @@
 //! `modik.track`: an arm's joint trajectory along a path.
 
 use modik_mapping::{
-    LimitPolicy, MappingSettings, StepDiagnostics, StepSolver, Task, Trajectory, track_free,
+    MappingSettings, StepDiagnostics, StepSolver, Task, TrackingMode, Trajectory, track_free,
 };
+use modik_modular::JointStart;
 use modik_search::{ArmMapping, FOLLOW_TOL_M, map_configuration};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -12,7 +13,7 @@ use crate::TrackingError;
 use crate::arm::Arm;
 use crate::catalog::Catalog;
 use crate::path::PathArg;
-use crate::values::{Vector, detach, value_error};
+use crate::values::{Vector, detach, parse_choice, value_error};
 
 /// A tracked path: the joint trajectory and its per-sample diagnostics as
 /// numpy arrays, one row per sample.
@@ -200,7 +201,7 @@ pub fn track(
     // `None`: a free start.
     let start = match start {
         None => Some(arm.q_start.clone()),
-        Some(StartArg::Named(name)) if name == "free" => None,
+        Some(StartArg::Named(name)) if JointStart::Free.name() == Some(name.as_str()) => None,
         Some(StartArg::Named(other)) => {
             return Err(value_error(format!(
                 "start: unknown '{other}' (expected 'free' or joint values)"
@@ -208,16 +209,7 @@ pub fn track(
         }
         Some(StartArg::Values(q)) => Some(arm.joint_values(&q, "start")?),
     };
-    let limits = match limits {
-        "enforce" => LimitPolicy::Enforce,
-        "report" => LimitPolicy::Report,
-        "reject" => LimitPolicy::Reject,
-        other => {
-            return Err(value_error(format!(
-                "limits: unknown '{other}' (expected enforce, report or reject)"
-            )));
-        }
-    };
+    let limits = parse_choice("limits", limits)?;
     let chain = &arm.chain;
     if let Some((catalog, label)) = increments_from {
         for (name, given) in [("mode", mode), ("solver", solver)] {
@@ -255,26 +247,11 @@ pub fn track(
             ))),
         };
     }
-    let settings = match mode.unwrap_or("newton") {
-        "newton" => MappingSettings::reference(),
-        "closed-loop" => MappingSettings::reference_closed_loop(),
-        "open-loop" => MappingSettings::reference_open_loop(),
-        other => {
-            return Err(value_error(format!(
-                "mode: unknown '{other}' (expected newton, closed-loop or open-loop)"
-            )));
-        }
-    }
-    .with_limits(limits);
-    let settings = settings.with_solver(match solver.unwrap_or("svd") {
-        "svd" => StepSolver::Svd,
-        "normal-equations" => StepSolver::NormalEquations,
-        other => {
-            return Err(value_error(format!(
-                "solver: unknown '{other}' (expected svd or normal-equations)"
-            )));
-        }
-    });
+    let mode = mode.map_or(Ok(TrackingMode::Newton), |mode| parse_choice("mode", mode))?;
+    let solver = solver.map_or(Ok(StepSolver::Svd), |solver| parse_choice("solver", solver))?;
+    let settings = MappingSettings::reference_for(mode)
+        .with_limits(limits)
+        .with_solver(solver);
     let task = Task::from_path(&path);
     let tracked = detach(py, || match &start {
         Some(q) => modik_mapping::track(chain, &task, q, &settings),

@@ -1,6 +1,9 @@
 //! Converting arguments and errors between Python and Rust.
 
 use std::fmt::Display;
+use std::str::FromStr;
+
+use modik_geometry::UnknownName;
 
 use numpy::{AllowTypeChange, PyArrayLike1, PyArrayLike2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -27,6 +30,15 @@ pub fn detach<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyRes
 /// A `ValueError` carrying `error`'s message.
 pub fn value_error(error: impl Display) -> PyErr {
     PyValueError::new_err(error.to_string())
+}
+
+/// The library's choice named `text` for the keyword `argument`
+/// (`placement="tool-at-path"`), else `ValueError` with the library's
+/// message, after the keyword: `placement: unknown placement 'tool'
+/// (expected absolute, path-at-tool or tool-at-path)`.
+pub fn parse_choice<T: FromStr<Err = UnknownName>>(argument: &str, text: &str) -> PyResult<T> {
+    text.parse()
+        .map_err(|error| value_error(format!("{argument}: {error}")))
 }
 
 /// A vector argument: a 1-d array or sequence of floats.

@@ -73,10 +73,10 @@ def test_python_parts_merge_on_the_command_line(cli, tmp_path):
 @pytest.mark.parametrize(
     "options, message",
     [
-        (dict(method="newton"), "method: unknown 'newton'"),
-        (dict(sort_by="speed"), "sort_by"),
-        (dict(placement="tool"), "placement: unknown 'tool'"),
-        (dict(start="upper"), "start: unknown 'upper'"),
+        (dict(method="newton"), "method: unknown method 'newton' (expected auto, simple-ik, planar or track)"),
+        (dict(sort_by="speed"), "sort_by: unknown sort key 'speed'"),
+        (dict(placement="tool"), "placement: unknown placement 'tool'"),
+        (dict(start="upper"), "start: unknown start 'upper' (expected free, lower or middle)"),
         (dict(weights={"mass": 1.0}), "weights: unknown 'mass'"),
         (dict(weights={"error": -1.0}), "cost weight `error` is -1"),
         (dict(verify="some"), "verify='some'"),

@@ -80,11 +80,11 @@ def test_bad_track_input_raises_value_error():
     path = modik.Path.curve("arm-sinusoid", dt=0.05)
     with pytest.raises(ValueError, match="start has 2 values"):
         modik.track(arm, path, start=[0.0, 0.0])
-    with pytest.raises(ValueError, match="mode: unknown 'fast'"):
+    with pytest.raises(ValueError, match="mode: unknown mode 'fast'"):
         modik.track(arm, path, mode="fast")
-    with pytest.raises(ValueError, match="solver: unknown 'qr'"):
+    with pytest.raises(ValueError, match="solver: unknown step solver 'qr'"):
         modik.track(arm, path, solver="qr")
-    with pytest.raises(ValueError, match="limits: unknown 'soft'"):
+    with pytest.raises(ValueError, match="limits: unknown limit policy 'soft'"):
         modik.track(arm, path, limits="soft")
     with pytest.raises(ValueError, match=r"start\[0\] is inf, not a finite number"):
         modik.track(arm, path, start=[np.inf, 0, 0, 0, 0, 0])

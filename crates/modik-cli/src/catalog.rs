@@ -2,10 +2,10 @@
 
 use anyhow::{Context as _, Result};
 use modik_mapping::paper_arm_description;
-use modik_modular::Catalog;
+use modik_modular::{Catalog, Format};
 
 use crate::atomic::write_atomically;
-use crate::cli::{BuiltIn, CatalogArgs, FormatName};
+use crate::cli::{BuiltIn, CatalogArgs};
 use crate::output::write_stdout;
 
 /// Runs `modik catalog`.
@@ -36,7 +36,7 @@ fn listing() -> String {
 
 /// The built-in `name` in `format`, with a comment saying how to use it
 /// (TOML only: JSON has no comments).
-pub fn file_text(name: BuiltIn, format: FormatName) -> Result<String> {
+pub fn file_text(name: BuiltIn, format: Format) -> Result<String> {
     match name {
         BuiltIn::SimpleRobot => {
             render(&Catalog::simple_robot().description(), CATALOG_HELP, format)
@@ -71,14 +71,14 @@ const ARM_HELP: &str = "\
 #   type = \"prismatic\"  name, axis, optional limits_m = [lower, upper]
 ";
 
-fn render(value: &impl serde::Serialize, help: &str, format: FormatName) -> Result<String> {
+fn render(value: &impl serde::Serialize, help: &str, format: Format) -> Result<String> {
     Ok(match format {
-        FormatName::Json => {
+        Format::Json => {
             let mut text = serde_json::to_string_pretty(value)?;
             text.push('\n');
             text
         }
-        FormatName::Toml => {
+        Format::Toml => {
             let body = toml::to_string(value).context("cannot write the file as toml")?;
             format!("{help}\n{body}")
         }

@@ -2,8 +2,14 @@
 
 use std::path::PathBuf;
 
+use std::marker::PhantomData;
+use std::str::FromStr;
+
+use clap::builder::{PossibleValue, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use modik_search::{Shard, SortKey, Verify};
+use modik_mapping::{LimitPolicy, NamedCurve, StepSolver, TrackingMode};
+use modik_modular::{Format, JointStart, Placement};
+use modik_search::{FollowMethod, Shard, SortKey, Verify};
 
 /// Rank configurations of a modular robot on a path, track a path with an
 /// arm, and print the built-in catalogs.
@@ -60,17 +66,22 @@ pub struct ViewArgs {
     #[arg(long, short, value_name = "FILE")]
     pub out: PathBuf,
     /// How the configuration is screened (as `rank --method`).
-    #[arg(long, value_enum, default_value = "auto", requires = "configuration")]
-    pub method: MethodName,
+    #[arg(
+        long,
+        default_value = "auto",
+        value_parser = choice::<FollowMethod>(FollowMethod::ALL.map(|method| method.name())),
+        requires = "configuration"
+    )]
+    pub method: FollowMethod,
     /// Where the path lies and which point of the robot follows it (as
     /// `rank --placement`).
     #[arg(
         long,
-        value_enum,
         default_value = "absolute",
+        value_parser = choice::<Placement>(Placement::ALL.map(Placement::name)),
         requires = "configuration"
     )]
-    pub placement: PlacementName,
+    pub placement: Placement,
     /// Where joints start: `free`, `lower` or `middle` of their ranges (a
     /// configuration; default free, as `rank`), or values, comma-separated
     /// (rad or m); an arm takes `free` or values, by default `track`'s.
@@ -120,9 +131,15 @@ pub struct PathArgs {
     /// optional.
     #[arg(long, value_name = "FILE", conflicts_with = "curve")]
     pub path: Option<PathBuf>,
-    /// A named curve instead of a file.
-    #[arg(long, value_enum, value_name = "NAME")]
-    pub curve: Option<CurveName>,
+    /// A named curve instead of a file: `curved-sinusoid` `(cos t, sin t,
+    /// sin 15t)`, π/3 ≤ t ≤ 2π/3 (paper eq 53; default dt 0.001), `circle`
+    /// `(cos t, sin t, 0)`, 0 ≤ t < 2π (eq 49; default dt 0.1),
+    /// `planar-sinusoid` `z = 0.01 sin(2π x / 0.5)` in the x–z plane from
+    /// the origin over 1 m of x (eqs 51–52; default 100 points), or
+    /// `arm-sinusoid` `(0.6, −0.25, 0.3) + 0.25 (cos t, sin t, sin 15t)` m
+    /// (SPEC §6; default dt 0.001).
+    #[arg(long, value_name = "NAME", value_parser = choice::<NamedCurve>(NamedCurve::ALL.map(NamedCurve::name)))]
+    pub curve: Option<NamedCurve>,
     /// Sample the curve every DT (its parameter's unit), end excluded.
     #[arg(
         long,
@@ -150,104 +167,6 @@ impl PathArgs {
     }
 }
 
-/// The built-in curves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CurveName {
-    /// `(cos t, sin t, sin 15t)`, π/3 ≤ t ≤ 2π/3 (paper eq 53); default dt 0.001.
-    CurvedSinusoid,
-    /// The unit circle `(cos t, sin t, 0)`, 0 ≤ t < 2π (eq 49); default dt 0.1.
-    Circle,
-    /// The planar sinusoid `z = 0.01 sin(2π x / 0.5)` in the x–z plane from
-    /// the origin over 1 m of x (eqs 51–52); default 100 points.
-    PlanarSinusoid,
-    /// The arm's task path `(0.6, −0.25, 0.3) + 0.25 (cos t, sin t, sin 15t)` m
-    /// (SPEC §6); default dt 0.001.
-    ArmSinusoid,
-}
-
-impl CurveName {
-    /// The library's curve of this name.
-    pub fn named(self) -> modik_mapping::NamedCurve {
-        use modik_mapping::NamedCurve;
-        match self {
-            CurveName::CurvedSinusoid => NamedCurve::CurvedSinusoid,
-            CurveName::Circle => NamedCurve::Circle,
-            CurveName::PlanarSinusoid => NamedCurve::PlanarSinusoid,
-            CurveName::ArmSinusoid => NamedCurve::ArmSinusoid,
-        }
-    }
-}
-
-/// How configurations are screened.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MethodName {
-    /// Per configuration, the cheapest method whose step model covers all
-    /// its joints: simple-ik, else planar (planar paths), else track.
-    Auto,
-    /// The simple robot's inverse kinematics by subproblem 2 (SPEC §4)
-    /// where it applies, track elsewhere.
-    SimpleIk,
-    /// Rotations from the path-based map, translation from the prismatic
-    /// modules (planar paths only, SPEC §5) where it applies, track
-    /// elsewhere.
-    Planar,
-    /// The exact tracker for every configuration.
-    Track,
-}
-
-impl MethodName {
-    /// The library's method of this name.
-    pub fn follow_method(self) -> modik_search::FollowMethod {
-        use modik_search::FollowMethod;
-        match self {
-            MethodName::Auto => FollowMethod::Auto,
-            MethodName::SimpleIk => {
-                FollowMethod::SimpleIk(modik_modular::BranchRule::SmallestMagnitude)
-            }
-            MethodName::Planar => FollowMethod::Planar(FollowMethod::planar_map()),
-            MethodName::Track => FollowMethod::Track,
-        }
-    }
-}
-
-/// Where the path lies and which point of the robot follows it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PlacementName {
-    /// The path in the base frame; the tool at the end of the chain.
-    Absolute,
-    /// The path moved so that it starts at the tool (the paper's Table 3).
-    PathAtTool,
-    /// The tool is the point on the path's start, fixed to the last module
-    /// (the paper's simple robot, Table 4).
-    ToolAtPath,
-}
-
-impl PlacementName {
-    /// The library's placement of this name.
-    pub fn placement(self) -> modik_modular::Placement {
-        use modik_modular::Placement;
-        match self {
-            PlacementName::Absolute => Placement::Absolute,
-            PlacementName::PathAtTool => Placement::PathAtTool,
-            PlacementName::ToolAtPath => Placement::ToolAtPath,
-        }
-    }
-}
-
-/// Where joints start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum StartName {
-    /// Not pinned: the exact tracker solves the first point from seeds
-    /// over the joint ranges and tracks from up to 6 of the solutions
-    /// (SPEC §6.1); the other methods and the placement start at the
-    /// middle.
-    Free,
-    /// The lower end of each range (0 when unlimited).
-    Lower,
-    /// The middle of each range (0 when unlimited).
-    Middle,
-}
-
 /// Arguments of `modik rank`.
 #[derive(Debug, Args)]
 pub struct RankArgs {
@@ -262,7 +181,7 @@ pub struct RankArgs {
     /// What to rank by, smallest first: `feasible` puts the configurations
     /// that follow the path first, by cost, then the rest by their largest
     /// error.
-    #[arg(long, value_name = "KEY", default_value = "feasible", value_parser = parse_sort_key)]
+    #[arg(long, value_name = "KEY", default_value = "feasible", value_parser = choice::<SortKey>(SortKey::ALL.map(SortKey::name)))]
     pub sort_by: SortKey,
     /// A configuration follows the path when every point is within this
     /// distance, m.
@@ -274,21 +193,36 @@ pub struct RankArgs {
     /// Also write the ranking as CSV, one row per configuration.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// How configurations are screened.
-    #[arg(long, value_enum, default_value = "auto")]
-    pub method: MethodName,
+    /// How configurations are screened: `auto` takes per configuration
+    /// the cheapest method whose step model covers all its joints
+    /// (simple-ik, else planar on planar paths, else track); `simple-ik`
+    /// (the simple robot's inverse kinematics by subproblem 2, SPEC §4) and
+    /// `planar` (rotations from the path-based map, translation from the
+    /// prismatic modules; planar paths only, SPEC §5) where they apply,
+    /// track elsewhere; `track` the exact tracker for every configuration.
+    #[arg(long, default_value = "auto", value_parser = choice::<FollowMethod>(FollowMethod::ALL.map(|method| method.name())))]
+    pub method: FollowMethod,
     /// Which configurations the exact tracker verifies: `all` (the
     /// ranking is then by the tracker's numbers), or only the best K by the
     /// screen, or `none` (faster; a configuration whose screen misses the
     /// path may then be ranked below where it belongs).
     #[arg(long, value_name = "K", default_value = "all", value_parser = parse_verify)]
     pub verify: Verify,
-    /// Where the path lies and which point of the robot follows it.
-    #[arg(long, value_enum, default_value = "absolute")]
-    pub placement: PlacementName,
-    /// Where joints start.
-    #[arg(long, value_enum, default_value = "free")]
-    pub start: StartName,
+    /// Where the path lies and which point of the robot follows it:
+    /// `absolute` (the path in the base frame, the tool at the end of the
+    /// chain), `path-at-tool` (the path moved so that it starts at the
+    /// tool; the paper's Table 3) or `tool-at-path` (the tool is the point
+    /// on the path's start, fixed to the last module; the paper's simple
+    /// robot, Table 4).
+    #[arg(long, default_value = "absolute", value_parser = choice::<Placement>(Placement::ALL.map(Placement::name)))]
+    pub placement: Placement,
+    /// Where joints start: `free` (not pinned: the exact tracker solves the
+    /// first point from seeds over the joint ranges and tracks from up to 6
+    /// of the solutions, SPEC §6.1; the other methods and the placement
+    /// start at the middle), `lower` or `middle` of each range (0 when
+    /// unlimited).
+    #[arg(long, default_value = "free", value_parser = choice::<JointStart>(JointStart::ALL.iter().filter_map(JointStart::name)))]
+    pub start: JointStart,
     /// Weight of the actuation term of the cost.
     #[arg(
         long,
@@ -383,9 +317,13 @@ pub struct TrackArgs {
     pub assembly: Option<String>,
     #[command(flatten)]
     pub path: PathArgs,
-    /// How each sample is reached (default: newton).
-    #[arg(long, value_enum)]
-    pub mode: Option<ModeName>,
+    /// How each sample is reached (default: newton): `newton` (Newton's
+    /// method to 1e-9 m at every sample, the reference), `closed-loop` (one
+    /// damped step per sample with error feedback, λ = 1e-4 m) or
+    /// `open-loop` (one damped step per sample with the path's own
+    /// increments).
+    #[arg(long, value_parser = choice::<TrackingMode>(TrackingMode::ALL.map(TrackingMode::name)))]
+    pub mode: Option<TrackingMode>,
     /// Where joints start: values, comma-separated (rad or m; default: the
     /// paper's start for the built-in arm on its task path, else all zero),
     /// or `free`: the first sample solved from seeds over the joint box and
@@ -406,61 +344,33 @@ pub struct TrackArgs {
     /// The module catalog of `--increments-from` (default: the simple robot).
     #[arg(long, value_name = "FILE", requires = "increments_from")]
     pub catalog: Option<PathBuf>,
-    /// What the arm's joint limits do (arms without limits: nothing).
-    #[arg(long, value_enum, default_value = "enforce")]
-    pub limits: LimitsName,
+    /// What the arm's joint limits do (arms without limits: nothing):
+    /// `enforce` holds every joint within its limits (a target out of reach
+    /// within them is missed, and its error reported; Newton: the run stops
+    /// there), `report` lets joints leave their limits and flags those
+    /// samples, `reject` stops at the first sample that leaves a limit.
+    #[arg(long, default_value = "enforce", value_parser = choice::<LimitPolicy>(LimitPolicy::ALL.map(LimitPolicy::name)))]
+    pub limits: LimitPolicy,
     /// Also draw the run as SVG: path and tracked path in two projections,
     /// the error per sample, the joint values.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// How each linear step is solved.
+    /// How each linear step is solved: `svd` (faer's SVD, the reference,
+    /// with the rank and singular values in the diagnostics) or
+    /// `normal-equations` (the 3×3 normal equations by Cholesky, about ten
+    /// times faster for position-only targets: the same step, a property
+    /// test checks it, falling back to the SVD when ill-conditioned; no
+    /// singular values in the diagnostics of the steps it solves).
     #[arg(
         long,
-        value_enum,
         default_value = "svd",
+        value_parser = choice::<StepSolver>(StepSolver::ALL.map(StepSolver::name)),
         conflicts_with = "increments_from"
     )]
-    pub solver: SolverName,
+    pub solver: StepSolver,
     /// No progress on stderr.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-/// Joint-limit policies of `modik track`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LimitsName {
-    /// Hold every joint within its limits; a target out of reach within them
-    /// is missed, and its error reported (Newton: the run stops there).
-    Enforce,
-    /// Let joints leave their limits and flag those samples (the behaviour
-    /// before limits were enforced).
-    Report,
-    /// Stop at the first sample that leaves a limit.
-    Reject,
-}
-
-/// Step solvers of `modik track`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SolverName {
-    /// faer's SVD: the reference, with the rank and singular values in the
-    /// diagnostics.
-    Svd,
-    /// The 3×3 normal equations (Cholesky), about ten times faster for
-    /// position-only targets: the same step (a property test checks it),
-    /// falling back to the SVD when ill-conditioned; no singular values in
-    /// the diagnostics of the steps it solves.
-    NormalEquations,
-}
-
-/// Tracking modes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModeName {
-    /// Newton's method to 1e-9 m at every sample (the reference).
-    Newton,
-    /// One damped step per sample with error feedback (λ = 1e-4 m).
-    ClosedLoop,
-    /// One damped step per sample with the path's own increments.
-    OpenLoop,
 }
 
 /// Arguments of `modik catalog`.
@@ -470,8 +380,8 @@ pub struct CatalogArgs {
     #[arg(value_enum, value_name = "NAME")]
     pub name: Option<BuiltIn>,
     /// File format.
-    #[arg(long, value_enum, default_value = "toml")]
-    pub format: FormatName,
+    #[arg(long, default_value = "toml", value_parser = choice::<Format>(Format::ALL.map(Format::name)))]
+    pub format: Format,
     /// Write here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -486,20 +396,6 @@ pub enum BuiltIn {
     ThreeStageRobot,
     /// The 6-DOF arm of SPEC §6.
     Arm,
-}
-
-/// File formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatName {
-    /// TOML.
-    Toml,
-    /// JSON.
-    Json,
-}
-
-fn parse_sort_key(text: &str) -> Result<SortKey, String> {
-    text.parse()
-        .map_err(|error: modik_search::UnknownSortKey| error.to_string())
 }
 
 fn parse_verify(text: &str) -> Result<Verify, String> {
@@ -521,4 +417,42 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
         count.trim().parse().map_err(|_| bad())?,
     );
     Shard::new(index, count).map_err(|_| bad())
+}
+
+/// A value parser for a library choice: parses by its `FromStr` (whose
+/// error names the valid names) and lists `names` as the possible values
+/// in `--help`.
+#[derive(Clone)]
+struct Choice<T> {
+    names: Vec<&'static str>,
+    choice: PhantomData<fn() -> T>,
+}
+
+/// [`Choice`] of the choices named `names` (their `ALL`, by `name()`).
+fn choice<T>(names: impl IntoIterator<Item = &'static str>) -> Choice<T> {
+    Choice {
+        names: names.into_iter().collect(),
+        choice: PhantomData,
+    }
+}
+
+impl<T> TypedValueParser for Choice<T>
+where
+    T: FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::error::Error + Send + Sync + 'static,
+{
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        (|text: &str| text.parse::<T>()).parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(self.names.iter().copied().map(PossibleValue::new)))
+    }
 }

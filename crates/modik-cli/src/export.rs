@@ -3,11 +3,12 @@
 use std::io::Write as _;
 
 use anyhow::{Context as _, Result};
+use modik_mapping::NamedCurve;
 use modik_modular::Configuration;
 use modik_search::{EvaluationSettings, Evaluator, Method};
 
 use crate::atomic::{AtomicFile, check_outputs, commit_all, present};
-use crate::cli::{CurveName, ExportArgs};
+use crate::cli::ExportArgs;
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 
 /// Runs `modik export`. The URDF and the trajectory are committed
@@ -44,7 +45,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             source: path_source,
         } = load_path(
             &args.path,
-            CurveName::CurvedSinusoid,
+            NamedCurve::CurvedSinusoid,
             PointLimit {
                 workers: 1,
                 dof: configuration

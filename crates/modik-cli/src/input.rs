@@ -5,12 +5,12 @@ use std::path::Path as FsPath;
 
 use anyhow::{Context as _, Result};
 use modik_mapping::{
-    Chain, FileFormat, PAPER_ARM_Q_START, chain_from_json, chain_from_toml, paper_arm,
+    Chain, FileFormat, NamedCurve, PAPER_ARM_Q_START, chain_from_json, chain_from_toml, paper_arm,
 };
 use modik_modular::Catalog;
 use modik_path::{Path, Sampling};
 
-use crate::cli::{CurveName, PathArgs};
+use crate::cli::PathArgs;
 
 /// The format of `file` ([`FileFormat::of`]), or an error naming the file.
 fn format_of(file: &FsPath, what: &str, expected: &str) -> Result<FileFormat> {
@@ -279,7 +279,7 @@ impl PointLimit {
 ///
 /// # Errors
 /// A message naming the file or the option and the problem.
-pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit) -> Result<PathInput> {
+pub fn load_path(args: &PathArgs, default: NamedCurve, limit: PointLimit) -> Result<PathInput> {
     if let Some(file) = &args.path {
         let text = read_text(file)?;
         let path = Path::read_csv(text.as_bytes())
@@ -290,7 +290,7 @@ pub fn load_path(args: &PathArgs, default: CurveName, limit: PointLimit) -> Resu
             source: file.display().to_string(),
         });
     }
-    let name = args.curve.unwrap_or(default).named();
+    let name = args.curve.unwrap_or(default);
     let sampling = match (args.dt, args.points) {
         (Some(dt), _) => Sampling::Step { dt },
         (None, Some(n)) => Sampling::Count { n },

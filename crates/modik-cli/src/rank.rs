@@ -7,22 +7,20 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
 use indicatif::HumanDuration;
-use modik_modular::{
-    BranchRule, Catalog, Configurations, JointStart, Placement, configuration_count,
-};
+use modik_modular::{Catalog, Configurations, configuration_count};
 use modik_search::{
-    CostWeights, Evaluator, FollowMethod, MAX_CONFIGURATIONS, Metrics, Ranked, Ranking,
-    RankingDocument, RankingInputs, SearchSettings, Shard, ShardRanking, SortKey, default_top,
-    merge, search_shard,
+    CostWeights, Evaluator, MAX_CONFIGURATIONS, Metrics, Ranked, Ranking, RankingDocument,
+    RankingInputs, SearchSettings, Shard, ShardRanking, SortKey, default_top, merge, search_shard,
 };
 use serde::Serialize;
 use unicode_width::UnicodeWidthStr;
 
 use crate::atomic::{check_outputs, present, write_atomically};
-use crate::cli::{CurveName, MethodName, PlacementName, RankArgs, StartName};
+use crate::cli::RankArgs;
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 use crate::output::{printable, write_stdout};
 use crate::progress::Progress;
+use modik_mapping::NamedCurve;
 
 /// One row of `--csv`: the screen's numbers, then the verified ones (empty
 /// cells where not verified). Flat, as CSV needs.
@@ -130,7 +128,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
     let PathInput {
         path,
         source: path_source,
-    } = load_path(&args.path, CurveName::CurvedSinusoid, limit)?;
+    } = load_path(&args.path, NamedCurve::CurvedSinusoid, limit)?;
     let total = configuration_count(catalog.len()).with_context(|| {
         format!(
             "{catalog_source}: a pool of {} modules has more than 2^64 configurations",
@@ -288,23 +286,10 @@ fn say_before_doing(
 fn settings(args: &RankArgs, catalog: &Catalog, total: u64) -> SearchSettings {
     let mut settings = SearchSettings::for_catalog(catalog);
     let evaluation = &mut settings.evaluation;
-    evaluation.method = match args.method {
-        MethodName::Auto => FollowMethod::Auto,
-        MethodName::SimpleIk => FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
-        MethodName::Planar => FollowMethod::Planar(FollowMethod::planar_map()),
-        MethodName::Track => FollowMethod::Track,
-    };
-    evaluation.placement = match args.placement {
-        PlacementName::Absolute => Placement::Absolute,
-        PlacementName::PathAtTool => Placement::PathAtTool,
-        PlacementName::ToolAtPath => Placement::ToolAtPath,
-    };
+    evaluation.method = args.method;
+    evaluation.placement = args.placement;
     settings.verify = args.verify;
-    evaluation.start = match args.start {
-        StartName::Free => JointStart::Free,
-        StartName::Lower => JointStart::Lower,
-        StartName::Middle => JointStart::Middle,
-    };
+    evaluation.start = args.start.clone();
     evaluation.reach_tol_m = args.tolerance;
     evaluation.weights = CostWeights {
         actuation: args.weight_actuation,

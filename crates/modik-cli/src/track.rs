@@ -5,14 +5,14 @@ use std::ops::ControlFlow;
 
 use anyhow::{Context as _, Result};
 use modik_mapping::{
-    Chain, FreeRun, LimitPolicy, MappingSettings, StepSolver, Task, TrackedSample, Trajectory,
+    Chain, FreeRun, MappingSettings, NamedCurve, Task, TrackedSample, TrackingMode, Trajectory,
     track_each, track_free,
 };
 use modik_path::nalgebra::Point3;
 use modik_search::{ArmMapping, FOLLOW_TOL_M, map_configuration};
 
 use crate::atomic::{check_outputs, present, write_atomically};
-use crate::cli::{CurveName, LimitsName, ModeName, SolverName, TrackArgs};
+use crate::cli::TrackArgs;
 use crate::input::{
     ArmChoice, ArmInput, ArmStart, CatalogInput, PathInput, PointLimit, load_arm, load_catalog,
     load_path,
@@ -51,18 +51,14 @@ pub fn run(args: &TrackArgs) -> Result<()> {
         source: path_source,
     } = load_path(
         &args.path,
-        CurveName::ArmSinusoid,
+        NamedCurve::ArmSinusoid,
         // The samples are streamed out, unless the plot keeps them.
         PointLimit {
             workers: usize::from(args.plot.is_some()),
             dof: chain.dof(),
         },
     )?;
-    let limits = match args.limits {
-        LimitsName::Enforce => LimitPolicy::Enforce,
-        LimitsName::Report => LimitPolicy::Report,
-        LimitsName::Reject => LimitPolicy::Reject,
-    };
+    let limits = args.limits;
     let mut rows = Rows::new(
         &chain,
         Sink::open(args.out.as_deref())?,
@@ -113,16 +109,10 @@ pub fn run(args: &TrackArgs) -> Result<()> {
             (against, Ok(()))
         }
         None => {
-            let settings = match args.mode.unwrap_or(ModeName::Newton) {
-                ModeName::Newton => MappingSettings::reference(),
-                ModeName::ClosedLoop => MappingSettings::reference_closed_loop(),
-                ModeName::OpenLoop => MappingSettings::reference_open_loop(),
-            }
-            .with_limits(limits)
-            .with_solver(match args.solver {
-                SolverName::Svd => StepSolver::Svd,
-                SolverName::NormalEquations => StepSolver::NormalEquations,
-            });
+            let settings =
+                MappingSettings::reference_for(args.mode.unwrap_or(TrackingMode::Newton))
+                    .with_limits(limits)
+                    .with_solver(args.solver);
             let task = Task::from_path(&path);
             let context = format!("tracking {path_source} with {arm_source}");
             let (tracked, free) = match start {

@@ -2,7 +2,8 @@
 //! self-contained HTML page (the modik-view crate writes it).
 
 use anyhow::{Context as _, Result};
-use modik_mapping::{LimitPolicy, MappingSettings, Task, track, track_free};
+use modik_geometry::UnknownName;
+use modik_mapping::{LimitPolicy, MappingSettings, NamedCurve, Task, track, track_free};
 use modik_modular::{Configuration, JointStart};
 use modik_path::nalgebra::Point3;
 use std::path::Path as FsPath;
@@ -11,7 +12,7 @@ use modik_search::{EvaluationSettings, Evaluator, FOLLOW_TOL_M, Ranking, Ranking
 use modik_view::{PanelRow, Run, Sources, configuration_page, page};
 
 use crate::atomic::{check_outputs, present, write_atomically};
-use crate::cli::{CurveName, ViewArgs};
+use crate::cli::ViewArgs;
 use crate::input::{
     ArmChoice, ArmStart, CatalogInput, PathInput, PointLimit, load_arm, load_catalog, load_path,
     parse_values,
@@ -50,21 +51,24 @@ fn configuration(args: &ViewArgs, label: &str) -> Result<(String, String)> {
         source: path_source,
     } = load_path(
         &args.path,
-        CurveName::CurvedSinusoid,
+        NamedCurve::CurvedSinusoid,
         PointLimit {
             workers: 1,
             dof: catalog.modules().iter().map(|m| m.dof()).sum(),
         },
     )?;
     let start = match args.start.as_deref() {
-        None | Some("free") => JointStart::Free,
-        Some("lower") => JointStart::Lower,
-        Some("middle") => JointStart::Middle,
-        Some(values) => JointStart::Values(parse_values(values, "free, lower, middle")?),
+        None => JointStart::Free,
+        Some(text) => match text.parse() {
+            Ok(named) => named,
+            Err(UnknownName { expected, .. }) => {
+                JointStart::Values(parse_values(text, &expected.join(", "))?)
+            }
+        },
     };
     let settings = EvaluationSettings {
-        method: args.method.follow_method(),
-        placement: args.placement.placement(),
+        method: args.method,
+        placement: args.placement,
         start,
         ..EvaluationSettings::for_catalog(&catalog)
     };
@@ -96,7 +100,7 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
         source: path_source,
     } = load_path(
         &args.path,
-        CurveName::ArmSinusoid,
+        NamedCurve::ArmSinusoid,
         PointLimit {
             workers: 1,
             dof: chain.dof(),

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use modik_modular::Catalog;
+use modik_mapping::{LimitPolicy, NamedCurve, StepSolver, TrackingMode};
+use modik_modular::{Catalog, Format, JointStart, Placement};
 use modik_path::{CurvedSinusoid, Path as TaskPath, Sampling};
-use modik_search::{SearchSettings, search};
+use modik_search::{FollowMethod, SearchSettings, SortKey, search};
 use serde_json::Value;
 
 const BIN: &str = env!("CARGO_BIN_EXE_modik");
@@ -114,7 +115,7 @@ fn readme_walkthrough_works_as_written() {
     // Step 5: every configuration, by cost, every one verified.
     let document: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ranking.json")).unwrap()).unwrap();
-    assert_eq!(document["schema"], "modik-rank/3");
+    assert_eq!(document["schema"], "modik-rank/4");
     assert_eq!(document["placement"], "absolute");
     assert_eq!(document["sort_by"], "cost");
     assert_eq!(document["tolerance_m"], 1e-6);
@@ -559,6 +560,56 @@ fn a_bad_command_line_exits_with_2() {
     let output = modik(&dir, &["rank", "--sort-by", "speed"]);
     assert_eq!(output.status.code(), Some(2));
     assert!(stderr(&output).contains("unknown sort key 'speed'"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every option that names a library choice lists the library's names in
+/// `--help` and refuses another name with the library's message.
+#[test]
+fn choices_are_the_librarys_names() {
+    let dir = scratch("choices");
+    let listed = |command: &str, option: &str, names: &[&str]| {
+        let help = stdout(&modik(&dir, &[command, "--help"]));
+        let line = help
+            .lines()
+            .skip_while(|line| !line.contains(option))
+            .find(|line| line.contains("possible values"))
+            .unwrap_or_else(|| panic!("{command} {option}: no possible values in\n{help}"));
+        assert!(
+            line.contains(&format!("[possible values: {}]", names.join(", "))),
+            "{command} {option}: {line}"
+        );
+        let output = modik(&dir, &[command, option, "nonsense"]);
+        assert_eq!(output.status.code(), Some(2), "{command} {option}");
+        let message = stderr(&output);
+        assert!(
+            message.contains("unknown") && message.contains("'nonsense'"),
+            "{message}"
+        );
+        assert!(message.contains(names[names.len() - 1]), "{message}");
+    };
+    let methods: Vec<_> = FollowMethod::ALL.iter().map(FollowMethod::name).collect();
+    let starts: Vec<_> = JointStart::ALL
+        .iter()
+        .filter_map(JointStart::name)
+        .collect();
+    listed("rank", "--method", &methods);
+    listed("rank", "--placement", &Placement::ALL.map(Placement::name));
+    listed("rank", "--start", &starts);
+    listed("rank", "--sort-by", &SortKey::ALL.map(SortKey::name));
+    listed("rank", "--curve", &NamedCurve::ALL.map(NamedCurve::name));
+    listed(
+        "track",
+        "--mode",
+        &TrackingMode::ALL.map(TrackingMode::name),
+    );
+    listed(
+        "track",
+        "--limits",
+        &LimitPolicy::ALL.map(LimitPolicy::name),
+    );
+    listed("track", "--solver", &StepSolver::ALL.map(StepSolver::name));
+    listed("catalog", "--format", &Format::ALL.map(Format::name));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

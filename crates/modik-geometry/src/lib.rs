@@ -4,6 +4,7 @@ mod angle;
 mod axis;
 mod chain;
 mod error;
+mod names;
 mod reach;
 mod se3;
 mod so3;
@@ -16,6 +17,7 @@ pub use chain::{
     MAX_TRANSLATION_M,
 };
 pub use error::{ChainPart, Error, Result};
+pub use names::{UnknownName, parse_name};
 pub use reach::{ReachBound, reach_bound_after_m, reach_bound_m};
 pub use se3::{
     Pose, Twist, act, adjoint, compose, exp, hat_se3, inverse, log, trans_x, trans_y, trans_z,

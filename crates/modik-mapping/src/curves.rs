@@ -1,9 +1,6 @@
 //! The paper's curves by name, as the command line and the Python bindings
 //! offer them.
 
-use std::fmt;
-use std::str::FromStr;
-
 use modik_path::nalgebra::Point3;
 use modik_path::{Circle, Curve, CurvedSinusoid, Interval, PlanarSinusoid, Sampling};
 
@@ -77,27 +74,7 @@ impl NamedCurve {
     }
 }
 
-impl fmt::Display for NamedCurve {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// A name that is not one of [`NamedCurve::ALL`].
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown curve '{0}' (expected curved-sinusoid, circle, planar-sinusoid or arm-sinusoid)")]
-pub struct UnknownCurve(pub String);
-
-impl FromStr for NamedCurve {
-    type Err = UnknownCurve;
-
-    fn from_str(text: &str) -> Result<Self, Self::Err> {
-        NamedCurve::ALL
-            .into_iter()
-            .find(|curve| curve.name() == text)
-            .ok_or_else(|| UnknownCurve(text.to_owned()))
-    }
-}
+modik_geometry::impl_names!(NamedCurve, "curve");
 
 #[cfg(test)]
 mod tests {
@@ -108,6 +85,10 @@ mod tests {
         for curve in NamedCurve::ALL {
             assert_eq!(curve.name().parse::<NamedCurve>(), Ok(curve));
         }
-        assert!("helix".parse::<NamedCurve>().is_err());
+        let error = "helix".parse::<NamedCurve>().expect_err("not a curve");
+        assert_eq!(
+            error.to_string(),
+            "unknown curve 'helix' (expected curved-sinusoid, circle, planar-sinusoid or arm-sinusoid)"
+        );
     }
 }

@@ -23,7 +23,7 @@ pub use arm::{
 pub use closest::{
     ClosestSample, ClosestSettings, ClosestTrack, SampleStatus, track_closest, track_closest_while,
 };
-pub use curves::{NamedCurve, UnknownCurve};
+pub use curves::NamedCurve;
 pub use error::{Error, Result};
 pub use free_start::{
     FreeRun, SAME_START, START_RUNS, StartSolutions, follows, same_start, track_free,

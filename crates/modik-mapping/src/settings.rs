@@ -8,7 +8,7 @@ use crate::step::{Damping, RankCutoff, StepSettings, positive};
 
 /// How each sample's increment `Δ` is formed (SPEC §6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum TrackingMode {
     /// One step per sample with the task's own increments,
     /// `Δ_k = x_k − x_{k−1}` (the paper's increments). No step at sample 0.
@@ -23,6 +23,27 @@ pub enum TrackingMode {
     /// is below [`NewtonSettings::position_tol_m`].
     Newton,
 }
+
+impl TrackingMode {
+    /// Every mode, in the order the command line lists them.
+    pub const ALL: [TrackingMode; 3] = [
+        TrackingMode::Newton,
+        TrackingMode::ClosedLoop,
+        TrackingMode::OpenLoop,
+    ];
+
+    /// The name users type (`modik track --mode`, `modik.track(mode=…)`)
+    /// and JSON uses: `newton`, `closed-loop`, `open-loop`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrackingMode::Newton => "newton",
+            TrackingMode::ClosedLoop => "closed-loop",
+            TrackingMode::OpenLoop => "open-loop",
+        }
+    }
+}
+
+modik_geometry::impl_names!(TrackingMode, "mode");
 
 /// Stopping rule of [`TrackingMode::Newton`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -48,7 +69,7 @@ impl NewtonSettings {
 
 /// Which factorisation solves each step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum StepSolver {
     /// faer's SVD: the reference, and the source of the rank and singular
     /// value diagnostics. Supports everything.
@@ -62,9 +83,25 @@ pub enum StepSolver {
     NormalEquations,
 }
 
+impl StepSolver {
+    /// Every solver, the reference first.
+    pub const ALL: [StepSolver; 2] = [StepSolver::Svd, StepSolver::NormalEquations];
+
+    /// The name users type (`modik track --solver`) and JSON uses: `svd`,
+    /// `normal-equations`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepSolver::Svd => "svd",
+            StepSolver::NormalEquations => "normal-equations",
+        }
+    }
+}
+
+modik_geometry::impl_names!(StepSolver, "step solver");
+
 /// What to do when a joint leaves its limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum LimitPolicy {
     /// Keep going and flag the sample in its diagnostics.
     Report,
@@ -79,6 +116,27 @@ pub enum LimitPolicy {
     /// ([`Error::NotConverged`]). The start must be within the limits.
     Enforce,
 }
+
+impl LimitPolicy {
+    /// Every policy, in the order the command line lists them.
+    pub const ALL: [LimitPolicy; 3] = [
+        LimitPolicy::Enforce,
+        LimitPolicy::Report,
+        LimitPolicy::Reject,
+    ];
+
+    /// The name users type (`modik track --limits`) and JSON uses:
+    /// `enforce`, `report`, `reject`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitPolicy::Enforce => "enforce",
+            LimitPolicy::Report => "report",
+            LimitPolicy::Reject => "reject",
+        }
+    }
+}
+
+modik_geometry::impl_names!(LimitPolicy, "limit policy");
 
 /// Everything the mapping needs besides the chain, the task and the start.
 #[non_exhaustive]
@@ -139,6 +197,18 @@ impl MappingSettings {
         Self {
             mode: TrackingMode::OpenLoop,
             ..Self::reference_closed_loop()
+        }
+    }
+
+    /// The peer benchmarks' settings of `mode`: [`MappingSettings::reference`]
+    /// for Newton, [`MappingSettings::reference_closed_loop`] and
+    /// [`MappingSettings::reference_open_loop`] for the one-step modes
+    /// (what `modik track --mode` and `modik.track(mode=…)` run).
+    pub fn reference_for(mode: TrackingMode) -> Self {
+        match mode {
+            TrackingMode::Newton => Self::reference(),
+            TrackingMode::ClosedLoop => Self::reference_closed_loop(),
+            TrackingMode::OpenLoop => Self::reference_open_loop(),
         }
     }
 

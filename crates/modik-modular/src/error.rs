@@ -4,7 +4,8 @@ use std::fmt;
 
 use crate::module::ModuleKind;
 
-/// The file format a catalog was read from.
+/// A file format: the one a catalog was read from, and the one
+/// `modik catalog --format` writes a catalog or an arm in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Format {
     /// TOML.
@@ -13,14 +14,20 @@ pub enum Format {
     Json,
 }
 
-impl fmt::Display for Format {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
+impl Format {
+    /// Both formats, TOML first.
+    pub const ALL: [Format; 2] = [Format::Toml, Format::Json];
+
+    /// The name users type (`modik catalog --format`): `toml`, `json`.
+    pub fn name(self) -> &'static str {
+        match self {
             Format::Toml => "toml",
             Format::Json => "json",
-        })
+        }
     }
 }
+
+modik_geometry::impl_names!(Format, "format");
 
 /// Where in a catalog a bad value sits: the table (`modules` or `slots`), the
 /// 0-based entry index, the module's label when it has one, the field, and

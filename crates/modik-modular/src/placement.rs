@@ -13,7 +13,7 @@ use crate::error::Result;
 /// tracker) follows the same placed targets with the same tool, so their
 /// numbers compare.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum Placement {
     /// The tool is the end of the chain (the last module's end effector);
     /// the path's points are targets in the base frame, the first one
@@ -32,13 +32,23 @@ pub enum Placement {
     ToolAtPath,
 }
 
+modik_geometry::impl_names!(Placement, "placement");
+
 impl Placement {
-    /// The name used on the command line and in JSON.
+    /// Every placement, in the order the command line lists them.
+    pub const ALL: [Placement; 3] = [
+        Placement::Absolute,
+        Placement::PathAtTool,
+        Placement::ToolAtPath,
+    ];
+
+    /// The name users type (`--placement`, `placement=`) and JSON uses:
+    /// `absolute`, `path-at-tool`, `tool-at-path`.
     pub fn name(self) -> &'static str {
         match self {
             Placement::Absolute => "absolute",
-            Placement::PathAtTool => "path_at_tool",
-            Placement::ToolAtPath => "tool_at_path",
+            Placement::PathAtTool => "path-at-tool",
+            Placement::ToolAtPath => "tool-at-path",
         }
     }
 

@@ -1,7 +1,9 @@
 //! What running a configuration along a path produces: joint trajectories,
 //! per-step errors and the generated path.
 
-use modik_geometry::JointLimits;
+use std::str::FromStr;
+
+use modik_geometry::{JointLimits, UnknownName, parse_name};
 use modik_path::ErrorStats;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -11,6 +13,7 @@ use crate::robot::ModularRobot;
 
 /// The joint values a run starts from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum JointStart {
     /// Every joint at the lower end of its range (0 for an unlimited joint).
     /// For the paper's pools this is the all-zero home of Eq. (50).
@@ -28,6 +31,21 @@ pub enum JointStart {
 }
 
 impl JointStart {
+    /// Every start that has a name, in the order the command line lists
+    /// them (explicit values have none).
+    pub const ALL: [JointStart; 3] = [JointStart::Free, JointStart::Lower, JointStart::Middle];
+
+    /// The name users type (`--start`, `start=`) and JSON uses: `free`,
+    /// `lower`, `middle`; `None` for explicit values.
+    pub fn name(&self) -> Option<&'static str> {
+        match self {
+            JointStart::Free => Some("free"),
+            JointStart::Lower => Some("lower"),
+            JointStart::Middle => Some("middle"),
+            JointStart::Values(_) => None,
+        }
+    }
+
     /// The start values for `robot`.
     ///
     /// # Errors
@@ -68,6 +86,21 @@ impl JointStart {
                 Ok(values.clone())
             }
         }
+    }
+}
+
+/// A named start (`free`, `lower`, `middle`); values are not parsed here.
+impl FromStr for JointStart {
+    type Err = UnknownName;
+
+    fn from_str(text: &str) -> std::result::Result<Self, Self::Err> {
+        parse_name(
+            "start",
+            text,
+            JointStart::ALL
+                .into_iter()
+                .filter_map(|start| Some((start.name()?, start))),
+        )
     }
 }
 

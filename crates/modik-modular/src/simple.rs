@@ -16,6 +16,7 @@ use crate::split::{Splitter, clamp_increment};
 
 /// Which of subproblem 2's two solutions a step takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum BranchRule {
     /// The solution with the smaller `|θ_z| + |θ_x|`.
     SmallestMagnitude,
@@ -24,7 +25,21 @@ pub enum BranchRule {
     ClosestToPrevious,
 }
 
+modik_geometry::impl_names!(BranchRule, "branch rule");
+
 impl BranchRule {
+    /// Every rule, the default first.
+    pub const ALL: [BranchRule; 2] = [BranchRule::SmallestMagnitude, BranchRule::ClosestToPrevious];
+
+    /// The rule's name, as JSON writes it: `smallest-magnitude`,
+    /// `closest-to-previous`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BranchRule::SmallestMagnitude => "smallest-magnitude",
+            BranchRule::ClosestToPrevious => "closest-to-previous",
+        }
+    }
+
     /// The solution of `solved` this rule takes after `previous`.
     fn choose(
         self,

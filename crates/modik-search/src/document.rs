@@ -1,6 +1,6 @@
 //! The JSON documents of a ranking (`docs/search-json.md`): a whole ranking
-//! (`modik-rank/3`, what `modik rank --json` writes) and one part of a split
-//! ranking (`modik-rank-part/1`, what `modik rank --shard I/N --json` writes
+//! (`modik-rank/4`, what `modik rank --json` writes) and one part of a split
+//! ranking (`modik-rank-part/2`, what `modik rank --shard I/N --json` writes
 //! and the Python bindings' `rank(shard=…)` returns). The command line and
 //! the bindings write and read them through this module, so a part made by
 //! one can be merged by the other.
@@ -14,10 +14,10 @@ use crate::error::{Error, Result};
 use crate::search::{Ranking, SearchSettings, ShardRanking, merge_named};
 
 /// The `schema` value of a whole ranking.
-pub const RANKING_SCHEMA: &str = "modik-rank/3";
+pub const RANKING_SCHEMA: &str = "modik-rank/4";
 
 /// The `schema` value of a part of a split ranking.
-pub const PART_SCHEMA: &str = "modik-rank-part/1";
+pub const PART_SCHEMA: &str = "modik-rank-part/2";
 
 /// What a ranking was computed from, as its documents name it.
 #[derive(Debug, Clone, Copy)]

@@ -111,7 +111,7 @@ pub enum Error {
     /// A JSON document of another schema than
     /// [`PART_SCHEMA`](crate::PART_SCHEMA).
     #[error(
-        "schema '{found}', expected 'modik-rank-part/1' (a part written by `modik rank --shard I/N --json FILE` or `modik.rank(..., shard=(i, n))`)"
+        "schema '{found}', expected 'modik-rank-part/2' (a part written by `modik rank --shard I/N --json FILE` or `modik.rank(..., shard=(i, n))`)"
     )]
     PartSchema {
         /// The schema the document has.

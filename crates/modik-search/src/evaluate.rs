@@ -22,6 +22,7 @@ use crate::sort::{Key, SortKey};
 
 /// How configurations are screened.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum FollowMethod {
     /// Per configuration, the cheapest method whose step model covers all of
     /// its joints: [`Method::SimpleIk`] where its revolute joints are one
@@ -39,9 +40,21 @@ pub enum FollowMethod {
     Track,
 }
 
+modik_geometry::impl_names!(FollowMethod, "method");
+
 impl FollowMethod {
-    /// The name used on the command line, in the Python bindings and in
-    /// JSON.
+    /// Every method, as its name means it: simple-ik with the
+    /// [`BranchRule::SmallestMagnitude`] rule and planar with
+    /// [`FollowMethod::planar_map`].
+    pub const ALL: [FollowMethod; 4] = [
+        FollowMethod::Auto,
+        FollowMethod::SimpleIk(BranchRule::SmallestMagnitude),
+        FollowMethod::Planar(FollowMethod::planar_map()),
+        FollowMethod::Track,
+    ];
+
+    /// The name users type (`--method`, `method=`) and JSON uses: `auto`,
+    /// `simple-ik`, `planar`, `track`.
     pub fn name(&self) -> &'static str {
         match self {
             FollowMethod::Auto => "auto",
@@ -54,7 +67,7 @@ impl FollowMethod {
     /// Map settings for the planar method: the normal fitted to within
     /// 1 nm, d = 1 m. Only the rotation increments of the map are used, and
     /// they do not depend on d (any d > 0 gives the same θ_k, Eq. (8)).
-    pub fn planar_map() -> MapSettings {
+    pub const fn planar_map() -> MapSettings {
         MapSettings {
             com_distance_m: 1.0,
             normal: modik_path::PlaneNormal::Fitted { tolerance_m: 1e-9 },
@@ -64,7 +77,7 @@ impl FollowMethod {
 
 /// The method that followed a configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// Subproblem 2 about the rotary module's centre, the translation from
     /// the prismatic modules (`modik_modular::follow_simple`).
@@ -79,7 +92,7 @@ pub enum Method {
 }
 
 impl Method {
-    /// The name used on the command line and in tables.
+    /// The name used on the command line, in tables and in JSON.
     pub fn name(self) -> &'static str {
         match self {
             Method::SimpleIk => "simple-ik",

@@ -32,6 +32,6 @@ pub use search::{
     SearchSettings, Shard, ShardRanking, Verify, default_top, merge, search, search_shard,
     search_with_progress,
 };
-pub use sort::{Key, SortKey, UnknownSortKey, compare_keys};
+pub use sort::{Key, SortKey, compare_keys};
 pub use threads::{MAX_THREADS, check_threads, thread_count, with_threads};
 pub use topk::TopK;

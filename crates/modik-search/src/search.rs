@@ -46,7 +46,7 @@ pub struct SearchSettings {
 
 /// Which configurations the exact tracker verifies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum Verify {
     /// None: the ranking is the screen's.
     None,

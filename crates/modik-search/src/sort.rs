@@ -2,7 +2,6 @@
 
 use std::cmp::Ordering;
 use std::fmt;
-use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
@@ -147,34 +146,7 @@ fn compare_numbers(a: f64, b: f64) -> Ordering {
     }
 }
 
-impl fmt::Display for SortKey {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// A name that is not a [`SortKey`].
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "unknown sort key '{name}' (expected one of {})", SortKey::ALL.map(SortKey::name).join(", ")
-)]
-pub struct UnknownSortKey {
-    /// The name given.
-    pub name: String,
-}
-
-impl FromStr for SortKey {
-    type Err = UnknownSortKey;
-
-    fn from_str(name: &str) -> Result<Self, Self::Err> {
-        SortKey::ALL
-            .into_iter()
-            .find(|key| key.name() == name)
-            .ok_or_else(|| UnknownSortKey {
-                name: name.to_owned(),
-            })
-    }
-}
+modik_geometry::impl_names!(SortKey, "sort key");
 
 #[cfg(test)]
 mod tests {

@@ -284,7 +284,7 @@ fn merge_refuses_missing_repeated_or_mixed_shards() {
     ));
 }
 
-/// Parts travel as JSON documents (`modik-rank-part/1`): a part read back
+/// Parts travel as JSON documents (`modik-rank-part/2`): a part read back
 /// is the part written, and merging the documents gives the search; parts
 /// of different rankings, other schemas and a `top` above the parts' are
 /// refused by name.
