@@ -39,9 +39,18 @@ pyo3::create_exception!(
 fn _names() -> BTreeMap<&'static str, Vec<&'static str>> {
     BTreeMap::from([
         ("SortKey", SortKey::ALL.map(SortKey::name).to_vec()),
-        ("Method", FollowMethod::ALL.iter().map(FollowMethod::name).collect()),
+        (
+            "Method",
+            FollowMethod::ALL.iter().map(FollowMethod::name).collect(),
+        ),
         ("Placement", Placement::ALL.map(Placement::name).to_vec()),
-        ("Start", JointStart::ALL.iter().filter_map(JointStart::name).collect()),
+        (
+            "Start",
+            JointStart::ALL
+                .iter()
+                .filter_map(JointStart::name)
+                .collect(),
+        ),
         ("Mode", TrackingMode::ALL.map(TrackingMode::name).to_vec()),
         ("Limits", LimitPolicy::ALL.map(LimitPolicy::name).to_vec()),
         ("Solver", StepSolver::ALL.map(StepSolver::name).to_vec()),

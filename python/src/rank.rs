@@ -6,8 +6,7 @@ use std::collections::HashMap;
 use modik_modular::configuration_count as count;
 use modik_search::{
     CostWeights, MAX_CONFIGURATIONS, PartDocument, RankingInputs, SearchSettings, Shard, Verify,
-    check_threads, default_top, merge_parts, search, search_shard,
-    with_threads,
+    check_threads, default_top, merge_parts, search, search_shard, with_threads,
 };
 use pyo3::prelude::*;
 

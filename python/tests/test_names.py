@@ -66,7 +66,7 @@ def test_the_library_names_are_accepted():
     names = modik._modik._names()
     pool = modik.Catalog.builtin("simple-robot")
     path = modik.Path.curve("curved-sinusoid", dt=0.2)
-    planar = modik.Path.curve("planar-sinusoid", points=5)
+    planar = modik.Path.curve("planar-sinusoid", points=7)
     for method in names["Method"]:
         assert modik.rank(pool, planar, top=1, method=method)
     for placement in names["Placement"]:
