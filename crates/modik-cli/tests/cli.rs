@@ -138,6 +138,17 @@ fn timor_database(name: &str) -> PathBuf {
         .join("modules.json")
 }
 
+/// The max error of `track`'s summary line (`… mean error A m, max B m …`).
+fn summary_max_m(summary: &str) -> f64 {
+    summary
+        .split("max ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
 #[test]
 fn a_timor_assembly_is_an_arm_that_tracks_its_own_path() {
     let dir = scratch("timor-track");
@@ -194,14 +205,7 @@ fn a_timor_assembly_is_an_arm_that_tracks_its_own_path() {
             "{summary}"
         );
         // Newton's method reaches every sample to its 1e-9 m tolerance.
-        let max: f64 = summary
-            .split("max ")
-            .nth(1)
-            .and_then(|rest| rest.split(' ').next())
-            .unwrap()
-            .parse()
-            .unwrap();
-        assert!(max <= 1e-9, "{summary}");
+        assert!(summary_max_m(&summary) <= 1e-9, "{summary}");
     }
     // From its default start (every joint at zero, stretched straight up)
     // the arm cannot take Newton's first step; from a free start it
@@ -221,14 +225,7 @@ fn a_timor_assembly_is_an_arm_that_tracks_its_own_path() {
     assert_success(&output);
     let summary = stderr(&output);
     assert!(summary.contains("(free start: start "), "{summary}");
-    let max: f64 = summary
-        .split("max ")
-        .nth(1)
-        .and_then(|rest| rest.split(' ').next())
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!(max <= 1e-9, "{summary}");
+    assert!(summary_max_m(&summary) <= 1e-9, "{summary}");
     assert_bad_input(
         &dir,
         &[&arm[..], &["--path", "path.csv", "--start", "lower"]].concat(),
