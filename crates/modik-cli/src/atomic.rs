@@ -42,10 +42,24 @@ fn forget_temporary(temporary: &Path) {
 /// # Errors
 /// As [`AtomicFile::create`] and [`AtomicFile::commit`].
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
-    let mut file = AtomicFile::create(path)?;
-    file.write_all(contents)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    file.commit()
+    write_all_atomically(&[(path, contents)])
+}
+
+/// Writes each `(path, contents)` atomically and all of them together
+/// ([`commit_all`]): every file is written beside its target first, so an
+/// error or an interrupt before the renames leaves every target as it was.
+///
+/// # Errors
+/// As [`AtomicFile::create`] and [`commit_all`].
+pub fn write_all_atomically(outputs: &[(&Path, &[u8])]) -> Result<()> {
+    let mut files = Vec::with_capacity(outputs.len());
+    for (path, contents) in outputs {
+        let mut file = AtomicFile::create(path)?;
+        file.write_all(contents)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        files.push(file);
+    }
+    commit_all(files)
 }
 
 /// A file written atomically: the bytes go to a new temporary file beside

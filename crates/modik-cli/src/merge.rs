@@ -65,5 +65,6 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         &merged.inputs(),
         args.json.as_deref(),
         args.csv.as_deref(),
+        Vec::new(),
     )
 }

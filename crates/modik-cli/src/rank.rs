@@ -15,7 +15,7 @@ use modik_search::{
 use serde::Serialize;
 use unicode_width::UnicodeWidthStr;
 
-use crate::atomic::{check_outputs, present, write_atomically};
+use crate::atomic::{check_outputs, present, write_all_atomically};
 use crate::cli::RankArgs;
 use crate::input::{CatalogInput, PathInput, PointLimit, load_catalog, load_path};
 use crate::output::{printable, write_stdout};
@@ -165,21 +165,32 @@ pub fn run(args: &RankArgs) -> Result<()> {
         merge(&catalog, &path, &settings, vec![part])
     })?
     .with_context(context)?;
-    report(&ranking, &inputs, args.json.as_deref(), args.csv.as_deref())?;
+    let mut pictures: Vec<(&FsPath, Vec<u8>)> = Vec::new();
     if let Some(file) = &args.plot {
         let svg = with_threads(args.threads, || {
             crate::plots::ranking_svg(&ranking, &inputs)
         })??;
-        write_atomically(file, svg.as_bytes())?;
+        pictures.push((file, svg.into_bytes()));
     }
     if let Some(file) = &args.view {
-        crate::view::write_best(&ranking, &inputs, file)?;
+        pictures.push((
+            file,
+            crate::view::best_page(&ranking, &inputs)?.into_bytes(),
+        ));
     }
-    Ok(())
+    report(
+        &ranking,
+        &inputs,
+        args.json.as_deref(),
+        args.csv.as_deref(),
+        pictures,
+    )
 }
 
 /// Prints `ranking` as a table and writes the `--json` and `--csv` files
-/// asked for.
+/// asked for, with the `more` files given, all together
+/// ([`write_all_atomically`]: an interrupt or a failed write leaves every
+/// output as it was).
 ///
 /// # Errors
 /// When an output cannot be written.
@@ -188,6 +199,7 @@ pub fn report(
     inputs: &RankingInputs<'_>,
     json: Option<&FsPath>,
     csv: Option<&FsPath>,
+    more: Vec<(&FsPath, Vec<u8>)>,
 ) -> Result<()> {
     let RankingInputs {
         catalog,
@@ -206,16 +218,24 @@ pub fn report(
         )
         .as_bytes(),
     )?;
+    let mut outputs: Vec<(&FsPath, Vec<u8>)> = Vec::new();
     if let Some(file) = json {
-        write_atomically(
+        outputs.push((
             file,
-            RankingDocument::new(inputs, ranking).to_json()?.as_bytes(),
-        )?;
+            RankingDocument::new(inputs, ranking)
+                .to_json()?
+                .into_bytes(),
+        ));
     }
     if let Some(file) = csv {
-        write_atomically(file, &csv_bytes(ranking, file)?)?;
+        outputs.push((file, csv_bytes(ranking, file)?));
     }
-    Ok(())
+    outputs.extend(more);
+    let outputs: Vec<(&FsPath, &[u8])> = outputs
+        .iter()
+        .map(|(file, bytes)| (*file, bytes.as_slice()))
+        .collect();
+    write_all_atomically(&outputs)
 }
 
 /// The longest estimated run `rank` starts without `--max-configurations`.

@@ -6,7 +6,6 @@ use modik_geometry::UnknownName;
 use modik_mapping::{LimitPolicy, MappingSettings, NamedCurve, Task, track, track_free};
 use modik_modular::{Configuration, JointStart};
 use modik_path::nalgebra::Point3;
-use std::path::Path as FsPath;
 
 use modik_search::{EvaluationSettings, Evaluator, FOLLOW_TOL_M, Ranking, RankingInputs};
 use modik_view::{PanelRow, Run, Sources, configuration_page, page};
@@ -168,8 +167,8 @@ fn arm(args: &ViewArgs) -> Result<(String, String)> {
 /// evaluated with the ranking's own settings.
 ///
 /// # Errors
-/// When the ranking is empty, or the page cannot be built or written.
-pub fn write_best(ranking: &Ranking, inputs: &RankingInputs<'_>, file: &FsPath) -> Result<()> {
+/// When the ranking is empty, or the page cannot be built.
+pub fn best_page(ranking: &Ranking, inputs: &RankingInputs<'_>) -> Result<String> {
     let best = ranking
         .results
         .first()
@@ -179,7 +178,6 @@ pub fn write_best(ranking: &Ranking, inputs: &RankingInputs<'_>, file: &FsPath) 
         catalog: inputs.catalog_source,
         path: inputs.path_source,
     };
-    let html = configuration_page(&evaluator, &best.evaluation.configuration, sources)
-        .with_context(|| format!("--view: {}", best.evaluation.label))?;
-    write_atomically(file, html.as_bytes())
+    configuration_page(&evaluator, &best.evaluation.configuration, sources)
+        .with_context(|| format!("--view: {}", best.evaluation.label))
 }

@@ -453,3 +453,42 @@ fn an_export_whose_urdf_cannot_be_written_writes_no_trajectory() {
     assert_eq!(names, ["q.csv"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_ranking_whose_csv_cannot_be_written_writes_no_json_or_plot() {
+    // `rank`'s outputs are committed together: the JSON and the plot were
+    // replaced before the CSV failed (and an interrupt between them left a
+    // new JSON beside an old CSV).
+    let dir = scratch("rank-together");
+    std::fs::write(dir.join("r.json"), "old").unwrap();
+    std::fs::write(dir.join("p.svg"), "old").unwrap();
+    let (code, _, stderr) = run(
+        &dir,
+        &[
+            "rank",
+            "--points",
+            "20",
+            "--json",
+            "r.json",
+            "--plot",
+            "p.svg",
+            "--csv",
+            "no/such/dir/r.csv",
+        ],
+    );
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot write no/such/dir/r.csv"),
+        "{stderr}"
+    );
+    for file in ["r.json", "p.svg"] {
+        assert_eq!(std::fs::read_to_string(dir.join(file)).unwrap(), "old");
+    }
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["p.svg", "r.json"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
