@@ -21,16 +21,30 @@ use clap::Parser as _;
 
 use crate::cli::{Cli, Command};
 
-/// The exit status after SIGINT, SIGTERM or SIGHUP (128 + SIGINT's 2).
-const INTERRUPTED_STATUS: i32 = 130;
+/// The signals whose default action ends the program and which a user or
+/// a job system sends to stop a run: each removes the temporary files
+/// first, and the program exits with 128 + the signal's number (130 for
+/// SIGINT, as a shell reports it).
+const ENDING_SIGNALS: [i32; 6] = [
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+    signal_hook::consts::SIGQUIT,
+    signal_hook::consts::SIGUSR1,
+    signal_hook::consts::SIGUSR2,
+];
 
 fn main() -> ExitCode {
     // An interrupted run leaves no temporary file behind; without a handler
     // (it failed to install) the run is still correct, only uncleaned.
-    let _ = ctrlc::set_handler(|| {
-        atomic::remove_temporaries();
-        std::process::exit(INTERRUPTED_STATUS);
-    });
+    if let Ok(mut signals) = signal_hook::iterator::Signals::new(ENDING_SIGNALS) {
+        std::thread::spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                atomic::remove_temporaries();
+                std::process::exit(128 + signal);
+            }
+        });
+    }
     let cli = Cli::parse();
     if output::stdout_was_closed() {
         eprintln!(

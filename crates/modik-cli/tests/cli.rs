@@ -851,7 +851,18 @@ fn an_output_onto_an_input_or_another_output_is_refused() {
 #[test]
 fn an_interrupted_run_leaves_no_temporary_file() {
     let dir = scratch("interrupted");
-    for delay_ms in [200, 500, 700, 900, 1100, 1300] {
+    // Each signal that ends a run, at times through the run and its write
+    // (exit 128 + the signal's number).
+    let signals = [
+        ("INT", 2),
+        ("TERM", 15),
+        ("HUP", 1),
+        ("QUIT", 3),
+        ("USR1", 10),
+        ("USR2", 12),
+    ];
+    for (k, delay_ms) in [200, 500, 700, 900, 1100, 1300].into_iter().enumerate() {
+        let (signal, number) = signals[k % signals.len()];
         let mut child = Command::new(BIN)
             .args(["track", "--points", "150000", "-o", "big.csv"])
             .current_dir(&dir)
@@ -861,7 +872,7 @@ fn an_interrupted_run_leaves_no_temporary_file() {
             .unwrap();
         std::thread::sleep(std::time::Duration::from_millis(delay_ms));
         let _ = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
+            .args([format!("-{signal}"), child.id().to_string()])
             .status();
         let status = child.wait().unwrap();
         let leftovers: Vec<_> = std::fs::read_dir(&dir)
@@ -871,11 +882,11 @@ fn an_interrupted_run_leaves_no_temporary_file() {
             .collect();
         assert!(
             leftovers.is_empty(),
-            "after {delay_ms} ms ({status:?}): {leftovers:?}"
+            "SIG{signal} after {delay_ms} ms ({status:?}): {leftovers:?}"
         );
         assert!(
-            status.success() || status.code() == Some(130),
-            "after {delay_ms} ms: {status:?}"
+            status.success() || status.code() == Some(128 + number),
+            "SIG{signal} after {delay_ms} ms: {status:?}"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
