@@ -20,6 +20,12 @@ use anyhow::{Context as _, Result};
 /// The temporary files being written, for [`remove_temporaries`].
 static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// The inputs [`check_outputs`] was given, as `(what, path)`:
+/// [`AtomicFile::create`] checks its target against them again when the
+/// output is written, since a link made while the program ran could point
+/// an output at an input.
+static INPUTS: Mutex<Vec<(String, PathBuf)>> = Mutex::new(Vec::new());
+
 /// Removes every temporary file still being written: what the signal
 /// handler does before the program ends on SIGINT, SIGTERM or SIGHUP.
 pub fn remove_temporaries() {
@@ -112,6 +118,17 @@ impl AtomicFile {
             }
             _ => path.to_owned(),
         };
+        if let (Some(id @ Identity::Existing(..)), Ok(inputs)) = (identity(&target), INPUTS.lock())
+            && let Some((what, input)) = inputs
+                .iter()
+                .find(|(_, input)| identity(input).as_ref() == Some(&id))
+        {
+            anyhow::bail!(
+                "{} is now the same file as {what} {}: refusing to overwrite it (was a link made while modik ran?)",
+                path.display(),
+                input.display()
+            );
+        }
         let mode = match fs::metadata(&target) {
             Ok(meta) if meta.is_file() && meta.permissions().readonly() => {
                 anyhow::bail!(
@@ -302,13 +319,22 @@ fn identity(path: &Path) -> Option<Identity> {
 }
 
 /// Refuses, before any work, an output that is one of the inputs or one of
-/// the other outputs (by file identity, not by name). `inputs` and `outputs`
+/// the other outputs (by file identity, not by name); the inputs are
+/// remembered, and an output found to be one of them when it is written
+/// (a link made meanwhile) is refused then. `inputs` and `outputs`
 /// are `(what, path)`, e.g. `("--json", "out.json")`. A device or FIFO
 /// output (`--json /dev/null --csv /dev/null`) is not a file to protect.
 ///
 /// # Errors
 /// Naming both uses of the file.
 pub fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
+    if let Ok(mut recorded) = INPUTS.lock() {
+        recorded.extend(
+            inputs
+                .iter()
+                .map(|(what, input)| ((*what).to_owned(), input.to_path_buf())),
+        );
+    }
     for (k, (what, output)) in outputs.iter().enumerate() {
         if is_special(output) {
             continue;
@@ -487,6 +513,25 @@ mod tests {
         ] {
             assert_eq!(descriptor(Path::new(path)), fd, "{path}");
         }
+    }
+
+    #[test]
+    fn an_output_linked_to_an_input_while_the_program_runs_is_refused() {
+        let dir = scratch("late-link");
+        let input = dir.join("pool.toml");
+        fs::write(&input, "x").unwrap();
+        let output = dir.join("out.json");
+        check_outputs(&[("catalog", &input)], &[("--json", &output)]).unwrap();
+        // The check before the work passed; meanwhile the output became a
+        // link to the input.
+        std::os::unix::fs::symlink(&input, &output).unwrap();
+        let error = AtomicFile::create(&output).err().unwrap();
+        assert!(
+            error.to_string().contains("now the same file as catalog"),
+            "{error}"
+        );
+        assert_eq!(fs::read_to_string(&input).unwrap(), "x");
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
