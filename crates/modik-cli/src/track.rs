@@ -87,19 +87,12 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                         "mapping {label} of {catalog_source} on {path_source} onto {arm_source}"
                     )
                 })?;
-            for (k, step) in run.trajectory.steps().iter().enumerate() {
-                let sample = TrackedSample {
-                    q: run.trajectory.joints(k),
-                    achieved_m: run.trajectory.achieved_m()[k],
-                    diagnostics: *step,
-                };
-                rows.write_mapped(
-                    &run.task,
-                    path.times(),
-                    sample,
-                    run.configuration_error_m[k],
-                )?;
-            }
+            rows.write_all(
+                &run.task,
+                path.times(),
+                &run.trajectory,
+                Some(&run.configuration_error_m),
+            )?;
             let own = &rows.configuration;
             let against = format!(
                 " (against {label}'s tool path moved to the arm's start; {label} itself follows {path_source} to mean {:.3e} m, max {:.3e} m)",
@@ -134,7 +127,7 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                 // that stands is written.
                 ArmStart::Free => match track_free(&chain, &task, &settings, FOLLOW_TOL_M) {
                     Ok(run) => {
-                        rows.write_all(&task, path.times(), &run.trajectory)?;
+                        rows.write_all(&task, path.times(), &run.trajectory, None)?;
                         (Ok(()), free_start_note(&run))
                     }
                     Err(modik_mapping::Error::SampleFailed {
@@ -143,7 +136,7 @@ pub fn run(args: &TrackArgs) -> Result<()> {
                         completed,
                     }) => {
                         if let Some(completed) = &completed {
-                            rows.write_all(&task, path.times(), completed)?;
+                            rows.write_all(&task, path.times(), completed, None)?;
                         }
                         let failed = modik_mapping::Error::SampleFailed {
                             sample,
@@ -245,7 +238,7 @@ struct Rows {
     header: Option<Vec<String>>,
     summary: Summary,
     /// The configuration's own errors against the path, in a pipeline run
-    /// ([`Rows::write_mapped`]).
+    /// ([`Rows::write_all`]).
     configuration: Summary,
     /// The samples kept for `--plot`.
     collected: Option<Collected>,
@@ -331,12 +324,15 @@ impl Rows {
         self.write_row(task, times, sample, None)
     }
 
-    /// Writes every sample of `trajectory`, which tracked `task`.
+    /// Writes every sample of `trajectory`, which tracked `task`; with
+    /// `configuration_error_m` (a pipeline run), each with the
+    /// configuration's own error against the path there.
     fn write_all(
         &mut self,
         task: &Task,
         times: Option<&[f64]>,
         trajectory: &Trajectory,
+        configuration_error_m: Option<&[f64]>,
     ) -> Result<()> {
         for (k, step) in trajectory.steps().iter().enumerate() {
             let sample = TrackedSample {
@@ -344,22 +340,13 @@ impl Rows {
                 achieved_m: trajectory.achieved_m()[k],
                 diagnostics: *step,
             };
-            self.write(task, times, sample)?;
+            let own = configuration_error_m.and_then(|errors| errors.get(k).copied());
+            if let Some(error_m) = own {
+                self.configuration.add(error_m, false);
+            }
+            self.write_row(task, times, sample, own)?;
         }
         Ok(())
-    }
-
-    /// Writes one sample of a pipeline run, as [`Rows::write`], with the
-    /// configuration's own error against the path there.
-    fn write_mapped(
-        &mut self,
-        task: &Task,
-        times: Option<&[f64]>,
-        sample: TrackedSample<'_>,
-        configuration_error_m: f64,
-    ) -> Result<()> {
-        self.configuration.add(configuration_error_m, false);
-        self.write_row(task, times, sample, Some(configuration_error_m))
     }
 
     fn write_row(
